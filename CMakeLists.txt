@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.20)
+project(fbsched VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FBSCHED_WERROR "Treat warnings as errors" OFF)
+option(FBSCHED_BUILD_TESTS "Build the test suite" ON)
+option(FBSCHED_BUILD_BENCH "Build the benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(cmake/FbschedWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+
+# Shared data (fuzzy tables, designs) is found relative to the source tree, or
+# FBSCHED_DATA_DIR at run time.
+set(FBSCHED_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+
+add_subdirectory(src)
+add_subdirectory(components)
+
+if(FBSCHED_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

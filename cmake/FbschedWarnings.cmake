@@ -1,0 +1,6 @@
+# Warnings as an INTERFACE target that every fbsched target links privately.
+add_library(fbsched_warnings INTERFACE)
+add_library(fbsched::warnings ALIAS fbsched_warnings)
+target_compile_options(fbsched_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${FBSCHED_WERROR}>:-Werror>)

@@ -1,0 +1,11 @@
+add_subdirectory(core)
+add_subdirectory(kernel)
+add_subdirectory(sched)
+add_subdirectory(config)
+add_subdirectory(sim)
+# Owned by the fuzzy-design and transport work; present once they land.
+foreach(dir fuzzy transport)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
