@@ -1,0 +1,8 @@
+add_executable(fbsched main.cpp policies.cpp table.cpp)
+target_link_libraries(fbsched PRIVATE fbsched::sim fbsched::config fbsched::sched fbsched::warnings)
+if(TARGET fbsched::fuzzy)
+  target_link_libraries(fbsched PRIVATE fbsched::fuzzy)
+  target_compile_definitions(fbsched PRIVATE FBSCHED_HAVE_FUZZY=1)
+else()
+  target_compile_definitions(fbsched PRIVATE FBSCHED_HAVE_FUZZY=0)
+endif()

@@ -1,0 +1,229 @@
+// fbsched: the command-line front end (simulate, sweep, fuzzy-table).
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"
+#include "fbsched/sched/policies.hpp"
+#include "fbsched/sim/simulate.hpp"
+#include "policies.hpp"
+#include "table.hpp"
+
+namespace {
+
+using fbsched::config::Scenario;
+
+constexpr const char* kUsage = R"(usage:
+  fbsched simulate SCENARIO [--policy NAME] [--noise R] [--seed N] [--out DIR] [--no-jobs] [--quiet]
+  fbsched sweep SCENARIO [--policies a,b,...] [--noise r1,r2,...] [--seeds N] [--jobs J] [--out DIR]
+  fbsched fuzzy-table DESIGN [--out FILE]
+  fbsched policies
+)";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Minimal option parser: positional arguments plus --key value / --flag.
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;
+  Args(const std::vector<std::string>& argv, const std::vector<std::string>& with_value,
+       const std::vector<std::string>& flags) {
+    for (std::size_t i = 0; i < argv.size(); ++i) {
+      const std::string& a = argv[i];
+      if (a.rfind("--", 0) != 0) {
+        positional.push_back(a);
+        continue;
+      }
+      if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
+        options[a] = "1";
+      } else if (std::find(with_value.begin(), with_value.end(), a) != with_value.end()) {
+        if (i + 1 >= argv.size()) throw UsageError(a + " needs a value");
+        options[a] = argv[++i];
+      } else {
+        throw UsageError("unknown option " + a);
+      }
+    }
+  }
+  [[nodiscard]] std::optional<std::string> get(const std::string& k) const {
+    const auto it = options.find(k);
+    return it == options.end() ? std::nullopt : std::optional(it->second);
+  }
+  [[nodiscard]] bool has(const std::string& k) const { return options.count(k) > 0; }
+};
+
+double parse_double(const std::string& opt, const std::string& s, double lo, double hi) {
+  double v = 0.0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || p != s.data() + s.size() || !std::isfinite(v))
+    throw UsageError(opt + ": '" + s + "' is not a number");
+  if (v < lo || v > hi)
+    throw UsageError(opt + ": " + s + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+std::uint64_t parse_uint(const std::string& opt, const std::string& s) {
+  std::uint64_t v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || p != s.data() + s.size()) throw UsageError(opt + ": '" + s + "' is not a non-negative integer");
+  return v;
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const auto end = s.find(',', start);
+    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+// An unknown policy named in the scenario file is reported at its line.
+void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg, bool from_cli) {
+  const std::string& name = sc.scheduler.policy.name;
+  if (reg.contains(name)) return;
+  std::string known;
+  for (const auto& n : reg.names()) known += (known.empty() ? "" : ", ") + n;
+  if (from_cli) throw UsageError("--policy: unknown policy '" + name + "' (known: " + known + ")");
+  throw fbsched::config::ConfigError(sc.source.string(), sc.scheduler.policy_line, 0, "scheduler.policy",
+                                     "unknown policy '" + name + "' (known: " + known + ")");
+}
+
+int cmd_simulate(const std::vector<std::string>& argv) {
+  const Args a(argv, {"--policy", "--noise", "--seed", "--out"}, {"--no-jobs", "--quiet"});
+  if (a.positional.size() != 1) throw UsageError("simulate needs exactly one SCENARIO");
+  Scenario sc = fbsched::config::load_scenario(a.positional[0]);
+  const auto reg = fbsched::cli::policy_registry();
+  if (auto p = a.get("--policy")) sc.scheduler.policy.name = *p;
+  check_policy(sc, reg, a.has("--policy"));
+  if (auto r = a.get("--noise")) sc.utilisation_noise = parse_double("--noise", *r, 0.0, 1.0);
+  if (auto s = a.get("--seed")) sc.seed = parse_uint("--seed", *s);
+  const auto result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
+  const std::filesystem::path out = a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
+  fbsched::sim::write_outputs(result, out);
+  if (!a.has("--quiet")) {
+    fbsched::cli::print_run(std::cout, result.summary);
+    std::cout << "outputs: " << out.string() << "/\n";
+  }
+  return 0;
+}
+
+int cmd_sweep(const std::vector<std::string>& argv) {
+  const Args a(argv, {"--policies", "--noise", "--seeds", "--jobs", "--out"}, {});
+  if (a.positional.size() != 1) throw UsageError("sweep needs exactly one SCENARIO");
+  const Scenario base = fbsched::config::load_scenario(a.positional[0]);
+  const auto reg = fbsched::cli::policy_registry();
+  auto policies = base.sweep.policies;
+  if (auto p = a.get("--policies")) policies = split(*p);
+  for (const auto& p : policies)
+    if (!reg.contains(p)) {
+      Scenario probe = base;
+      probe.scheduler.policy.name = p;
+      check_policy(probe, reg, a.has("--policies"));
+    }
+  auto noise = base.sweep.noise;
+  if (auto n = a.get("--noise")) {
+    noise.clear();
+    for (const auto& s : split(*n)) noise.push_back(parse_double("--noise", s, 0.0, 1.0));
+  }
+  int seeds = base.sweep.seeds;
+  if (auto s = a.get("--seeds")) seeds = static_cast<int>(parse_double("--seeds", *s, 1, 100000));
+  const unsigned jobs = a.get("--jobs") ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
+                                        : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+
+  // Open loop does not read Û, so its noise level changes nothing: run it once.
+  struct Cell {
+    std::string policy;
+    double noise;
+  };
+  std::vector<Cell> cells;
+  for (const auto& p : policies) {
+    if (p == "open") {
+      cells.push_back({p, 0.0});
+      continue;
+    }
+    for (double r : noise) cells.push_back({p, r});
+  }
+  const std::size_t total = cells.size() * static_cast<std::size_t>(seeds);
+  std::vector<fbsched::sim::Summary> runs(total);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex io;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < total;) {
+      try {
+        Scenario sc = base;
+        sc.scheduler.policy.name = cells[k / static_cast<std::size_t>(seeds)].policy;
+        sc.utilisation_noise = cells[k / static_cast<std::size_t>(seeds)].noise;
+        sc.seed = base.seed + k % static_cast<std::size_t>(seeds);
+        runs[k] = fbsched::sim::simulate(sc, reg, {false}).summary;
+      } catch (...) {
+        const std::lock_guard lock(io);
+        if (!failure) failure = std::current_exception();
+      }
+      const std::size_t d = ++done;
+      const std::lock_guard lock(io);
+      std::fprintf(stderr, "\rsweep: %zu/%zu runs", d, total);
+      std::fflush(stderr);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::fprintf(stderr, "\n");
+  if (failure) std::rethrow_exception(failure);
+
+  std::vector<fbsched::cli::SweepRow> rows;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    fbsched::cli::SweepRow row{cells[c].policy, cells[c].noise, {}};
+    for (int s = 0; s < seeds; ++s) row.runs.push_back(runs[c * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s)]);
+    rows.push_back(std::move(row));
+  }
+  fbsched::cli::print_sweep(std::cout, base.name, seeds, rows);
+  if (auto out = a.get("--out")) fbsched::cli::write_sweep_csv(*out, rows);
+  return 0;
+}
+
+int cmd_policies() {
+  for (const auto& n : fbsched::cli::policy_registry().names()) std::cout << n << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::cout << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "simulate") return cmd_simulate(args);
+    if (cmd == "sweep") return cmd_sweep(args);
+    if (cmd == "policies") return cmd_policies();
+    if (cmd == "fuzzy-table") return fbsched::cli::fuzzy_table(args);
+    throw UsageError("unknown command '" + cmd + "'");
+  } catch (const UsageError& e) {
+    std::cerr << "fbsched: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fbsched: " << e.what() << "\n";
+    return 1;
+  }
+}

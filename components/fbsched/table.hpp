@@ -1,0 +1,22 @@
+#pragma once
+// Results tables printed by `fbsched simulate` and `fbsched sweep`.
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "fbsched/sim/simulate.hpp"
+
+namespace fbsched::cli {
+
+void print_run(std::ostream& os, const sim::Summary& s);
+
+struct SweepRow {
+  std::string policy;
+  double noise;
+  std::vector<sim::Summary> runs;
+};
+void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const std::vector<SweepRow>& rows);
+void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
+
+}  // namespace fbsched::cli

@@ -1,0 +1,37 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  fbsched's default Fast DDS configuration: loopback only, no multicast, no
+  shared memory. fbsched loads this content itself (load_XML_profiles_string)
+  and uses profile "fbsched_loopback", unless FASTRTPS_DEFAULT_PROFILES_FILE is
+  set, in which case that file's default participant profile is used instead.
+  maxInitialPeersRange matches Cyclone's MaxAutoParticipantIndex: unicast
+  discovery only reaches participant ids below it.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>fbsched_udp_lo</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>20</maxInitialPeersRange>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="fbsched_loopback">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- A killed process's writers unmatch after this, not after 20 s. -->
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports><transport_id>fbsched_udp_lo</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

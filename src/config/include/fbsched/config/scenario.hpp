@@ -1,0 +1,112 @@
+#pragma once
+// A scenario: everything one run of the case study needs, as plain data.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "fbsched/core/exec_time.hpp"
+#include "fbsched/core/lti.hpp"
+#include "fbsched/core/pid.hpp"
+#include "fbsched/core/trajectory.hpp"
+#include "fbsched/kernel/kernel.hpp"
+#include "fbsched/sched/policy.hpp"
+
+namespace fbsched::config {
+
+/// A configuration error with where it happened: "file:line:col: key: message".
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string file, int line, int column, std::string key, std::string message);
+  [[nodiscard]] const std::string& file() const noexcept { return file_; }
+  [[nodiscard]] int line() const noexcept { return line_; }
+  [[nodiscard]] const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string file_, key_;
+  int line_;
+};
+
+struct LoopSpec {
+  /// Loop name, e.g. "x"; used in trace column names.
+  std::string name;
+  core::StateSpace plant;
+  /// Initial state (physical coordinates); zero if empty.
+  std::vector<double> initial_state;
+};
+
+enum class TaskKind { Control, Other };
+
+struct TaskSpec {
+  std::string name;
+  TaskKind kind = TaskKind::Other;
+  /// Index into Scenario::loops for control tasks.
+  std::size_t loop = 0;
+  /// Nominal (initial) period [s].
+  double period = 0.0;
+  /// h_max for control tasks [s].
+  double h_max = 0.0;
+  int priority = 0;
+  core::ExecProfile exec;
+  core::PidParams pid;
+};
+
+struct SchedulerSpec {
+  /// Policy settings; name is the policy.
+  sched::PolicySpec policy;
+  /// T_FS [s].
+  double period = 0.02;
+  /// Execution time of the FS job [s].
+  double exec_time = 0.0001;
+  /// FS priority (smallest = highest).
+  int priority = 0;
+  /// Line of the `policy` key in the file (0 if absent), for messages about it.
+  int policy_line = 0;
+};
+
+using TargetSpec = std::variant<core::ArcSpec, std::vector<core::Waypoint>, std::vector<core::SineAxis>>;
+
+struct SweepSpec {
+  std::vector<std::string> policies{"open", "ideal", "ffs"};
+  std::vector<double> noise{0.0, 0.05, 0.1, 0.2};
+  /// Number of seeds: seed, seed+1, ..., seed+seeds-1.
+  int seeds = 10;
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  /// File it was read from (for messages and relative paths).
+  std::filesystem::path source;
+  /// Run length [s].
+  double duration = 4.0;
+  std::uint64_t seed = 1;
+  kernel::Scheduling scheduling = kernel::Scheduling::FixedPriority;
+  /// r: standard deviation of the utilisation measurement noise delta.
+  double utilisation_noise = 0.0;
+  /// Sampling period of the tracking-error grid [s].
+  double sample_period = 0.001;
+  /// Window for actual (busy-fraction) utilisation [s]; divides 1 s.
+  double window = 0.02;
+  std::vector<LoopSpec> loops;
+  std::vector<TaskSpec> tasks;
+  SchedulerSpec scheduler;
+  TargetSpec target = core::ArcSpec{};
+  SweepSpec sweep;
+
+  [[nodiscard]] std::vector<std::size_t> control_tasks() const;
+  [[nodiscard]] std::unique_ptr<core::Trajectory> make_target() const;
+};
+
+/// Reads and validates a scenario file. Relative paths inside it (fuzzy
+/// table, design) are resolved against the file's directory. Throws
+/// ConfigError naming the file, line and key.
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& file);
+/// The same from a string; `name` stands in for the file name in messages.
+[[nodiscard]] Scenario parse_scenario(const std::string& yaml, const std::string& name,
+                                      const std::filesystem::path& base_dir = {});
+
+}  // namespace fbsched::config

@@ -1,0 +1,163 @@
+#include "fbsched/sim/executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace fbsched::sim {
+
+namespace {
+constexpr std::uint64_t kNoiseStream = 1000;
+}
+
+std::vector<kernel::TaskParams> Executor::task_params(const config::Scenario& sc, bool fs) {
+  std::vector<kernel::TaskParams> out;
+  for (const auto& t : sc.tasks) out.push_back({t.name, t.priority, kernel::from_seconds(t.period), 0});
+  if (fs) out.push_back({"FS", sc.scheduler.priority, kernel::from_seconds(sc.scheduler.period), 0});
+  return out;
+}
+
+Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* scheduler,
+                   ExecutorSettings settings)
+    : sc_(sc),
+      plant_(plant),
+      scheduler_(scheduler),
+      settings_(settings),
+      target_(sc.make_target()),
+      kernel_(task_params(sc, settings.fs_task), sc.scheduling, *this),
+      fs_(settings.fs_task ? sc.tasks.size() : kernel_.size()),
+      noise_(sc.seed, kNoiseStream),
+      ref_(target_->dimension()) {
+  if (settings.fs_task && scheduler == nullptr)
+    throw std::invalid_argument("executor: an FS task needs a scheduler port");
+  kernel_.set_logging(settings.log_jobs);
+  control_slot_.assign(sc.tasks.size(), -1);
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const auto& t = sc.tasks[i];
+    h_.push_back(t.period);
+    exec_.emplace_back(t.exec, sc.seed, i + 1);
+    pid_.emplace_back(t.pid);
+    if (t.kind == config::TaskKind::Control) {
+      control_slot_[i] = static_cast<int>(control_.size());
+      control_.push_back(i);
+    }
+  }
+  last_exec_.assign(sc.tasks.size(), 0.0);
+  u_.assign(sc.tasks.size(), 0.0);
+  const auto seconds = static_cast<std::size_t>(std::ceil(sc.duration - 1e-12));
+  misses_per_second_.assign(sc.tasks.size(), std::vector<std::uint64_t>(std::max<std::size_t>(seconds, 1), 0));
+  std::vector<double> p0;
+  for (std::size_t i : control_) p0.push_back(h_[i]);
+  changes_.push_back({0, p0});
+}
+
+kernel::Time Executor::on_arrival(std::size_t task, std::uint64_t, kernel::Time t) {
+  if (task == fs_) return kernel::from_seconds(sc_.scheduler.exec_time);
+  const double c = exec_[task].draw(kernel::to_seconds(t));
+  last_exec_[task] = c;
+  return kernel::from_seconds(c);
+}
+
+void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
+  if (task == fs_) {
+    Report r;
+    r.seq = seq_;
+    r.t = t;
+    double u = 0.0;
+    for (std::size_t i = 0; i < sc_.tasks.size(); ++i) {
+      u += last_exec_[i] / h_[i];
+      if (control_slot_[i] >= 0) {
+        r.periods.push_back(h_[i]);
+        r.truth.control_exec.push_back(last_exec_[i]);
+      } else {
+        r.truth.others_utilisation += last_exec_[i] / h_[i];
+      }
+    }
+    // The noise stream is drawn at every invocation, r = 0 included, so
+    // runs that differ only in r see the same execution times.
+    const double delta = sc_.utilisation_noise * noise_.normal();
+    r.measured_utilisation = std::clamp(u + delta, 0.0, 1.0);
+    pending_ = scheduler_->decide(r);
+
+    Invocation inv;
+    inv.seq = seq_;
+    inv.t = t;
+    inv.measured_utilisation = r.measured_utilisation;
+    const Time span = t - last_fs_;
+    inv.actual_utilisation = seq_ == 0 || span <= 0
+                                 ? std::numeric_limits<double>::quiet_NaN()
+                                 : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
+    inv.periods = r.periods;
+    if (!pending_) {
+      inv.outcome = Invocation::Outcome::NoAnswer;
+      ++unanswered_;
+    } else if (auto why = validate(*pending_, seq_)) {
+      inv.outcome = Invocation::Outcome::Rejected;
+      ++rejected_;
+      pending_.reset();
+    }
+    if (pending_) inv.periods = pending_->periods;
+    invocations_.push_back(std::move(inv));
+    last_fs_ = t;
+    last_fs_busy_ = kernel_.busy();
+    ++seq_;
+    return;
+  }
+  const int slot = control_slot_[task];
+  if (slot < 0) return;
+  const auto& spec = sc_.tasks[task];
+  const double y = plant_.sample(spec.loop, t);
+  target_->at(kernel::to_seconds(t), ref_.data());
+  u_[task] = pid_[task].step(ref_[spec.loop], y, h_[task]);
+}
+
+void Executor::on_finish(std::size_t task, const kernel::Job& job, kernel::Time t) {
+  if (t > job.deadline) {
+    const auto s = std::min(static_cast<std::size_t>(t / 1'000'000'000), misses_per_second_[0].size() - 1);
+    if (task < misses_per_second_.size()) ++misses_per_second_[task][s];
+  }
+  if (task == fs_) {
+    if (!pending_) return;
+    for (std::size_t k = 0; k < control_.size(); ++k) {
+      const std::size_t i = control_[k];
+      h_[i] = pending_->periods[k];
+      kernel_.set_period(i, kernel::from_seconds(h_[i]));
+    }
+    changes_.push_back({t, pending_->periods});
+    pending_.reset();
+    return;
+  }
+  if (control_slot_[task] >= 0) plant_.actuate(sc_.tasks[task].loop, t, u_[task]);
+}
+
+std::optional<std::string> Executor::validate(const Command& c, std::uint64_t seq) const {
+  if (c.seq != seq) return "sequence number " + std::to_string(c.seq) + " does not match report " + std::to_string(seq);
+  if (c.periods.size() != control_.size())
+    return "command has " + std::to_string(c.periods.size()) + " periods, expected " + std::to_string(control_.size());
+  for (std::size_t k = 0; k < c.periods.size(); ++k) {
+    const double h = c.periods[k];
+    const double h_max = sc_.tasks[control_[k]].h_max;
+    if (!std::isfinite(h)) return "period " + std::to_string(k) + " is not finite";
+    // 1 ns is the kernel's resolution: anything shorter cannot be scheduled.
+    if (!(h >= 1e-9)) return "period " + std::to_string(k) + " is not positive";
+    if (h > h_max * (1.0 + 1e-12)) return "period " + std::to_string(k) + " exceeds h_max";
+  }
+  return std::nullopt;
+}
+
+void Executor::run() {
+  const Time end = kernel::from_seconds(sc_.duration);
+  const Time w = kernel::from_seconds(sc_.window);
+  Time prev_busy = 0;
+  for (Time t0 = 0; t0 < end; t0 += w) {
+    const Time t1 = std::min(end, t0 + w);
+    kernel_.run_until(t1);
+    windows_.push_back({t0, t1, static_cast<double>(kernel_.busy() - prev_busy) / static_cast<double>(t1 - t0)});
+    prev_busy = kernel_.busy();
+  }
+  kernel_.finalize();
+  plant_.finish(end);
+}
+
+}  // namespace fbsched::sim

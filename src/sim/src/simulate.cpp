@@ -1,0 +1,246 @@
+#include "fbsched/sim/simulate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "fbsched/sim/plant_sim.hpp"
+
+namespace fbsched::sim {
+
+RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& policies, SimOptions opt) {
+  const auto policy = policies.create(sc.scheduler.policy);
+  PlantSim plant(sc);
+  LocalScheduler scheduler(*policy);
+  Executor ex(sc, plant, &scheduler, {policy->invoked(), opt.log_jobs});
+  ex.run();
+  std::vector<std::vector<double>> grid;
+  for (std::size_t l = 0; l < plant.loops(); ++l) grid.push_back(plant.recorded(l));
+  return collect(sc, ex, grid, plant.grid_period());
+}
+
+RunResult collect(const config::Scenario& sc, const Executor& ex,
+                  const std::vector<std::vector<double>>& grid_outputs, Time grid_period) {
+  RunResult r;
+  r.scenario = sc;
+  for (const auto& l : sc.loops) r.loop_names.push_back(l.name);
+  for (std::size_t i = 0; i < ex.kernel().size(); ++i) r.task_names.push_back(ex.kernel().params(i).name);
+  for (std::size_t i : sc.control_tasks()) r.control_names.push_back(sc.tasks[i].name);
+
+  std::size_t n = std::numeric_limits<std::size_t>::max();
+  for (const auto& g : grid_outputs) n = std::min(n, g.size());
+  if (grid_outputs.empty()) n = 0;
+  const auto target = sc.make_target();
+  std::vector<double> ref(target->dimension());
+  r.position = grid_outputs;
+  for (auto& p : r.position) p.resize(n);
+  r.reference.assign(sc.loops.size(), std::vector<double>(n));
+  r.grid_t.resize(n);
+  r.error.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Time t = static_cast<Time>(k) * grid_period;
+    r.grid_t[k] = t;
+    target->at(kernel::to_seconds(t), ref.data());
+    double e2 = 0.0;
+    for (std::size_t l = 0; l < sc.loops.size(); ++l) {
+      r.reference[l][k] = ref[l];
+      const double d = r.position[l][k] - ref[l];
+      e2 += d * d;
+    }
+    r.error[k] = std::sqrt(e2);
+  }
+  r.invocations = ex.invocations();
+  r.windows = ex.windows();
+  r.periods = ex.period_changes();
+  r.jobs = ex.kernel().log();
+
+  Summary& s = r.summary;
+  s.scenario = sc.name;
+  s.policy = sc.scheduler.policy.name;
+  s.noise = sc.utilisation_noise;
+  s.seed = sc.seed;
+  s.duration = sc.duration;
+  const auto seconds = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(sc.duration - 1e-12)));
+  std::vector<double> esum(seconds, 0.0), usum(seconds, 0.0), msum(seconds, 0.0);
+  std::vector<double> ecount(seconds, 0.0), ucount(seconds, 0.0), mcount(seconds, 0.0);
+  const auto second_of = [&](Time t) {
+    return std::min(seconds - 1, static_cast<std::size_t>(t / 1'000'000'000));
+  };
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    total += r.error[k];
+    s.max_error = std::max(s.max_error, r.error[k]);
+    esum[second_of(r.grid_t[k])] += r.error[k];
+    ecount[second_of(r.grid_t[k])] += 1.0;
+  }
+  s.mean_error = n > 0 ? total / static_cast<double>(n) : 0.0;
+  for (const auto& w : r.windows) {
+    // Weight by length so a short last window counts for what it is.
+    const double len = static_cast<double>(w.t1 - w.t0);
+    usum[second_of(w.t0)] += w.busy_fraction * len;
+    ucount[second_of(w.t0)] += len;
+  }
+  for (const auto& inv : r.invocations) {
+    msum[second_of(inv.t)] += inv.measured_utilisation;
+    mcount[second_of(inv.t)] += 1.0;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < seconds; ++i) {
+    s.error_per_second.push_back(ecount[i] > 0 ? esum[i] / ecount[i] : nan);
+    s.actual_utilisation_per_second.push_back(ucount[i] > 0 ? usum[i] / ucount[i] : nan);
+    s.measured_utilisation_per_second.push_back(mcount[i] > 0 ? msum[i] / mcount[i] : nan);
+  }
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const auto& st = ex.kernel().stats(i);
+    s.tasks.push_back({sc.tasks[i].name, st.arrivals, st.completed, st.deadline_misses, ex.misses_per_second()[i]});
+  }
+  s.invocations = r.invocations.size();
+  s.rejected_commands = ex.rejected_commands();
+  s.unanswered_reports = ex.unanswered_reports();
+  return r;
+}
+
+namespace {
+
+// Fixed formatting keeps outputs byte-identical across runs and processes.
+std::string num(double v) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string json_num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string json_str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+template <typename T, typename F>
+std::string json_list(const std::vector<T>& v, F f) {
+  std::string o = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) o += (i ? ", " : "") + f(v[i]);
+  return o + "]";
+}
+
+class Csv {
+ public:
+  explicit Csv(const std::filesystem::path& p) : out_(p) {
+    if (!out_) throw std::runtime_error(p.string() + ": cannot write");
+  }
+  Csv& operator<<(const std::string& s) {
+    out_ << s;
+    return *this;
+  }
+
+ private:
+  std::ofstream out_;
+};
+
+const char* outcome(Invocation::Outcome o) {
+  switch (o) {
+    case Invocation::Outcome::Applied: return "applied";
+    case Invocation::Outcome::NoAnswer: return "no_answer";
+    case Invocation::Outcome::Rejected: return "rejected";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string summary_json(const Summary& s) {
+  const auto nums = [](const std::vector<double>& v) { return json_list(v, json_num); };
+  const auto ints = [](const std::vector<std::uint64_t>& v) {
+    return json_list(v, [](std::uint64_t x) { return std::to_string(x); });
+  };
+  std::string o = "{\n";
+  o += "  \"scenario\": " + json_str(s.scenario) + ",\n";
+  o += "  \"policy\": " + json_str(s.policy) + ",\n";
+  o += "  \"noise\": " + json_num(s.noise) + ",\n";
+  o += "  \"seed\": " + std::to_string(s.seed) + ",\n";
+  o += "  \"duration\": " + json_num(s.duration) + ",\n";
+  o += "  \"error\": {\"mean\": " + json_num(s.mean_error) + ", \"max\": " + json_num(s.max_error) +
+       ", \"per_second\": " + nums(s.error_per_second) + "},\n";
+  o += "  \"utilisation\": {\"actual_per_second\": " + nums(s.actual_utilisation_per_second) +
+       ", \"measured_per_second\": " + nums(s.measured_utilisation_per_second) + "},\n";
+  o += "  \"tasks\": [";
+  for (std::size_t i = 0; i < s.tasks.size(); ++i) {
+    const auto& t = s.tasks[i];
+    o += std::string(i ? ",\n" : "\n") + "    {\"name\": " + json_str(t.name) + ", \"jobs\": " + std::to_string(t.jobs) +
+         ", \"completed\": " + std::to_string(t.completed) + ", \"deadline_misses\": " +
+         std::to_string(t.deadline_misses) + ", \"misses_per_second\": " + ints(t.misses_per_second) + "}";
+  }
+  o += "\n  ],\n";
+  o += "  \"scheduler\": {\"invocations\": " + std::to_string(s.invocations) + ", \"rejected_commands\": " +
+       std::to_string(s.rejected_commands) + ", \"unanswered_reports\": " + std::to_string(s.unanswered_reports) +
+       "}\n}\n";
+  return o;
+}
+
+void write_outputs(const RunResult& r, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  {
+    Csv c(dir / "trajectory.csv");
+    std::string h = "t";
+    for (const auto& l : r.loop_names) h += ",pos_" + l;
+    for (const auto& l : r.loop_names) h += ",ref_" + l;
+    c << h + ",err\n";
+    for (std::size_t k = 0; k < r.grid_t.size(); ++k) {
+      std::string row = num(kernel::to_seconds(r.grid_t[k]));
+      for (const auto& p : r.position) row += "," + num(p[k]);
+      for (const auto& p : r.reference) row += "," + num(p[k]);
+      c << row + "," + num(r.error[k]) + "\n";
+    }
+  }
+  {
+    Csv c(dir / "scheduler.csv");
+    std::string h = "seq,t,u_measured,u_actual,outcome";
+    for (const auto& n : r.control_names) h += ",h_" + n;
+    c << h + "\n";
+    for (const auto& inv : r.invocations) {
+      std::string row = std::to_string(inv.seq) + "," + num(kernel::to_seconds(inv.t)) + "," +
+                        num(inv.measured_utilisation) + "," + num(inv.actual_utilisation) + "," + outcome(inv.outcome);
+      for (double p : inv.periods) row += "," + num(p);
+      c << row + "\n";
+    }
+  }
+  {
+    Csv c(dir / "periods.csv");
+    std::string h = "t";
+    for (const auto& n : r.control_names) h += ",h_" + n;
+    c << h + "\n";
+    for (const auto& p : r.periods) {
+      std::string row = num(kernel::to_seconds(p.t));
+      for (double v : p.periods) row += "," + num(v);
+      c << row + "\n";
+    }
+  }
+  {
+    Csv c(dir / "utilisation.csv");
+    c << "t0,t1,u_actual\n";
+    for (const auto& w : r.windows)
+      c << num(kernel::to_seconds(w.t0)) + "," + num(kernel::to_seconds(w.t1)) + "," + num(w.busy_fraction) + "\n";
+  }
+  {
+    Csv c(dir / "jobs.csv");
+    c << "t,task,job,event\n";
+    for (const auto& e : r.jobs)
+      c << num(kernel::to_seconds(e.t)) + "," + r.task_names.at(e.task) + "," + std::to_string(e.job) + "," +
+               kernel::to_string(e.kind) + "\n";
+  }
+  std::ofstream(dir / "summary.json") << summary_json(r.summary);
+}
+
+}  // namespace fbsched::sim
