@@ -1,0 +1,89 @@
+// The `fbsched fuzzy-table` subcommand.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fbsched/fuzzy/cli.hpp"
+#include "fbsched/sched/fuzzy_table.hpp"
+#include "fbsched/sched/policies.hpp"
+#include "test_support.hpp"
+
+namespace fbsched::fuzzy {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = fuzzy_table_main(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+bool contains(const std::string& s, const std::string& needle) {
+  return s.find(needle) != std::string::npos;
+}
+
+TEST(FuzzyTableCli, PrintsTheMatchCountAndEveryMismatchWithItsRawCentroid) {
+  const CliRun r = run({test::shipped("paper.fll").string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "matches: 162/169, mismatches: 7, largest difference: 1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "e= -3 ec=  4 paper=  2 generated=  1 raw=+1.484852")) << r.out;
+  EXPECT_TRUE(contains(r.out, "e=  4 ec= -6 paper=  2 generated=  1 raw=+1.484852")) << r.out;
+  EXPECT_TRUE(r.err.empty());
+}
+
+TEST(FuzzyTableCli, WritesATableThatTheFfsPolicyCanLoad) {
+  const auto file = std::filesystem::temp_directory_path() / "fbsched-fuzzy-cli-test.txt";
+  const CliRun r = run({"paper", "--out", file.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  sched::PolicySpec spec;
+  spec.table = file.string();
+  EXPECT_EQ(sched::load_table(spec), test::expected_generated_table());
+  std::filesystem::remove(file);
+}
+
+TEST(FuzzyTableCli, ComparesAgainstAnotherReferenceTable) {
+  const auto file = std::filesystem::temp_directory_path() / "fbsched-fuzzy-cli-ref.txt";
+  test::expected_generated_table().save(file);
+  const CliRun r = run({"paper", "--reference", file.string()});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "matches: 169/169, mismatches: 0")) << r.out;
+  std::filesystem::remove(file);
+}
+
+TEST(FuzzyTableCli, UsageErrorsExitWith2) {
+  EXPECT_EQ(run({}).code, 2);
+  EXPECT_EQ(run({"paper", "--out"}).code, 2);
+  EXPECT_EQ(run({"paper", "--bogus"}).code, 2);
+  EXPECT_EQ(run({"a.fll", "b.fll"}).code, 2);
+  EXPECT_TRUE(contains(run({}).err, "missing DESIGN"));
+}
+
+TEST(FuzzyTableCli, HelpExitsWith0) {
+  const CliRun r = run({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "usage: fbsched fuzzy-table DESIGN"));
+}
+
+TEST(FuzzyTableCli, BadDesignExitsWith1AndNamesTheFile) {
+  const std::string file = test::fixture("syntax-error.fll").string();
+  const CliRun r = run({file});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.err, "fbsched fuzzy-table: " + file + ": [import error]")) << r.err;
+}
+
+TEST(FuzzyTableCli, BadReferenceTableExitsWith1) {
+  const CliRun r = run({"paper", "--reference", test::fixture("table-12-rows.txt").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.err, "table has 12 rows, expected 13")) << r.err;
+}
+
+}  // namespace
+}  // namespace fbsched::fuzzy
