@@ -16,6 +16,4 @@ if(FBSCHED_BUILD_BENCH)
   add_executable(bench_fuzzy ${CMAKE_CURRENT_SOURCE_DIR}/../bench/fuzzy_bench.cpp)
   target_link_libraries(bench_fuzzy PRIVATE fbsched::fuzzy fbsched::sched benchmark::benchmark
     fbsched::warnings)
-  target_compile_definitions(bench_fuzzy PRIVATE
-    FBSCHED_SOURCE_DATA_DIR_FOR_BENCH="${FBSCHED_SOURCE_DATA_DIR}")
 endif()
