@@ -26,7 +26,7 @@ target:
   arc: {centre: [1, 0], radius: 1, start_angle: 180, end_angle: 0, start_time: 0, duration: 4}
 
 # TrueTime's pidcalc form; see docs/results.md, "PID settings".
-pid: {K: 0.96, Ti: 0.4, Td: 0.08, beta: 1.0, N: 10, derivative: error}
+pid: {K: 0.96, Ti: 0.7, Td: 0.07, beta: 1.0, N: 10, derivative: error}
 
 # Priorities: smaller is more urgent. FS (0) > tau3 (1) > tau1 (2) > tau2 (3).
 tasks:
