@@ -17,3 +17,14 @@ if(FBSCHED_BUILD_BENCH)
   target_link_libraries(bench_fuzzy PRIVATE fbsched::fuzzy fbsched::sched benchmark::benchmark
     fbsched::warnings)
 endif()
+
+# The scenario comparison needs the in-process runner.
+if(TARGET fbsched::sim)
+  add_executable(fuzzy_scenario_tests paper_scenario_test.cpp)
+  target_link_libraries(fuzzy_scenario_tests PRIVATE fbsched::fuzzy fbsched::sim fbsched::config
+    GTest::gtest_main fbsched::warnings)
+  target_compile_definitions(fuzzy_scenario_tests PRIVATE
+    FBSCHED_PAPER_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/scenarios/paper.yaml")
+  gtest_discover_tests(fuzzy_scenario_tests
+    PROPERTIES ENVIRONMENT "FBSCHED_DATA_DIR=${FBSCHED_SOURCE_DATA_DIR}")
+endif()
