@@ -93,11 +93,20 @@ void BM_FfsOnlineQuantised_Decide(benchmark::State& state) {
   run_decisions(state, p);
 }
 
+// The MATLAB file of the same design: fuzzylite's FIS importer integrates the
+// centroid over 100 points instead of the FLL's 1000.
+void BM_FfsOnlineFisResolution100_Decide(benchmark::State& state) {
+  fuzzy::FuzzyOnlinePolicy p(spec(),
+                             fuzzy::Design::load(sched::data_dir() / "fuzzy" / "paper.fis"));
+  run_decisions(state, p);
+}
+
 BENCHMARK(BM_FfsTable_Rescale);
 BENCHMARK(BM_FfsTable_Decide);
 BENCHMARK(BM_FfsOnline_Rescale);
 BENCHMARK(BM_FfsOnline_Decide);
 BENCHMARK(BM_FfsOnlineQuantised_Decide);
+BENCHMARK(BM_FfsOnlineFisResolution100_Decide);
 
 }  // namespace
 
