@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
@@ -93,12 +95,13 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 // An unknown policy named in the scenario file is reported at its line.
-void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg, bool from_cli) {
+void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg, const char* cli_option) {
   const std::string& name = sc.scheduler.policy.name;
   if (reg.contains(name)) return;
   std::string known;
   for (const auto& n : reg.names()) known += (known.empty() ? "" : ", ") + n;
-  if (from_cli) throw UsageError("--policy: unknown policy '" + name + "' (known: " + known + ")");
+  if (cli_option != nullptr)
+    throw UsageError(std::string(cli_option) + ": unknown policy '" + name + "' (known: " + known + ")");
   throw fbsched::config::ConfigError(sc.source.string(), sc.scheduler.policy_line, 0, "scheduler.policy",
                                      "unknown policy '" + name + "' (known: " + known + ")");
 }
@@ -109,7 +112,7 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   Scenario sc = fbsched::config::load_scenario(a.positional[0]);
   const auto reg = fbsched::cli::policy_registry();
   if (auto p = a.get("--policy")) sc.scheduler.policy.name = *p;
-  check_policy(sc, reg, a.has("--policy"));
+  check_policy(sc, reg, a.has("--policy") ? "--policy" : nullptr);
   if (auto r = a.get("--noise")) sc.utilisation_noise = parse_double("--noise", *r, 0.0, 1.0);
   if (auto s = a.get("--seed")) sc.seed = parse_uint("--seed", *s);
   const auto result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
@@ -133,7 +136,7 @@ int cmd_sweep(const std::vector<std::string>& argv) {
     if (!reg.contains(p)) {
       Scenario probe = base;
       probe.scheduler.policy.name = p;
-      check_policy(probe, reg, a.has("--policies"));
+      check_policy(probe, reg, a.has("--policies") ? "--policies" : nullptr);
     }
   auto noise = base.sweep.noise;
   if (auto n = a.get("--noise")) {
@@ -145,14 +148,14 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   const unsigned jobs = a.get("--jobs") ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
                                         : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
 
-  // Open loop does not read Û, so its noise level changes nothing: run it once.
+  // Open loop and ideal do not read Û, so the noise level changes nothing: run them once.
   struct Cell {
     std::string policy;
     double noise;
   };
   std::vector<Cell> cells;
   for (const auto& p : policies) {
-    if (p == "open") {
+    if (p == "open" || p == "ideal") {
       cells.push_back({p, 0.0});
       continue;
     }
@@ -163,6 +166,7 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex io;
   std::exception_ptr failure;
+  const bool tty = ::isatty(2) != 0;
   auto worker = [&] {
     for (std::size_t k; (k = next++) < total;) {
       try {
@@ -174,17 +178,22 @@ int cmd_sweep(const std::vector<std::string>& argv) {
       } catch (...) {
         const std::lock_guard lock(io);
         if (!failure) failure = std::current_exception();
+        next = total;  // stop handing out work
       }
       const std::size_t d = ++done;
+      // Redraw in place on a terminal; in a log, a line per tenth of the work.
       const std::lock_guard lock(io);
-      std::fprintf(stderr, "\rsweep: %zu/%zu runs", d, total);
+      if (tty)
+        std::fprintf(stderr, "\rsweep: %zu/%zu runs", d, total);
+      else if (d == total || d % std::max<std::size_t>(1, total / 10) == 0)
+        std::fprintf(stderr, "sweep: %zu/%zu runs\n", d, total);
       std::fflush(stderr);
     }
   };
   std::vector<std::thread> pool;
   for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   if (failure) std::rethrow_exception(failure);
 
   std::vector<fbsched::cli::SweepRow> rows;

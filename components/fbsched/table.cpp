@@ -83,7 +83,7 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const
   for (const auto& r : rows) {
     const Stat e = stat(r.runs, [](const sim::Summary& s) { return s.mean_error * 1e3; });
     std::snprintf(line, sizeof line, "%-10s  %-4s  %8.4f ± %-8.4f  ", r.policy.c_str(),
-                  r.policy == "open" ? "-" : fmt("%.2f", r.noise).c_str(), e.mean, e.sd);
+                  r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise).c_str(), e.mean, e.sd);
     os << line;
     for (std::size_t i = 0; i < seconds; ++i) {
       const Stat es = stat(r.runs, [i](const sim::Summary& s) { return s.error_per_second[i] * 1e3; });

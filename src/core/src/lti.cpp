@@ -97,6 +97,7 @@ LtiPlant::LtiPlant(StateSpace ss) : ss_(std::move(ss)) {
         modal_ = true;
         Vinv_ = V_.inverse();
         Vinv_B_ = Vinv_ * ss_.B.cast<std::complex<double>>();
+        CV_ = ss_.C.cast<std::complex<double>>() * V_;
         z_ = CVec::Zero(n);
         bu_ = CVec::Zero(n);
       }
@@ -109,7 +110,9 @@ void LtiPlant::advance(double dt) noexcept {
   if (modal_) {
     for (Eigen::Index i = 0; i < z_.size(); ++i) {
       const std::complex<double> ldt = lambda_(i) * dt;
-      z_(i) = std::exp(ldt) * z_(i) + phi1(ldt) * dt * bu_(i);
+      // Real modes (the common case) avoid the much slower complex exp.
+      const std::complex<double> e = ldt.imag() == 0.0 ? std::complex<double>(std::exp(ldt.real())) : std::exp(ldt);
+      z_(i) = e * z_(i) + phi1(ldt) * dt * bu_(i);
     }
     return;
   }
@@ -120,7 +123,12 @@ void LtiPlant::advance(double dt) noexcept {
 void LtiPlant::set_input(const Eigen::VectorXd& u) {
   if (u.size() != ss_.inputs()) throw ModelError("input has the wrong size");
   u_ = u;
-  if (modal_) bu_ = Vinv_B_ * u_.cast<std::complex<double>>();
+  if (!modal_) return;
+  for (Eigen::Index i = 0; i < bu_.size(); ++i) {
+    std::complex<double> acc = 0.0;
+    for (Eigen::Index j = 0; j < u_.size(); ++j) acc += Vinv_B_(i, j) * u_(j);
+    bu_(i) = acc;
+  }
 }
 
 void LtiPlant::set_state(const Eigen::VectorXd& x) {
@@ -138,6 +146,16 @@ Eigen::VectorXd LtiPlant::state() const {
 
 Eigen::VectorXd LtiPlant::output() const { return ss_.C * state() + ss_.D * u_; }
 
-double LtiPlant::output0() const { return output()(0); }
+double LtiPlant::output0() const {
+  // The hot path: no temporaries.
+  double y = 0.0;
+  if (modal_) {
+    for (Eigen::Index i = 0; i < z_.size(); ++i) y += (CV_(0, i) * z_(i)).real();
+  } else {
+    for (Eigen::Index i = 0; i < x_.size(); ++i) y += ss_.C(0, i) * x_(i);
+  }
+  for (Eigen::Index j = 0; j < u_.size(); ++j) y += ss_.D(0, j) * u_(j);
+  return y;
+}
 
 }  // namespace fbsched::core

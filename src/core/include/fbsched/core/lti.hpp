@@ -52,7 +52,14 @@ class LtiPlant {
   void advance(double dt) noexcept;
   /// Holds a new input from now on.
   void set_input(const Eigen::VectorXd& u);
-  void set_input(double u) { set_input(Eigen::VectorXd::Constant(1, u)); }
+  void set_input(double u) {
+    if (u_.size() == 1) {
+      u_(0) = u;
+      set_input(u_);
+    } else {
+      set_input(Eigen::VectorXd::Constant(1, u));
+    }
+  }
   /// Sets the state (physical coordinates).
   void set_state(const Eigen::VectorXd& x);
 
@@ -72,7 +79,7 @@ class LtiPlant {
   bool modal_ = false;
   // Modal form.
   CVec lambda_, z_, bu_;  // bu_ = V^-1 B u
-  CMat V_, Vinv_, Vinv_B_;
+  CMat V_, Vinv_, Vinv_B_, CV_;  // CV_ = C V, so outputs need no basis change
   // Fallback: physical state.
   Eigen::VectorXd x_;
 };
