@@ -1,0 +1,12 @@
+#pragma once
+// Configuration files compiled into the library, so that a binary applies
+// fbsched's loopback defaults wherever it runs. Generated from deploy/ by CMake.
+
+#include <string_view>
+
+namespace fbsched::transport::detail {
+extern const std::string_view builtin_qos_yaml;         // deploy/qos/fbsched-qos.yaml
+extern const std::string_view fastdds_loopback_xml;     // deploy/dds/fastdds-loopback.xml
+extern const std::string_view cyclonedds_loopback_xml;  // deploy/dds/cyclonedds-loopback.xml
+inline constexpr std::string_view fastdds_loopback_profile = "fbsched_loopback";
+}  // namespace fbsched::transport::detail

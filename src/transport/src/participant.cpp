@@ -1,0 +1,180 @@
+#include <fbsched/transport/transport.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <mutex>
+
+namespace fbsched::transport {
+namespace detail {
+
+void register_builtin_backends(BackendRegistry& registry);  // generated
+extern const char* const build_default_vendor;              // generated
+
+namespace {
+std::optional<std::string_view> non_empty(std::optional<std::string_view> value) {
+  if (value && !value->empty()) return value;
+  return std::nullopt;
+}
+
+std::optional<std::string_view> env(const char* name) {
+  const char* value = std::getenv(name);
+  if (value == nullptr) return std::nullopt;
+  return non_empty(std::string_view(value));
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+}  // namespace
+
+BackendRegistry& BackendRegistry::instance() {
+  // Filled on first use, so no static-initialisation order is involved.
+  static BackendRegistry* registry = [] {
+    auto* r = new BackendRegistry();  // never destroyed: participants may outlive main's statics
+    register_builtin_backends(*r);
+    return r;
+  }();
+  return *registry;
+}
+
+Backend* BackendRegistry::find(std::string_view name) const {
+  for (const auto& b : backends_) {
+    if (b->name() == name) return b.get();
+  }
+  return nullptr;
+}
+
+std::vector<std::string> BackendRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& b : backends_) out.emplace_back(b->name());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace detail
+
+std::vector<std::string> available_vendors() { return detail::BackendRegistry::instance().names(); }
+
+std::string_view default_vendor() noexcept { return detail::build_default_vendor; }
+
+std::string_view to_string(VendorSource source) noexcept {
+  switch (source) {
+    case VendorSource::command_line: return "--dds-vendor";
+    case VendorSource::environment: return "FBSCHED_DDS_VENDOR";
+    case VendorSource::deployment: return "deployment";
+    case VendorSource::build_default: return "build default";
+  }
+  return "unknown";
+}
+
+VendorChoice select_vendor(std::optional<std::string_view> command_line,
+                           std::optional<std::string_view> deployment) {
+  VendorChoice choice;
+  if (auto v = detail::non_empty(command_line)) {
+    choice = {std::string(*v), VendorSource::command_line};
+  } else if (auto e = detail::env("FBSCHED_DDS_VENDOR")) {
+    choice = {std::string(*e), VendorSource::environment};
+  } else if (auto d = detail::non_empty(deployment)) {
+    choice = {std::string(*d), VendorSource::deployment};
+  } else {
+    choice = {std::string(default_vendor()), VendorSource::build_default};
+  }
+  if (detail::BackendRegistry::instance().find(choice.vendor) == nullptr) {
+    throw TransportError("unknown or unavailable DDS vendor '" + choice.vendor + "' (from " +
+                         std::string(to_string(choice.source)) +
+                         "); available: " + detail::join(available_vendors()));
+  }
+  detail::log("DDS vendor: " + choice.vendor + " (from " + std::string(to_string(choice.source)) +
+              ")");
+  return choice;
+}
+
+namespace {
+std::uint32_t parse_domain(std::string_view text, std::string_view origin) {
+  std::uint32_t value = 0;
+  const auto* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  // Both vendors derive UDP ports from the domain id; above 232 they overflow.
+  if (ec != std::errc() || ptr != end || value > 232) {
+    throw TransportError(std::string(origin) + ": bad DDS domain id '" + std::string(text) +
+                         "' (expected an integer 0..232)");
+  }
+  return value;
+}
+}  // namespace
+
+TransportArgs extract_transport_args(std::vector<std::string>& args) {
+  TransportArgs out;
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    auto take = [&](std::string_view flag) -> std::optional<std::string> {
+      if (arg == flag) {
+        if (i + 1 >= args.size()) throw TransportError(std::string(flag) + " needs a value");
+        return args[++i];
+      }
+      if (arg.size() > flag.size() && arg.compare(0, flag.size(), flag) == 0 &&
+          arg[flag.size()] == '=') {
+        return arg.substr(flag.size() + 1);
+      }
+      return std::nullopt;
+    };
+    if (auto v = take("--dds-vendor")) {
+      out.vendor = *v;
+    } else if (auto d = take("--dds-domain")) {
+      out.domain_id = parse_domain(*d, "--dds-domain");
+    } else if (auto q = take("--qos-file")) {
+      out.qos_file = *q;
+    } else {
+      rest.push_back(arg);
+    }
+  }
+  args = std::move(rest);
+  return out;
+}
+
+ParticipantOptions participant_options(const TransportArgs& args,
+                                       std::optional<std::string_view> deployment_vendor,
+                                       std::string name,
+                                       std::optional<std::uint32_t> deployment_domain) {
+  ParticipantOptions opts;
+  opts.vendor = select_vendor(args.vendor, deployment_vendor).vendor;
+  if (args.domain_id) {
+    opts.domain_id = *args.domain_id;
+  } else if (auto e = detail::env("FBSCHED_DDS_DOMAIN")) {
+    opts.domain_id = parse_domain(*e, "FBSCHED_DDS_DOMAIN");
+  } else if (deployment_domain) {
+    opts.domain_id = *deployment_domain;
+  }
+  if (args.qos_file) {
+    opts.qos = QosLibrary::load_file(*args.qos_file);
+  } else if (auto q = detail::env("FBSCHED_QOS_FILE")) {
+    opts.qos = QosLibrary::load_file(std::string(*q));
+  } else {
+    opts.qos = QosLibrary::builtin();
+  }
+  opts.name = std::move(name);
+  return opts;
+}
+
+Participant::Participant(ParticipantOptions options) {
+  if (options.vendor.empty()) options.vendor = select_vendor(std::nullopt, std::nullopt).vendor;
+  auto* backend = detail::BackendRegistry::instance().find(options.vendor);
+  if (backend == nullptr) {
+    throw TransportError("unknown or unavailable DDS vendor '" + options.vendor +
+                         "'; available: " + detail::join(available_vendors()));
+  }
+  if (options.domain_id > 232) {
+    throw TransportError("bad DDS domain id " + std::to_string(options.domain_id) +
+                         " (expected 0..232)");
+  }
+  vendor_ = options.vendor;
+  domain_id_ = options.domain_id;
+  qos_ = options.qos ? std::move(options.qos) : QosLibrary::builtin();
+  impl_ = backend->create_participant({options.domain_id, options.name});
+}
+
+}  // namespace fbsched::transport

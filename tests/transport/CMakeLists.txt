@@ -1,0 +1,57 @@
+# Transport tests: the contract suite once per (writer, reader) vendor pair,
+# with the writer in a separate process; configuration and bad-input tests;
+# a loopback-only check under strace. Each ctest test gets its own DDS domain
+# (60..69) so that ctest -j never lets two tests discover each other.
+if(NOT TARGET fbsched_transport OR NOT FBSCHED_TRANSPORT_VENDORS)
+  return()
+endif()
+
+add_executable(fbsched_transport_peer peer.cpp)
+target_link_libraries(fbsched_transport_peer PRIVATE fbsched::transport fbsched::warnings)
+
+add_library(fbsched_test_child STATIC child_process.cpp)
+target_include_directories(fbsched_test_child PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fbsched_test_child PRIVATE fbsched::warnings)
+
+foreach(t contract config)
+  add_executable(fbsched_transport_${t}_test ${t}_test.cpp)
+  target_link_libraries(fbsched_transport_${t}_test PRIVATE
+    fbsched::transport fbsched_test_child GTest::gtest_main fbsched::warnings)
+  target_compile_definitions(fbsched_transport_${t}_test PRIVATE
+    FBSCHED_TEST_PEER="$<TARGET_FILE:fbsched_transport_peer>")
+  add_dependencies(fbsched_transport_${t}_test fbsched_transport_peer)
+endforeach()
+
+set(_domain 60)
+foreach(w IN LISTS FBSCHED_TRANSPORT_VENDORS)
+  foreach(r IN LISTS FBSCHED_TRANSPORT_VENDORS)
+    add_test(NAME transport.contract.${w}-to-${r} COMMAND fbsched_transport_contract_test)
+    set_tests_properties(transport.contract.${w}-to-${r} PROPERTIES
+      ENVIRONMENT "FBSCHED_TEST_WRITER=${w};FBSCHED_TEST_READER=${r};FBSCHED_TEST_DOMAIN=${_domain}"
+      TIMEOUT 180 LABELS "transport")
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endforeach()
+
+add_test(NAME transport.config COMMAND fbsched_transport_config_test)
+set_tests_properties(transport.config PROPERTIES
+  ENVIRONMENT "FBSCHED_TEST_DOMAIN=68" TIMEOUT 120 LABELS "transport")
+
+# Every destination address of a cross-vendor contract run must be loopback.
+find_program(FBSCHED_STRACE strace)
+if(FBSCHED_STRACE)
+  list(GET FBSCHED_TRANSPORT_VENDORS 0 _w)
+  list(GET FBSCHED_TRANSPORT_VENDORS -1 _r)
+  add_test(NAME transport.loopback_only
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_loopback.sh ${FBSCHED_STRACE}
+            $<TARGET_FILE:fbsched_transport_contract_test>
+            "--gtest_filter=*KeyedInstances*:*LateJoining*:*Deadline*"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(transport.loopback_only PROPERTIES
+    ENVIRONMENT "FBSCHED_TEST_WRITER=${_w};FBSCHED_TEST_READER=${_r};FBSCHED_TEST_DOMAIN=69"
+    TIMEOUT 180 LABELS "transport")
+endif()
+
+if(FBSCHED_BUILD_BENCH)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
+endif()
