@@ -18,6 +18,9 @@ endif()
 
 include(cmake/FbschedWarnings.cmake)
 
+# Every executable lands in <build>/bin, so components find each other.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)

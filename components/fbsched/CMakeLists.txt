@@ -1,5 +1,5 @@
-add_executable(fbsched main.cpp policies.cpp table.cpp)
-target_link_libraries(fbsched PRIVATE fbsched::sim fbsched::config fbsched::sched fbsched::warnings)
+add_executable(fbsched main.cpp policies.cpp)
+target_link_libraries(fbsched PRIVATE fbsched::report fbsched::sim fbsched::config fbsched::sched fbsched::warnings)
 if(TARGET fbsched::fuzzy)
   target_link_libraries(fbsched PRIVATE fbsched::fuzzy)
   target_compile_definitions(fbsched PRIVATE FBSCHED_HAVE_FUZZY=1)

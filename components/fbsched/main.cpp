@@ -19,7 +19,7 @@
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "policies.hpp"
-#include "table.hpp"
+#include "fbsched/report/table.hpp"
 
 namespace {
 
@@ -119,7 +119,7 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   const std::filesystem::path out = a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
   fbsched::sim::write_outputs(result, out);
   if (!a.has("--quiet")) {
-    fbsched::cli::print_run(std::cout, result.summary);
+    fbsched::report::print_run(std::cout, result.summary);
     std::cout << "outputs: " << out.string() << "/\n";
   }
   return 0;
@@ -196,14 +196,14 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   if (tty) std::fprintf(stderr, "\n");
   if (failure) std::rethrow_exception(failure);
 
-  std::vector<fbsched::cli::SweepRow> rows;
+  std::vector<fbsched::report::SweepRow> rows;
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    fbsched::cli::SweepRow row{cells[c].policy, cells[c].noise, {}};
+    fbsched::report::SweepRow row{cells[c].policy, cells[c].noise, {}};
     for (int s = 0; s < seeds; ++s) row.runs.push_back(runs[c * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s)]);
     rows.push_back(std::move(row));
   }
-  fbsched::cli::print_sweep(std::cout, base.name, seeds, rows);
-  if (auto out = a.get("--out")) fbsched::cli::write_sweep_csv(*out, rows);
+  fbsched::report::print_sweep(std::cout, base.name, seeds, rows);
+  if (auto out = a.get("--out")) fbsched::report::write_sweep_csv(*out, rows);
   return 0;
 }
 

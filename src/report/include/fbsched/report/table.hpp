@@ -7,7 +7,7 @@
 
 #include "fbsched/sim/simulate.hpp"
 
-namespace fbsched::cli {
+namespace fbsched::report {
 
 void print_run(std::ostream& os, const sim::Summary& s);
 
@@ -19,4 +19,10 @@ struct SweepRow {
 void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const std::vector<SweepRow>& rows);
 void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
 
-}  // namespace fbsched::cli
+}  // namespace fbsched::report
+
+namespace fbsched::report {
+/// Reads a summary.json written by sim::write_outputs (or the logger).
+/// Throws std::runtime_error naming the file on a missing or malformed file.
+[[nodiscard]] sim::Summary read_summary(const std::filesystem::path& file);
+}  // namespace fbsched::report

@@ -1,11 +1,11 @@
-#include "table.hpp"
+#include "fbsched/report/table.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
-namespace fbsched::cli {
+namespace fbsched::report {
 namespace {
 
 std::string fmt(const char* f, double v) {
@@ -126,4 +126,4 @@ void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepR
     }
 }
 
-}  // namespace fbsched::cli
+}  // namespace fbsched::report
