@@ -1,6 +1,7 @@
 // The `fbsched fuzzy-table` subcommand.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <sstream>
@@ -40,7 +41,7 @@ TEST(FuzzyTableCli, PrintsTheMatchCountAndEveryMismatchWithItsRawCentroid) {
 }
 
 TEST(FuzzyTableCli, WritesATableThatTheFfsPolicyCanLoad) {
-  const auto file = std::filesystem::temp_directory_path() / "fbsched-fuzzy-cli-test.txt";
+  const auto file = std::filesystem::temp_directory_path() / ("fbsched-fuzzy-cli-test-" + std::to_string(::getpid()) + ".txt");
   const CliRun r = run({"paper", "--out", file.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   sched::PolicySpec spec;
@@ -50,7 +51,7 @@ TEST(FuzzyTableCli, WritesATableThatTheFfsPolicyCanLoad) {
 }
 
 TEST(FuzzyTableCli, ComparesAgainstAnotherReferenceTable) {
-  const auto file = std::filesystem::temp_directory_path() / "fbsched-fuzzy-cli-ref.txt";
+  const auto file = std::filesystem::temp_directory_path() / ("fbsched-fuzzy-cli-ref-" + std::to_string(::getpid()) + ".txt");
   test::expected_generated_table().save(file);
   const CliRun r = run({"paper", "--reference", file.string()});
   EXPECT_EQ(r.code, 0);

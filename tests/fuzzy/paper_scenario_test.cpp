@@ -8,6 +8,7 @@
 // online controller must reproduce ffs exactly, which the first test checks.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -26,7 +27,7 @@ class PaperScenario : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     table_file_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                            "fbsched-fuzzy-scenario-table.txt");
+                                            ("fbsched-fuzzy-scenario-table-" + std::to_string(::getpid()) + ".txt"));
     Design d = Design::paper();
     generate_table(d).table.save(*table_file_, "generated for paper_scenario_test");
   }

@@ -1,6 +1,7 @@
 // Compiling the design into the look-up table, and what the table satisfies.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -176,7 +177,7 @@ TEST_F(GeneratedPaperTable, TableLookupEqualsEvaluatingTheDesignAndRoundingAtAll
 }
 
 TEST_F(GeneratedPaperTable, SavedTableLoadsBackIdentically) {
-  const auto file = std::filesystem::temp_directory_path() / "fbsched-fuzzy-generated-test.txt";
+  const auto file = std::filesystem::temp_directory_path() / ("fbsched-fuzzy-generated-test-" + std::to_string(::getpid()) + ".txt");
   g().table.save(file, "test");
   EXPECT_EQ(LookupTable::load(file), g().table);
   std::filesystem::remove(file);

@@ -53,7 +53,7 @@ TEST(FuzzyTable, ShippedTable2EqualsThePaperInAll169Cells) {
 
 TEST(FuzzyTable, SaveThenLoadRoundTrips) {
   const LookupTable t = LookupTable::paper();
-  const auto p = std::filesystem::temp_directory_path() / "fbsched-roundtrip-table.txt";
+  const auto p = std::filesystem::temp_directory_path() / ("fbsched-roundtrip-table-" + std::to_string(::getpid()) + ".txt");
   t.save(p, "round trip");
   EXPECT_EQ(LookupTable::load(p), t);
   std::filesystem::remove(p);
