@@ -25,6 +25,11 @@
             <leaseDuration><sec>2</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
+          <!-- An explicit unicast metatraffic locator (port chosen by the
+               well-known formula) stops Fast DDS joining 239.255.0.1. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
           <initialPeersList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>

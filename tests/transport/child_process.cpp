@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <string>
 #include <cstring>
 #include <stdexcept>
 #include <thread>
@@ -31,7 +32,13 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::vect
   envp.push_back(nullptr);
 
   int fds[2];
+  int ins[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  if (pipe2(ins, O_CLOEXEC) != 0) {
+    close(fds[0]);
+    close(fds[1]);
+    throw std::runtime_error("pipe2 failed");
+  }
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
@@ -41,18 +48,29 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::vect
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);
     dup2(fds[1], STDOUT_FILENO);
+    dup2(ins[0], STDIN_FILENO);
     if (merge_stderr) dup2(fds[1], STDERR_FILENO);
     execve(args[0], args.data(), envp.data());
     _exit(127);
   }
   setpgid(pid_, pid_);  // also from the parent, so kill(-pid) works at once
   close(fds[1]);
+  close(ins[0]);
   out_fd_ = fds[0];
+  in_fd_ = ins[1];
+}
+
+void ChildProcess::write_line(const std::string& line) {
+  const std::string text = line + '\n';
+  if (in_fd_ < 0 || write(in_fd_, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
+    throw std::runtime_error("cannot write to the child's stdin");
+  }
 }
 
 ChildProcess::~ChildProcess() {
   kill9();
   if (out_fd_ >= 0) close(out_fd_);
+  if (in_fd_ >= 0) close(in_fd_);
 }
 
 void ChildProcess::kill9() {

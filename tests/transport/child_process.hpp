@@ -26,6 +26,8 @@ class ChildProcess {
   std::optional<std::string> read_line(std::chrono::milliseconds timeout);
   /// Reads lines until one starts with `prefix`; returns it, or nullopt.
   std::optional<std::string> wait_for_line(const std::string& prefix, std::chrono::milliseconds timeout);
+  /// Writes `line` and a newline to the child's stdin.
+  void write_line(const std::string& line);
   /// Everything read so far, for failure messages.
   [[nodiscard]] const std::string& transcript() const { return transcript_; }
   /// kill -9 of the whole group, then reap.
@@ -37,6 +39,7 @@ class ChildProcess {
  private:
   pid_t pid_ = -1;
   int out_fd_ = -1;
+  int in_fd_ = -1;
   bool reaped_ = false;
   int status_ = 0;
   std::string buffer_;

@@ -100,6 +100,14 @@ class Contract : public ::testing::Test {
     return std::make_unique<fbsched::test::ChildProcess>(argv);
   }
 
+  // Both sides matched: only then may the peer write volatile samples.
+  template <class R>
+  void handshake(R& reader, fbsched::test::ChildProcess& peer) {
+    ASSERT_TRUE(peer.wait_for_line("MATCHED", 15s)) << peer.transcript();
+    ASSERT_TRUE(reader.wait_for_matched(1, 10s)) << "reader never matched the peer";
+    peer.write_line("GO");
+  }
+
   std::string writer_, reader_vendor_;
   std::uint32_t domain_ = 0;
   std::unique_ptr<tr::Participant> participant_;
@@ -110,10 +118,16 @@ TEST_F(Contract, KeyedInstancesAreKeptApart) {
   q.history = tr::History::keep_all;
   auto reader = participant_->create_reader<msg::ActuatorCommand>(topic("keyed"), q);
   auto peer = spawn("keyed", reader.topic(), {"--keys", "20", "--count", "3"});
+  ASSERT_NO_FATAL_FAILURE(handshake(reader, *peer));
   ASSERT_TRUE(peer->wait_for_line("WRITTEN", 15s)) << peer->transcript();
 
   auto got = take_until(reader, 60, 5s);
-  ASSERT_EQ(got.size(), 60u);
+  std::string seen;
+  for (const auto& s : got) {
+    seen += std::to_string(s.data.executor_id) + "/" + std::to_string(s.data.loop_id) + "#" +
+            std::to_string(s.data.seq) + " ";
+  }
+  ASSERT_EQ(got.size(), 60u) << seen;
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint64_t>> seqs;
   for (const auto& s : got) {
     ASSERT_TRUE(s.info.valid_data);
@@ -159,6 +173,7 @@ TEST_F(Contract, TenThousandReliableSamplesArriveInOrderWithoutLossOrDuplicates)
                                                                     participant_->qos().profile("lockstep"));
   constexpr int kCount = 10000, kKeys = 4;
   auto peer = spawn("stream", reader.topic(), {"--count", std::to_string(kCount), "--keys", std::to_string(kKeys)});
+  ASSERT_NO_FATAL_FAILURE(handshake(reader, *peer));
   auto got = take_until(reader, kCount, 60s);
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kCount)) << peer->transcript();
   std::this_thread::sleep_for(300ms);
@@ -180,6 +195,7 @@ TEST_F(Contract, ValuesOverAnIdlBoundAreRejectedWithAnError) {
   q.history = tr::History::keep_all;
   auto reader = participant_->create_reader<msg::PeriodCommand>(topic("bounds"), q);
   auto peer = spawn("bounds", reader.topic());
+  ASSERT_NO_FATAL_FAILURE(handshake(reader, *peer));
   auto seq = peer->wait_for_line("SEQUENCE", 15s);
   ASSERT_TRUE(seq) << peer->transcript();
   EXPECT_NE(seq->find("rejected PeriodCommand.periods has 17 elements, IDL bound is 16"), std::string::npos)

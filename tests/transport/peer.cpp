@@ -29,6 +29,15 @@ void print_event(const tr::StatusEvent& e) {
   say("EVENT " + std::string(tr::to_string(e.kind)) + " " + std::string(tr::to_string(e.policy)));
 }
 
+// A writer's match says nothing about the remote reader's side: a volatile
+// Cyclone reader drops samples sent before it matched the writer. So after
+// matching, wait until the test (which waits for its reader's match) says GO.
+void matched_then_go() {
+  say("MATCHED");
+  std::string line;
+  if (!std::getline(std::cin, line) || line != "GO") throw tr::TransportError("no GO from the test");
+}
+
 [[noreturn]] void idle() {
   // Stay alive (the writer must keep serving retransmissions and late
   // joiners) until the test kills the process group.
@@ -66,6 +75,7 @@ int run(std::vector<std::string> argv) {
     q.history = tr::History::keep_all;
     auto w = participant.create_writer<msg::ActuatorCommand>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
+    matched_then_go();
     for (int s = 1; s <= a.count; ++s) {
       for (int k = 0; k < a.keys; ++k) {
         msg::ActuatorCommand c;
@@ -99,6 +109,7 @@ int run(std::vector<std::string> argv) {
     tr::QosProfile q = opts.qos->profile("lockstep");  // reliable, keep_all
     auto w = participant.create_writer<msg::UtilisationReport>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
+    matched_then_go();
     for (int i = 0; i < a.count; ++i) {
       msg::UtilisationReport r;
       r.executor_id = static_cast<std::uint32_t>(i % a.keys + 1);
@@ -114,6 +125,7 @@ int run(std::vector<std::string> argv) {
     tr::QosProfile q;  // reliable, volatile
     auto w = participant.create_writer<msg::PeriodCommand>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
+    matched_then_go();
     msg::PeriodCommand c;
     c.executor_id = 1;
     c.seq = 1;
