@@ -1,1 +1,2 @@
 add_subdirectory(fbsched)
+add_subdirectory(launch)

@@ -4,6 +4,7 @@ add_subdirectory(sched)
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(report)
+add_subdirectory(launch)
 # Owned by the fuzzy-design and transport work; present once they land.
 set(FBSCHED_DEV_SKIP "" CACHE STRING "Development only: source folders to leave out (e.g. fuzzy;transport)")
 foreach(dir fuzzy transport)

@@ -1,0 +1,1 @@
+# fbsched-launch (in progress).

@@ -1,0 +1,1 @@
+# fbsched::launch: deployment parsing and the process supervisor (in progress).
