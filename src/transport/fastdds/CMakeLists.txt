@@ -7,3 +7,12 @@ target_include_directories(fbsched_transport_fastdds PRIVATE ${CMAKE_CURRENT_SOU
 target_link_libraries(fbsched_transport_fastdds
   PUBLIC fbsched_transport_core
   PRIVATE fbsched_idl_fastdds fastrtps fastcdr fbsched::warnings)
+
+# Raw Fast DDS ping-pong: the baseline tools/bench-transport.sh compares
+# fbsched's API against. Not part of ctest.
+if(FBSCHED_BUILD_BENCH)
+  add_executable(fbsched_bench_raw_fastdds bench/raw_pingpong.cpp)
+  target_include_directories(fbsched_bench_raw_fastdds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+  target_link_libraries(fbsched_bench_raw_fastdds PRIVATE
+    fbsched_idl_fastdds fbsched_transport_core fastrtps fastcdr fbsched::warnings)
+endif()
