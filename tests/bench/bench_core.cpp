@@ -14,7 +14,6 @@ namespace {
 fbsched::config::Scenario paper(const std::string& policy) {
   auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) / "deploy/scenarios/paper.yaml");
   sc.scheduler.policy.name = policy;
-  sc.scheduler.policy.table = (std::filesystem::path(FBSCHED_SOURCE_DIR) / "data/fuzzy/paper-table2.txt").string();
   sc.utilisation_noise = 0.1;
   return sc;
 }
@@ -40,13 +39,15 @@ BENCHMARK_CAPTURE(BM_CaseStudy, open, "open", false)->Unit(benchmark::kMilliseco
 struct Fixed final : fbsched::kernel::Hooks {
   std::uint64_t n = 0;
   fbsched::kernel::Time on_arrival(std::size_t task, std::uint64_t, fbsched::kernel::Time) override {
+    ++n;
     return 100'000 + static_cast<fbsched::kernel::Time>(task % 3) * 10'000;
   }
   void on_start(std::size_t, const fbsched::kernel::Job&, fbsched::kernel::Time) override { ++n; }
   void on_finish(std::size_t, const fbsched::kernel::Job&, fbsched::kernel::Time) override { ++n; }
 };
 
-// Events = arrivals + starts + finishes (+ preemptions), counted from the log.
+// Events = arrivals + starts + finishes, counted by the hooks (the job log is
+// off: its growth would measure the allocator, not the kernel).
 void BM_KernelEvents(benchmark::State& state) {
   const auto tasks = static_cast<std::size_t>(state.range(0));
   std::vector<fbsched::kernel::TaskParams> params;
@@ -57,9 +58,8 @@ void BM_KernelEvents(benchmark::State& state) {
   for (auto _ : state) {
     Fixed hooks;
     fbsched::kernel::Kernel k(params, fbsched::kernel::Scheduling::FixedPriority, hooks);
-    k.set_logging(true);
     k.run_until(1'000'000'000);  // 1 s of virtual time
-    events += k.log().size();
+    events += hooks.n;
     benchmark::DoNotOptimize(k.busy());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(events));

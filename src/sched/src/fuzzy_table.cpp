@@ -58,7 +58,11 @@ LookupTable LookupTable::load(const std::filesystem::path& file) {
   return t;
 }
 
-LookupTable LookupTable::paper() { return load(data_dir() / "fuzzy" / "paper-table2.txt"); }
+LookupTable LookupTable::paper() {
+  // Read once per process: every ffs policy (one per executor in a fleet) shares it.
+  static const LookupTable table = load(data_dir() / "fuzzy" / "paper-table2.txt");
+  return table;
+}
 
 void LookupTable::save(const std::filesystem::path& file, const std::string& comment) const {
   std::ofstream out(file);
