@@ -64,12 +64,21 @@ class EventLog {
   std::vector<std::pair<Clock::time_point, tr::StatusEvent>> events_;
 };
 
+// Handshake probes carry executor_id 0; the cases use ids from 1.
+template <class T>
+void drop_probes(std::vector<tr::Sample<T>>& v) {
+  if constexpr (requires(T t) { t.executor_id; }) {
+    std::erase_if(v, [](const auto& s) { return s.info.valid_data && s.data.executor_id == 0; });
+  }
+}
+
 template <class T>
 std::vector<tr::Sample<T>> take_until(tr::Reader<T>& reader, std::size_t n, std::chrono::milliseconds timeout) {
   std::vector<tr::Sample<T>> out;
   const auto end = Clock::now() + timeout;
   while (out.size() < n && Clock::now() < end) {
     if (reader.wait_for_data(20ms)) reader.take(out);
+    drop_probes(out);
   }
   return out;
 }
@@ -100,11 +109,17 @@ class Contract : public ::testing::Test {
     return std::make_unique<fbsched::test::ChildProcess>(argv);
   }
 
-  // Both sides matched: only then may the peer write volatile samples.
+  // The peer probes (executor_id 0) until a probe has arrived here: then the
+  // data path is known to work and the real samples may go.
   template <class R>
   void handshake(R& reader, fbsched::test::ChildProcess& peer) {
     ASSERT_TRUE(peer.wait_for_line("MATCHED", 15s)) << peer.transcript();
-    ASSERT_TRUE(reader.wait_for_matched(1, 10s)) << "reader never matched the peer";
+    decltype(take_until(reader, 1, 0ms)) probes;
+    const auto end = Clock::now() + 10s;
+    while (probes.empty() && Clock::now() < end) {
+      if (reader.wait_for_data(20ms)) reader.take(probes);
+    }
+    ASSERT_FALSE(probes.empty()) << "no probe arrived from the peer";
     peer.write_line("GO");
   }
 
@@ -166,6 +181,7 @@ TEST_F(Contract, LateJoiningReaderGetsLastSamplePerKeyWithin500ms) {
   reader.take(more);
   EXPECT_TRUE(more.empty()) << "keep-last 1 replayed more than the last sample";
   RecordProperty("late_join_ms", static_cast<int>(elapsed.count()));
+  std::cout << "late joiner had all 20 keys after " << elapsed.count() << " ms\n";
 }
 
 TEST_F(Contract, TenThousandReliableSamplesArriveInOrderWithoutLossOrDuplicates) {
@@ -178,6 +194,7 @@ TEST_F(Contract, TenThousandReliableSamplesArriveInOrderWithoutLossOrDuplicates)
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kCount)) << peer->transcript();
   std::this_thread::sleep_for(300ms);
   reader.take(got);
+  drop_probes(got);
   EXPECT_EQ(got.size(), static_cast<std::size_t>(kCount)) << "extra (duplicate) samples arrived";
 
   std::map<std::uint32_t, std::uint64_t> last;
@@ -210,6 +227,7 @@ TEST_F(Contract, ValuesOverAnIdlBoundAreRejectedWithAnError) {
   auto got = take_until(reader, 1, 5s);
   std::this_thread::sleep_for(200ms);
   reader.take(got);
+  drop_probes(got);
   ASSERT_EQ(got.size(), 1u) << "a rejected sample went out";
   EXPECT_EQ(got[0].data.seq, 3u);
   EXPECT_EQ(got[0].data.periods.size(), msg::kMaxTasks);

@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <poll.h>
 #include <unistd.h>
 
 namespace tr = fbsched::transport;
@@ -29,11 +30,19 @@ void print_event(const tr::StatusEvent& e) {
   say("EVENT " + std::string(tr::to_string(e.kind)) + " " + std::string(tr::to_string(e.policy)));
 }
 
-// A writer's match says nothing about the remote reader's side: a volatile
-// Cyclone reader drops samples sent before it matched the writer. So after
-// matching, wait until the test (which waits for its reader's match) says GO.
-void matched_then_go() {
+// A writer's match says nothing about the remote reader's side, and under
+// load a volatile Cyclone reader has missed samples that a Fast DDS writer sent
+// right after both sides reported the match. So the writer sends probes
+// (executor_id 0) until the test, having received one, answers GO on stdin.
+template <class W, class T>
+void probe_until_go(W& writer, T probe) {
   say("MATCHED");
+  probe.executor_id = 0;
+  for (;;) {
+    (void)writer.write(probe);
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (poll(&p, 1, 50) > 0) break;
+  }
   std::string line;
   if (!std::getline(std::cin, line) || line != "GO") throw tr::TransportError("no GO from the test");
 }
@@ -75,7 +84,7 @@ int run(std::vector<std::string> argv) {
     q.history = tr::History::keep_all;
     auto w = participant.create_writer<msg::ActuatorCommand>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
-    matched_then_go();
+    probe_until_go(w, msg::ActuatorCommand{});
     for (int s = 1; s <= a.count; ++s) {
       for (int k = 0; k < a.keys; ++k) {
         msg::ActuatorCommand c;
@@ -109,7 +118,7 @@ int run(std::vector<std::string> argv) {
     tr::QosProfile q = opts.qos->profile("lockstep");  // reliable, keep_all
     auto w = participant.create_writer<msg::UtilisationReport>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
-    matched_then_go();
+    probe_until_go(w, msg::UtilisationReport{});
     for (int i = 0; i < a.count; ++i) {
       msg::UtilisationReport r;
       r.executor_id = static_cast<std::uint32_t>(i % a.keys + 1);
@@ -125,7 +134,7 @@ int run(std::vector<std::string> argv) {
     tr::QosProfile q;  // reliable, volatile
     auto w = participant.create_writer<msg::PeriodCommand>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
-    matched_then_go();
+    probe_until_go(w, msg::PeriodCommand{});
     msg::PeriodCommand c;
     c.executor_id = 1;
     c.seq = 1;
