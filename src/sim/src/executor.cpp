@@ -28,7 +28,9 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
       kernel_(task_params(sc, settings.fs_task), sc.scheduling, *this),
       fs_(settings.fs_task ? sc.tasks.size() : kernel_.size()),
       noise_(sc.seed, kNoiseStream),
-      ref_(target_->dimension()) {
+      ref_(target_->dimension()),
+      end_(kernel::from_seconds(sc.duration)),
+      window_(kernel::from_seconds(sc.window)) {
   if (settings.fs_task && scheduler == nullptr)
     throw std::invalid_argument("executor: an FS task needs a scheduler port");
   kernel_.set_logging(settings.log_jobs);
@@ -45,11 +47,6 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
   }
   last_exec_.assign(sc.tasks.size(), 0.0);
   u_.assign(sc.tasks.size(), 0.0);
-  const auto seconds = static_cast<std::size_t>(std::ceil(sc.duration - 1e-12));
-  misses_per_second_.assign(sc.tasks.size(), std::vector<std::uint64_t>(std::max<std::size_t>(seconds, 1), 0));
-  std::vector<double> p0;
-  for (std::size_t i : control_) p0.push_back(h_[i]);
-  changes_.push_back({0, p0});
 }
 
 kernel::Time Executor::on_arrival(std::size_t task, std::uint64_t, kernel::Time t) {
@@ -78,7 +75,7 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
     // runs that differ only in r see the same execution times.
     const double delta = sc_.utilisation_noise * noise_.normal();
     r.measured_utilisation = std::clamp(u + delta, 0.0, 1.0);
-    pending_ = scheduler_->decide(r);
+    const std::optional<Command> answer = scheduler_->decide(r);
 
     Invocation inv;
     inv.seq = seq_;
@@ -88,17 +85,22 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
     inv.actual_utilisation = seq_ == 0 || span <= 0
                                  ? std::numeric_limits<double>::quiet_NaN()
                                  : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
-    inv.periods = r.periods;
-    if (!pending_) {
+    if (!answer) {
       inv.outcome = Invocation::Outcome::NoAnswer;
-      ++unanswered_;
-    } else if (auto why = validate(*pending_, seq_)) {
+    } else if (validate(*answer, seq_)) {
       inv.outcome = Invocation::Outcome::Rejected;
-      ++rejected_;
-      pending_.reset();
+      count_rejected();
     }
-    if (pending_) inv.periods = pending_->periods;
-    invocations_.push_back(std::move(inv));
+    if (inv.outcome == Invocation::Outcome::Applied) {
+      pending_ = answer->periods;
+    } else {
+      // Fallback: overloaded, stretch every control period to h_max; otherwise hold.
+      pending_ = r.periods;
+      if (r.measured_utilisation > sc_.scheduler.policy.u_ref)
+        for (std::size_t k = 0; k < control_.size(); ++k) pending_[k] = sc_.tasks[control_[k]].h_max;
+    }
+    inv.periods = pending_;
+    record_.invocations.push_back(std::move(inv));
     last_fs_ = t;
     last_fs_busy_ = kernel_.busy();
     ++seq_;
@@ -112,20 +114,16 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
   u_[task] = pid_[task].step(ref_[spec.loop], y, h_[task]);
 }
 
-void Executor::on_finish(std::size_t task, const kernel::Job& job, kernel::Time t) {
-  if (t > job.deadline) {
-    const auto s = std::min(static_cast<std::size_t>(t / 1'000'000'000), misses_per_second_[0].size() - 1);
-    if (task < misses_per_second_.size()) ++misses_per_second_[task][s];
-  }
+void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {
   if (task == fs_) {
-    if (!pending_) return;
     for (std::size_t k = 0; k < control_.size(); ++k) {
       const std::size_t i = control_[k];
-      h_[i] = pending_->periods[k];
+      h_[i] = pending_[k];
       kernel_.set_period(i, kernel::from_seconds(h_[i]));
     }
-    changes_.push_back({t, pending_->periods});
-    pending_.reset();
+    Invocation& inv = record_.invocations.back();
+    inv.applied_at = t;
+    if (invocation_hook_) invocation_hook_(inv);
     return;
   }
   if (control_slot_[task] >= 0) plant_.actuate(sc_.tasks[task].loop, t, u_[task]);
@@ -146,18 +144,35 @@ std::optional<std::string> Executor::validate(const Command& c, std::uint64_t se
   return std::nullopt;
 }
 
-void Executor::run() {
-  const Time end = kernel::from_seconds(sc_.duration);
-  const Time w = kernel::from_seconds(sc_.window);
-  Time prev_busy = 0;
-  for (Time t0 = 0; t0 < end; t0 += w) {
-    const Time t1 = std::min(end, t0 + w);
+void Executor::run_until(Time t) {
+  t = std::min(t, end_);
+  while (next_window_ < t) {
+    const Time t0 = next_window_;
+    const Time t1 = std::min(end_, t0 + window_);
+    if (t1 > t) break;  // only whole windows
     kernel_.run_until(t1);
-    windows_.push_back({t0, t1, static_cast<double>(kernel_.busy() - prev_busy) / static_cast<double>(t1 - t0)});
-    prev_busy = kernel_.busy();
+    Window w{t0, t1, static_cast<double>(kernel_.busy() - window_busy_) / static_cast<double>(t1 - t0), {}};
+    for (std::size_t i = 0; i < sc_.tasks.size(); ++i) w.missed.push_back(kernel_.stats(i).deadline_misses);
+    window_busy_ = kernel_.busy();
+    next_window_ = t1;
+    record_.windows.push_back(std::move(w));
+    if (window_hook_) window_hook_(record_.windows.size() - 1, record_.windows.back());
   }
-  kernel_.finalize();
-  plant_.finish(end);
 }
+
+void Executor::finish() {
+  if (finished_) return;
+  run_until(end_);
+  finished_ = true;
+  kernel_.finalize();
+  for (std::size_t i = 0; i < sc_.tasks.size(); ++i) {
+    const auto& st = kernel_.stats(i);
+    record_.totals.push_back({st.arrivals, st.completed, st.deadline_misses});
+  }
+  record_.jobs = kernel_.log();
+  plant_.finish(end_);
+}
+
+void Executor::run() { finish(); }
 
 }  // namespace fbsched::sim

@@ -18,15 +18,16 @@ RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& poli
   ex.run();
   std::vector<std::vector<double>> grid;
   for (std::size_t l = 0; l < plant.loops(); ++l) grid.push_back(plant.recorded(l));
-  return collect(sc, ex, grid, plant.grid_period());
+  return collect(sc, policy->invoked(), ex.record(), grid, plant.grid_period());
 }
 
-RunResult collect(const config::Scenario& sc, const Executor& ex,
+RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord& rec,
                   const std::vector<std::vector<double>>& grid_outputs, Time grid_period) {
   RunResult r;
   r.scenario = sc;
   for (const auto& l : sc.loops) r.loop_names.push_back(l.name);
-  for (std::size_t i = 0; i < ex.kernel().size(); ++i) r.task_names.push_back(ex.kernel().params(i).name);
+  for (const auto& t : sc.tasks) r.task_names.push_back(t.name);
+  if (fs_task) r.task_names.push_back("FS");
   for (std::size_t i : sc.control_tasks()) r.control_names.push_back(sc.tasks[i].name);
 
   std::size_t n = std::numeric_limits<std::size_t>::max();
@@ -51,10 +52,16 @@ RunResult collect(const config::Scenario& sc, const Executor& ex,
     }
     r.error[k] = std::sqrt(e2);
   }
-  r.invocations = ex.invocations();
-  r.windows = ex.windows();
-  r.periods = ex.period_changes();
-  r.jobs = ex.kernel().log();
+  r.invocations = rec.invocations;
+  r.windows = rec.windows;
+  r.jobs = rec.jobs;
+  {
+    std::vector<double> p0;
+    for (std::size_t i : sc.control_tasks()) p0.push_back(sc.tasks[i].period);
+    r.periods.push_back({0, std::move(p0)});
+    for (const auto& inv : rec.invocations)
+      if (inv.applied_at >= 0) r.periods.push_back({inv.applied_at, inv.periods});
+  }
 
   Summary& s = r.summary;
   s.scenario = sc.name;
@@ -93,12 +100,25 @@ RunResult collect(const config::Scenario& sc, const Executor& ex,
     s.measured_utilisation_per_second.push_back(mcount[i] > 0 ? msum[i] / mcount[i] : nan);
   }
   for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
-    const auto& st = ex.kernel().stats(i);
-    s.tasks.push_back({sc.tasks[i].name, st.arrivals, st.completed, st.deadline_misses, ex.misses_per_second()[i]});
+    Summary::Task t{sc.tasks[i].name, 0, 0, 0, std::vector<std::uint64_t>(seconds, 0)};
+    if (i < rec.totals.size()) {
+      t.jobs = rec.totals[i].arrivals;
+      t.completed = rec.totals[i].completed;
+      t.deadline_misses = rec.totals[i].deadline_misses;
+    }
+    // Misses per second from the cumulative counts at each window's end.
+    std::uint64_t before = 0;
+    for (const auto& w : rec.windows) {
+      const std::uint64_t now = i < w.missed.size() ? w.missed[i] : before;
+      t.misses_per_second[second_of(w.t1 - 1)] += now - before;
+      before = now;
+    }
+    s.tasks.push_back(std::move(t));
   }
   s.invocations = r.invocations.size();
-  s.rejected_commands = ex.rejected_commands();
-  s.unanswered_reports = ex.unanswered_reports();
+  s.rejected_commands = rec.rejected;
+  for (const auto& inv : rec.invocations)
+    if (inv.outcome == Invocation::Outcome::NoAnswer) ++s.unanswered_reports;
   return r;
 }
 

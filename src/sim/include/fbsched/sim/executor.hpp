@@ -3,6 +3,7 @@
 // plant port), the non-control tasks and the FS task that talks to the
 // scheduler port. It owns virtual time.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -24,21 +25,42 @@ struct Invocation {
   double measured_utilisation = 0.0;
   /// CPU busy fraction since the previous invocation (NaN at the first).
   double actual_utilisation = 0.0;
-  /// Periods in force after the invocation (the command, if applied).
+  /// Periods in force after the invocation: the command's, or the fallback's.
   std::vector<double> periods;
-  /// What happened to the command.
+  /// What happened: the command was applied, or no valid answer came and the
+  /// fallback (docs/deploy.md) was applied instead.
   enum class Outcome : std::uint8_t { Applied, NoAnswer, Rejected } outcome = Outcome::Applied;
+  /// When the periods took effect (the FS job's completion); -1 if never.
+  Time applied_at = -1;
 };
 
 /// One utilisation window (Scenario::window long).
 struct Window {
   Time t0 = 0, t1 = 0;
   double busy_fraction = 0.0;
+  /// Cumulative deadline misses (counted at job completion) per scenario task at t1.
+  std::vector<std::uint64_t> missed;
 };
 
 struct PeriodChange {
   Time t = 0;
   std::vector<double> periods;
+};
+
+struct TaskTotals {
+  std::uint64_t arrivals = 0, completed = 0, deadline_misses = 0;
+};
+
+/// Everything an executor run produces, as plain data: what the logger
+/// rebuilds from DDS messages, and what collect() turns into traces.
+struct ExecutorRecord {
+  std::vector<Invocation> invocations;
+  std::vector<Window> windows;
+  std::vector<kernel::JobEvent> jobs;
+  /// Per scenario task, after the run (unfinished overdue jobs counted).
+  std::vector<TaskTotals> totals;
+  /// Commands refused for any reason (bad values, stale or duplicate seq).
+  std::uint64_t rejected = 0;
 };
 
 struct ExecutorSettings {
@@ -57,21 +79,26 @@ class Executor final : private kernel::Hooks {
   /// Runs the whole scenario.
   void run();
 
+  /// Runs up to t (exclusive), recording whole windows; run() calls it to the end.
+  void run_until(Time t);
+  /// Ends the run: counts overdue jobs, fills the totals, finishes the plant.
+  void finish();
+  /// Called after each window completes (window index, window); e.g. to publish it.
+  void on_window(std::function<void(std::size_t, const Window&)> f) { window_hook_ = std::move(f); }
+  /// Called after each invocation is decided; e.g. to publish it.
+  void on_invocation(std::function<void(const Invocation&)> f) { invocation_hook_ = std::move(f); }
+
   [[nodiscard]] const kernel::Kernel& kernel() const noexcept { return kernel_; }
-  [[nodiscard]] const std::vector<Invocation>& invocations() const noexcept { return invocations_; }
-  [[nodiscard]] const std::vector<Window>& windows() const noexcept { return windows_; }
-  [[nodiscard]] const std::vector<PeriodChange>& period_changes() const noexcept { return changes_; }
-  /// Deadline misses per task (scenario order) per second of the run.
-  [[nodiscard]] const std::vector<std::vector<std::uint64_t>>& misses_per_second() const noexcept {
-    return misses_per_second_;
-  }
-  [[nodiscard]] std::uint64_t rejected_commands() const noexcept { return rejected_; }
-  [[nodiscard]] std::uint64_t unanswered_reports() const noexcept { return unanswered_; }
+  [[nodiscard]] const ExecutorRecord& record() const noexcept { return record_; }
   /// Index of the FS task in the kernel, or kernel().size() if none.
   [[nodiscard]] std::size_t fs_index() const noexcept { return fs_; }
+  [[nodiscard]] Time now() const noexcept { return kernel_.now(); }
+  [[nodiscard]] Time end() const noexcept { return end_; }
 
-  /// Why a command is refused, or nullopt if it is valid for this report.
+  /// Why a command is refused, or nullopt if it is valid for report `seq`.
   [[nodiscard]] std::optional<std::string> validate(const Command& c, std::uint64_t seq) const;
+  /// Counts a refused command (ports that receive candidates call this).
+  void count_rejected() noexcept { ++record_.rejected; }
 
  private:
   kernel::Time on_arrival(std::size_t task, std::uint64_t job, kernel::Time t) override;
@@ -95,15 +122,17 @@ class Executor final : private kernel::Hooks {
   std::vector<core::Pid> pid_;
   core::Rng noise_;
   std::vector<double> ref_;
-  std::optional<Command> pending_;
+  std::vector<double> pending_;  // periods to apply at the FS job's completion
   Time last_fs_ = 0;
   Time last_fs_busy_ = 0;
   std::uint64_t seq_ = 0;
-  std::uint64_t rejected_ = 0, unanswered_ = 0;
-  std::vector<Invocation> invocations_;
-  std::vector<Window> windows_;
-  std::vector<PeriodChange> changes_;
-  std::vector<std::vector<std::uint64_t>> misses_per_second_;
+  Time end_, window_;
+  Time next_window_ = 0;
+  Time window_busy_ = 0;
+  bool finished_ = false;
+  ExecutorRecord record_;
+  std::function<void(std::size_t, const Window&)> window_hook_;
+  std::function<void(const Invocation&)> invocation_hook_;
 };
 
 }  // namespace fbsched::sim

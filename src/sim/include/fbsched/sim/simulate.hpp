@@ -58,8 +58,11 @@ struct SimOptions {
 [[nodiscard]] RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& policies,
                                  SimOptions opt = {});
 
-/// Builds a RunResult from the finished components (shared with the logger).
-[[nodiscard]] RunResult collect(const config::Scenario& sc, const Executor& ex,
+/// Builds a RunResult from what the components produced: the executor's
+/// record and the plant's grid outputs per loop. The in-process runner and
+/// the distributed logger both call this, so their outputs are the same bytes.
+/// `fs_task`: whether an FS task ran (it is then the last task in the job log).
+[[nodiscard]] RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord& record,
                                 const std::vector<std::vector<double>>& grid_outputs, Time grid_period);
 
 /// Writes trajectory.csv, scheduler.csv, periods.csv, utilisation.csv,
