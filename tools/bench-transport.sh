@@ -59,19 +59,25 @@ if [[ -n "$raw" ]]; then
   echo "raw fastdds->fastdds $line" | tee -a "$out"
 fi
 
-if command -v ddsperf >/dev/null; then
-  ddsperf -D 8 -i "$domain" pong >/dev/null 2>&1 &
+ddsperf_run() {  # trigger mode: listener (ddsperf's default) or waitset (as fbsched's API waits)
+  ddsperf -D 8 -i "$domain" pong "$1" >/dev/null 2>&1 &
   pongs+=($!)
   # ddsperf prints per-second latency lines: "... size 64 mean Xus min .. 50% Yus 90% .. 99% Zus ...",
   # where the values are half the round trip (RTT/2). Take the last full second.
-  dline=$(ddsperf -D 5 -i "$domain" ping size 64 2>/dev/null | grep ' 50% ' | tail -1 || true)
+  local dline half50 half99
+  dline=$(ddsperf -D 5 -i "$domain" ping size 64 "$1" 2>/dev/null | grep ' 50% ' | tail -1 || true)
   cleanup
   half50=$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' <<<"$dline")
   half99=$(sed -nE 's/.* 99% ([0-9.]+)us.*/\1/p' <<<"$dline")
   if [[ -n "$half50" ]]; then
-    echo "ddsperf cyclonedds->cyclonedds rtt/2 median_us=$half50 p99_us=$half99 (raw line: ${dline#*] })" | tee -a "$out"
-    awk -v a="$half50" -v b="$half99" 'BEGIN{printf "ddsperf cyclonedds->cyclonedds median_us=%.1f p99_us=%.1f (2 x rtt/2)\n", 2*a, 2*b}' | tee -a "$out"
+    echo "ddsperf-$1 cyclonedds->cyclonedds rtt/2 median_us=$half50 p99_us=$half99 (raw line: ${dline#*] })"
+    awk -v m="$1" -v a="$half50" -v b="$half99" \
+      'BEGIN{printf "ddsperf-%s cyclonedds->cyclonedds median_us=%.1f p99_us=%.1f (2 x rtt/2)\n", m, 2*a, 2*b}' | tee -a "$out"
   fi
+}
+if command -v ddsperf >/dev/null; then
+  ddsperf_run listener
+  ddsperf_run waitset
 fi
 
 # Ratios against the raw round trip of the same vendor.
@@ -79,9 +85,11 @@ awk '
   /^fbsched fastdds->fastdds/        { split($0, a, "median_us="); split(a[2], b, " "); ff = b[1]; split($0, c, "p99_us="); ff99 = c[2] + 0 }
   /^fbsched cyclonedds->cyclonedds/  { split($0, a, "median_us="); split(a[2], b, " "); cc = b[1]; split($0, c, "p99_us="); cc99 = c[2] + 0 }
   /^raw fastdds/                     { split($0, a, "median_us="); split(a[2], b, " "); rf = b[1]; split($0, c, "p99_us="); rf99 = c[2] + 0 }
-  /\(2 x rtt\/2\)/                   { split($0, a, "median_us="); split(a[2], b, " "); rc = b[1]; split($0, c, "p99_us="); rc99 = c[2] + 0 }
+  /^ddsperf-listener.*\(2 x rtt\/2\)/ { split($0, a, "median_us="); split(a[2], b, " "); rc = b[1]; split($0, c, "p99_us="); rc99 = c[2] + 0 }
+  /^ddsperf-waitset.*\(2 x rtt\/2\)/  { split($0, a, "median_us="); split(a[2], b, " "); rw = b[1]; split($0, c, "p99_us="); rw99 = c[2] + 0 }
   END {
     if (ff && rf) printf "ratio fbsched/raw fastdds: median %.2f, p99 %.2f\n", ff / rf, ff99 / rf99
-    if (cc && rc) printf "ratio fbsched/ddsperf cyclonedds: median %.2f, p99 %.2f\n", cc / rc, cc99 / rc99
+    if (cc && rc) printf "ratio fbsched/ddsperf-listener cyclonedds: median %.2f, p99 %.2f\n", cc / rc, cc99 / rc99
+    if (cc && rw) printf "ratio fbsched/ddsperf-waitset cyclonedds: median %.2f, p99 %.2f\n", cc / rw, cc99 / rw99
   }' "$out"
 rm -f "$out"
