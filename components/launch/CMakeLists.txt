@@ -1,1 +1,2 @@
-# fbsched-launch (in progress).
+add_executable(fbsched-launch main.cpp)
+target_link_libraries(fbsched-launch PRIVATE fbsched::launch fbsched::report fbsched::warnings)

@@ -1,0 +1,109 @@
+#pragma once
+// A deployment: which processes `fbsched-launch` starts, how, and when the run ends.
+// Plain data, read from YAML and validated up front, so that nothing starts
+// unless the whole file is right. No DDS here: the vendor is only a word that
+// is passed on to each component's command line.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"  // ConfigError: "file:line:col: key: message"
+
+namespace fbsched::launch {
+
+using config::ConfigError;
+
+/// Vendors a deployment may name. The launcher does not link them; it checks
+/// the spelling so that a typo fails before any process starts.
+[[nodiscard]] const std::vector<std::string>& known_vendors();
+
+/// How a process takes part in ending the run.
+enum class Until {
+  /// The run ends once every `Exit` process has exited 0.
+  Exit,
+  /// A server: it runs until the launcher stops it with SIGTERM at the end.
+  Stop,
+};
+
+struct ProcessSpec {
+  /// Unique; names the log file and is passed as `--id`.
+  std::string name;
+  /// `component:` value (runs `fbsched-<component>` from the bin dir); empty for `command:`.
+  std::string component;
+  /// Resolved executable: absolute path for components and for `command:`
+  /// entries with a slash, a bare name (looked up on PATH) otherwise.
+  std::string executable;
+  /// Arguments after the executable, variables substituted, fbsched arguments not yet added.
+  std::vector<std::string> args;
+  /// DDS vendor, after the deployment default and --dds-vendor.
+  std::string vendor;
+  /// Extra environment, on top of the launcher's own.
+  std::map<std::string, std::string> env;
+  Until until = Until::Exit;
+  /// Seconds after the run starts before this process is started.
+  double start_delay = 0.0;
+  /// Append `--dds-vendor V --domain N --id NAME` (default: true for components, false for commands).
+  bool fbsched_args = true;
+  /// Line of the entry in the deployment file, for messages.
+  int line = 0;
+};
+
+struct Deployment {
+  /// `name:`, or the file's stem.
+  std::string name;
+  /// File it was read from.
+  std::filesystem::path source;
+  /// Absolute directory of the file; relative paths in it are resolved against it.
+  std::filesystem::path deployment_dir;
+  /// Default vendor of every process.
+  std::string vendor = "fastdds";
+  /// DDS domain id, 0..232.
+  int domain = 0;
+  /// Absolute scenario path; empty when the deployment names none.
+  std::filesystem::path scenario;
+  /// Absolute output directory; logs go to `<out>/logs/<name>.log`.
+  std::filesystem::path out;
+  /// Absolute summary.json to print at the end; empty for none.
+  std::filesystem::path summary;
+  /// Wall-clock limit of the whole run [s]; nullopt for none.
+  std::optional<double> timeout;
+  std::vector<ProcessSpec> processes;
+};
+
+/// Command-line settings that win over the file.
+struct Overrides {
+  std::optional<int> domain;
+  /// Replaces every process's vendor.
+  std::optional<std::string> vendor;
+  /// Relative to the current directory.
+  std::optional<std::filesystem::path> out;
+  std::optional<double> timeout;
+};
+
+/// Reads and validates a deployment. `bin_dir` is where the component
+/// executables live (the launcher's own directory). Checks that every
+/// executable exists and is executable. Throws ConfigError naming the file,
+/// line and key; the message is one line.
+[[nodiscard]] Deployment load_deployment(const std::filesystem::path& file,
+                                         const std::filesystem::path& bin_dir,
+                                         const Overrides& overrides = {});
+/// The same from a string; `name` stands in for the file name in messages and
+/// `base_dir` for its directory.
+[[nodiscard]] Deployment parse_deployment(const std::string& yaml, const std::string& name,
+                                          const std::filesystem::path& base_dir,
+                                          const std::filesystem::path& bin_dir,
+                                          const Overrides& overrides = {});
+
+/// The full argv of a process: executable, args, then the fbsched arguments if enabled.
+[[nodiscard]] std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p);
+
+/// Log file of a process: `<out>/logs/<name>.log`.
+[[nodiscard]] std::filesystem::path log_file(const Deployment& d, const ProcessSpec& p);
+
+/// Quotes a word for a POSIX shell, only if it needs it (for --dry-run output).
+[[nodiscard]] std::string shell_quote(const std::string& word);
+
+}  // namespace fbsched::launch

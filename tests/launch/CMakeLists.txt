@@ -1,0 +1,14 @@
+# A scripted stand-in component; it lands in <build>/bin next to fbsched-launch,
+# so deployments can name it as `component: test-child`.
+add_executable(fbsched-test-child test_child.cpp)
+target_link_libraries(fbsched-test-child PRIVATE fbsched::warnings)
+
+add_executable(launch_tests deployment_test.cpp status_test.cpp launcher_test.cpp)
+target_link_libraries(launch_tests PRIVATE fbsched::launch GTest::gtest_main fbsched::warnings)
+add_dependencies(launch_tests fbsched-launch fbsched-test-child)
+target_compile_definitions(launch_tests PRIVATE
+  FBSCHED_LAUNCH_EXE="$<TARGET_FILE:fbsched-launch>"
+  FBSCHED_BIN_DIR="$<TARGET_FILE_DIR:fbsched-test-child>"
+  FBSCHED_LAUNCH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Each case starts and reaps its own processes; the timeout is a backstop for a hang.
+gtest_discover_tests(launch_tests PROPERTIES TIMEOUT 30 LABELS launch)

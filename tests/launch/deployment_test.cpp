@@ -1,0 +1,145 @@
+// Deployment parsing and validation, in process (no children started).
+#include <gtest/gtest.h>
+
+#include "fbsched/launch/deployment.hpp"
+
+namespace fbsched::launch {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kBin = FBSCHED_BIN_DIR;
+const fs::path kData = FBSCHED_LAUNCH_DATA;
+
+Deployment parse(const std::string& yaml, const Overrides& o = {}) {
+  return parse_deployment(yaml, "d.yaml", kData, kBin, o);
+}
+
+TEST(Deployment, DefaultsAreFilledIn) {
+  const Deployment d = parse("processes:\n  - name: a\n    component: test-child\n");
+  EXPECT_EQ(d.name, "d");  // the file's stem
+  EXPECT_EQ(d.vendor, "fastdds");
+  EXPECT_EQ(d.domain, 0);
+  EXPECT_EQ(d.out, fs::absolute("results/d").lexically_normal());
+  EXPECT_TRUE(d.summary.empty());
+  EXPECT_FALSE(d.timeout);
+  ASSERT_EQ(d.processes.size(), 1u);
+  const ProcessSpec& p = d.processes[0];
+  EXPECT_EQ(p.executable, (kBin / "fbsched-test-child").string());
+  EXPECT_EQ(p.until, Until::Exit);
+  EXPECT_EQ(p.vendor, "fastdds");
+  EXPECT_TRUE(p.fbsched_args);
+  EXPECT_EQ(p.line, 2);
+}
+
+TEST(Deployment, VariablesAreSubstituted) {
+  const Deployment d = parse(R"(
+name: demo
+domain: 17
+scenario: normal.yaml
+out: /tmp/fbsched-${name}-${domain}
+summary: ${out}/summary.json
+processes:
+  - name: s
+    component: test-child
+    args: [--scenario, "${scenario}", "${deployment_dir}", "$${literal}", "${name}x"]
+    env: {A: "${out}"}
+)");
+  EXPECT_EQ(d.scenario, kData / "normal.yaml");
+  EXPECT_EQ(d.out, fs::path("/tmp/fbsched-demo-17"));
+  EXPECT_EQ(d.summary, fs::path("/tmp/fbsched-demo-17/summary.json"));
+  EXPECT_EQ(d.processes[0].args, (std::vector<std::string>{"--scenario", (kData / "normal.yaml").string(),
+                                                           kData.string(), "${literal}", "demox"}));
+  EXPECT_EQ(d.processes[0].env.at("A"), "/tmp/fbsched-demo-17");
+}
+
+TEST(Deployment, OverridesWinAndReachTheVariables) {
+  Overrides o;
+  o.domain = 5;
+  o.vendor = "cyclonedds";
+  o.out = "/tmp/elsewhere";
+  o.timeout = 9.0;
+  const Deployment d = parse(R"(
+vendor: fastdds
+domain: 17
+out: x
+timeout: 100
+processes:
+  - {name: a, component: test-child, vendor: fastdds, args: ["${domain}", "${out}"]}
+)",
+                             o);
+  EXPECT_EQ(d.domain, 5);
+  EXPECT_EQ(d.out, fs::path("/tmp/elsewhere"));
+  EXPECT_EQ(d.timeout, 9.0);
+  EXPECT_EQ(d.processes[0].vendor, "cyclonedds");
+  EXPECT_EQ(d.processes[0].args, (std::vector<std::string>{"5", "/tmp/elsewhere"}));
+}
+
+TEST(Deployment, ProcessVendorOverridesTheDefault) {
+  const Deployment d = parse(R"(
+vendor: fastdds
+processes:
+  - {name: a, component: test-child, vendor: cyclonedds}
+  - {name: b, component: test-child}
+)");
+  EXPECT_EQ(d.processes[0].vendor, "cyclonedds");
+  EXPECT_EQ(d.processes[1].vendor, "fastdds");
+}
+
+TEST(Deployment, CommandLineAppendsTheFbschedArguments) {
+  const Deployment d = parse(R"(
+domain: 3
+processes:
+  - {name: sched, component: test-child, vendor: cyclonedds, args: [--policy, ffs], until: stop, start_delay: 0.5}
+  - {name: tool, command: [sh, -c, "true"]}
+  - {name: tool2, command: [sh], fbsched_args: true}
+)");
+  EXPECT_EQ(command_line(d, d.processes[0]),
+            (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs", "--dds-vendor",
+                                      "cyclonedds", "--domain", "3", "--id", "sched"}));
+  EXPECT_EQ(d.processes[0].until, Until::Stop);
+  EXPECT_DOUBLE_EQ(d.processes[0].start_delay, 0.5);
+  EXPECT_EQ(command_line(d, d.processes[1]), (std::vector<std::string>{"sh", "-c", "true"}));
+  EXPECT_EQ(command_line(d, d.processes[2]),
+            (std::vector<std::string>{"sh", "--dds-vendor", "fastdds", "--domain", "3", "--id", "tool2"}));
+  EXPECT_EQ(log_file(d, d.processes[0]), d.out / "logs" / "sched.log");
+}
+
+TEST(Deployment, RelativeCommandPathsAreResolvedAgainstTheDeployment) {
+  // kData holds no executable, so point at the bin dir relative to it.
+  const std::string rel = fs::relative(kBin / "fbsched-test-child", kData).string();
+  const Deployment d = parse("processes:\n  - {name: a, command: [\"" + rel + "\"]}\n");
+  EXPECT_EQ(d.processes[0].executable, (kBin / "fbsched-test-child").lexically_normal().string());
+}
+
+TEST(Deployment, ErrorsNameFileLineAndKey) {
+  try {
+    (void)parse("processes:\n  - name: a\n    component: test-child\n    until: later\n");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "d.yaml:4:12: processes[0].until: 'later' is not one of: exit, stop");
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.key(), "processes[0].until");
+  }
+}
+
+TEST(Deployment, OutMayNotUseALaterVariable) {
+  EXPECT_THROW((void)parse("out: ${out}/x\nprocesses:\n  - {name: a, component: test-child}\n"), ConfigError);
+}
+
+TEST(Deployment, ShippedTestDeploymentsLoad) {
+  for (const char* f : {"normal.yaml", "three.yaml", "fail.yaml", "stubborn.yaml", "grandchild.yaml", "timeout.yaml",
+                        "env.yaml", "crash.yaml", "server_fails.yaml"}) {
+    EXPECT_NO_THROW((void)load_deployment(kData / f, kBin)) << f;
+  }
+}
+
+TEST(ShellQuote, QuotesOnlyWhenNeeded) {
+  EXPECT_EQ(shell_quote("--domain"), "--domain");
+  EXPECT_EQ(shell_quote("/a/b.yaml"), "/a/b.yaml");
+  EXPECT_EQ(shell_quote("half way"), "'half way'");
+  EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
+  EXPECT_EQ(shell_quote(""), "''");
+}
+
+}  // namespace
+}  // namespace fbsched::launch
