@@ -128,7 +128,7 @@ TEST(Deployment, OutMayNotUseALaterVariable) {
 
 TEST(Deployment, ShippedTestDeploymentsLoad) {
   for (const char* f : {"normal.yaml", "three.yaml", "fail.yaml", "stubborn.yaml", "grandchild.yaml", "timeout.yaml",
-                        "env.yaml", "crash.yaml", "server_fails.yaml"}) {
+                        "env.yaml", "crash.yaml", "server_fails.yaml", "flood.yaml"}) {
     EXPECT_NO_THROW((void)load_deployment(kData / f, kBin)) << f;
   }
 }

@@ -202,6 +202,42 @@ TEST_F(LauncherTest, ArgumentsEnvironmentAndCommands) {
   EXPECT_EQ(late[2], (out() / "late.txt").string());
   EXPECT_EQ(late[3], "FBSCHED_TEST_VAR=(unset)");
   EXPECT_EQ(log("shell"), "hello from sh\n" + out().string() + "\n");
+  EXPECT_GE(l->elapsed(), 0.3);  // `late` has start_delay 0.3
+}
+
+TEST_F(LauncherTest, LogKeepsEveryLineOfAFastTalker) {
+  auto l = launch("flood.yaml");
+  ASSERT_EQ(l->wait(), 0) << l->err();
+  const auto lines = lines_of(log("talker"));
+  ASSERT_EQ(lines.size(), 100001u);
+  EXPECT_EQ(lines[99999], "line 99999 of a long log");
+  EXPECT_EQ(lines.back(), "no newline at the end");
+  EXPECT_EQ(lines_of(log("stderr")), (std::vector<std::string>{"to stderr"}));
+}
+
+TEST_F(LauncherTest, ProgramThatCannotBeExecutedIsReported) {
+  const fs::path prog = tmp_.path() / "not-a-program";
+  std::ofstream(prog) << "\x7f" "ELF but not really";
+  fs::permissions(prog, fs::perms::owner_all);
+  const fs::path file = tmp_.path() / "d.yaml";
+  std::ofstream(file) << "processes:\n  - {name: server, component: test-child, until: stop, args: [pidfile, \"${out}/s.pid\", wait]}\n"
+                         "  - {name: broken, command: [./not-a-program], start_delay: 0.2}\n";
+  Launcher l(tmp_.path(), {file.string(), "--out", out().string()});
+  EXPECT_EQ(l.wait(), 1);
+  EXPECT_NE(l.err().find("process 'broken': cannot execute " + prog.string() + ": Exec format error"), std::string::npos)
+      << l.err();
+  expect_gone(wait_pids(out() / "s.pid", 1));
+}
+
+TEST_F(LauncherTest, SecondSigintSkipsTheGrace) {
+  auto l = launch("stubborn.yaml", {"--grace", "20"});
+  const pid_t server = wait_pids(out() / "server.pid", 1).at(0);
+  ASSERT_EQ(::kill(l->pid(), SIGINT), 0);
+  std::this_thread::sleep_for(200ms);
+  ASSERT_EQ(::kill(l->pid(), SIGINT), 0);
+  EXPECT_EQ(l->wait(5000ms), 130);
+  EXPECT_LT(l->elapsed(), 3.0);
+  expect_gone({server});
 }
 
 TEST_F(LauncherTest, VendorOptionOverridesEveryProcess) {

@@ -165,8 +165,9 @@ class Console {
   void event(double wall, const Child& c) {
     if (mode_ != DisplayMode::Lines) return;
     std::string s = "[" + fmt("%6.1f", wall) + "s] " + c.spec->name + " (pid " + std::to_string(c.pid) + "): " + c.state;
-    if (c.has_vt) s += " t=" + fmt("%.3f", c.vt);
-    if (!c.message.empty()) s += "  " + printable(c.message);
+    // After exit the last status message is stale; the exit status says it all.
+    if (c.has_vt && !c.reaped) s += " t=" + fmt("%.3f", c.vt);
+    if (!c.message.empty() && !c.reaped) s += "  " + printable(c.message);
     write_all(STDOUT_FILENO, s + "\n");
   }
 
