@@ -38,7 +38,8 @@ double parse_seconds(const std::string& opt, const std::string& s, bool allow_ze
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc{} || p != s.data() + s.size() || !std::isfinite(v))
     throw UsageError(opt + ": '" + s + "' is not a number of seconds");
-  if (v < 0.0 || (!allow_zero && v == 0.0)) throw UsageError(opt + ": must be " + (allow_zero ? ">= 0" : "> 0"));
+  if (v < 0.0 || (!allow_zero && v == 0.0))
+    throw UsageError(opt + ": must be " + (allow_zero ? ">= 0" : "> 0"));
   return v;
 }
 
@@ -86,7 +87,8 @@ Cli parse_cli(const std::vector<std::string>& argv) {
         known = known || k == v;
         list += (list.empty() ? "" : ", ") + k;
       }
-      if (!known) throw UsageError("--dds-vendor: unknown vendor '" + v + "' (available: " + list + ")");
+      if (!known)
+        throw UsageError("--dds-vendor: unknown vendor '" + v + "' (available: " + list + ")");
       cli.overrides.vendor = v;
     } else if (a == "--out") {
       const std::string v = value();
@@ -103,7 +105,8 @@ Cli parse_cli(const std::vector<std::string>& argv) {
     }
   }
   if (cli.help) return cli;
-  if (positional.size() != 1) throw UsageError(positional.empty() ? "missing DEPLOYMENT.yaml" : "give one deployment file");
+  if (positional.size() != 1)
+    throw UsageError(positional.empty() ? "missing DEPLOYMENT.yaml" : "give one deployment file");
   cli.deployment = positional.front();
   return cli;
 }
@@ -117,20 +120,22 @@ fs::path bin_dir(const char* argv0) {
 }
 
 void print_dry_run(const launch::Deployment& d) {
-  std::cout << "# deployment " << d.name << " (" << d.source.string() << "): domain " << d.domain << ", out "
-            << d.out.string();
+  std::cout << "# deployment " << d.name << " (" << d.source.string() << "): domain " << d.domain
+            << ", out " << d.out.string();
   if (d.timeout) std::cout << ", timeout " << *d.timeout << " s";
   if (!d.summary.empty()) std::cout << ", summary " << d.summary.string();
   std::cout << "\n";
   for (const auto& p : d.processes) {
-    std::cout << "# " << p.name << ": vendor " << p.vendor << ", until " << (p.until == launch::Until::Exit ? "exit" : "stop")
-              << ", start_delay " << p.start_delay << " s, log " << launch::log_file(d, p).string() << "\n";
+    std::cout << "# " << p.name << ": vendor " << p.vendor << ", until "
+              << (p.until == launch::Until::Exit ? "exit" : "stop") << ", start_delay "
+              << p.start_delay << " s, log " << launch::log_file(d, p).string() << "\n";
     std::string line;
     if (!p.env.empty()) {
       line = "env";
       for (const auto& [k, v] : p.env) line += " " + launch::shell_quote(k + "=" + v);
     }
-    for (const auto& w : launch::command_line(d, p)) line += (line.empty() ? "" : " ") + launch::shell_quote(w);
+    for (const auto& w : launch::command_line(d, p))
+      line += (line.empty() ? "" : " ") + launch::shell_quote(w);
     std::cout << line << "\n";
   }
 }
@@ -145,7 +150,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     // Step 1: read and check everything before anything starts.
-    const launch::Deployment d = launch::load_deployment(cli.deployment, bin_dir(argv[0]), cli.overrides);
+    const launch::Deployment d =
+        launch::load_deployment(cli.deployment, bin_dir(argv[0]), cli.overrides);
     if (cli.dry_run) {
       print_dry_run(d);
       return 0;
@@ -162,7 +168,8 @@ int main(int argc, char** argv) {
       if (fs::exists(d.summary, ec)) {
         fbsched::report::print_run(std::cout, fbsched::report::read_summary(d.summary));
       } else {
-        std::cerr << "fbsched-launch: no results table: " << d.summary.string() << " was not written\n";
+        std::cerr << "fbsched-launch: no results table: " << d.summary.string()
+                  << " was not written\n";
       }
     }
     return 0;

@@ -1,7 +1,7 @@
 // Deployment parsing and validation, in process (no children started).
-#include <gtest/gtest.h>
-
 #include "fbsched/launch/deployment.hpp"
+
+#include <gtest/gtest.h>
 
 namespace fbsched::launch {
 namespace {
@@ -47,8 +47,9 @@ processes:
   EXPECT_EQ(d.scenario, kData / "normal.yaml");
   EXPECT_EQ(d.out, fs::path("/tmp/fbsched-demo-17"));
   EXPECT_EQ(d.summary, fs::path("/tmp/fbsched-demo-17/summary.json"));
-  EXPECT_EQ(d.processes[0].args, (std::vector<std::string>{"--scenario", (kData / "normal.yaml").string(),
-                                                           kData.string(), "${literal}", "demox"}));
+  EXPECT_EQ(d.processes[0].args,
+            (std::vector<std::string>{"--scenario", (kData / "normal.yaml").string(),
+                                      kData.string(), "${literal}", "demox"}));
   EXPECT_EQ(d.processes[0].env.at("A"), "/tmp/fbsched-demo-17");
 }
 
@@ -93,14 +94,16 @@ processes:
   - {name: tool, command: [sh, -c, "true"]}
   - {name: tool2, command: [sh], fbsched_args: true}
 )");
-  EXPECT_EQ(command_line(d, d.processes[0]),
-            (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs", "--dds-vendor",
-                                      "cyclonedds", "--domain", "3", "--id", "sched"}));
+  EXPECT_EQ(
+      command_line(d, d.processes[0]),
+      (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs",
+                                "--dds-vendor", "cyclonedds", "--domain", "3", "--id", "sched"}));
   EXPECT_EQ(d.processes[0].until, Until::Stop);
   EXPECT_DOUBLE_EQ(d.processes[0].start_delay, 0.5);
   EXPECT_EQ(command_line(d, d.processes[1]), (std::vector<std::string>{"sh", "-c", "true"}));
   EXPECT_EQ(command_line(d, d.processes[2]),
-            (std::vector<std::string>{"sh", "--dds-vendor", "fastdds", "--domain", "3", "--id", "tool2"}));
+            (std::vector<std::string>{"sh", "--dds-vendor", "fastdds", "--domain", "3", "--id",
+                                      "tool2"}));
   EXPECT_EQ(log_file(d, d.processes[0]), d.out / "logs" / "sched.log");
 }
 
@@ -123,12 +126,14 @@ TEST(Deployment, ErrorsNameFileLineAndKey) {
 }
 
 TEST(Deployment, OutMayNotUseALaterVariable) {
-  EXPECT_THROW((void)parse("out: ${out}/x\nprocesses:\n  - {name: a, component: test-child}\n"), ConfigError);
+  EXPECT_THROW((void)parse("out: ${out}/x\nprocesses:\n  - {name: a, component: test-child}\n"),
+               ConfigError);
 }
 
 TEST(Deployment, ShippedTestDeploymentsLoad) {
-  for (const char* f : {"normal.yaml", "three.yaml", "fail.yaml", "stubborn.yaml", "grandchild.yaml", "timeout.yaml",
-                        "env.yaml", "crash.yaml", "server_fails.yaml", "flood.yaml"}) {
+  for (const char* f :
+       {"normal.yaml", "three.yaml", "fail.yaml", "stubborn.yaml", "grandchild.yaml",
+        "timeout.yaml", "env.yaml", "crash.yaml", "server_fails.yaml", "flood.yaml"}) {
     EXPECT_NO_THROW((void)load_deployment(kData / f, kBin)) << f;
   }
 }

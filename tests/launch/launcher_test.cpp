@@ -16,13 +16,16 @@ class LauncherTest : public ::testing::Test {
   void TearDown() override { reap_orphans(); }
 
   // Runs a shipped deployment with --out in this test's directory.
-  std::unique_ptr<Launcher> launch(const std::string& deployment, std::vector<std::string> extra = {}) {
+  std::unique_ptr<Launcher> launch(const std::string& deployment,
+                                   std::vector<std::string> extra = {}) {
     std::vector<std::string> args{(kData / deployment).string(), "--out", out().string()};
     args.insert(args.end(), extra.begin(), extra.end());
     return std::make_unique<Launcher>(tmp_.path(), args);
   }
   [[nodiscard]] fs::path out() const { return tmp_.path() / "out"; }
-  [[nodiscard]] std::string log(const std::string& name) const { return slurp(out() / "logs" / (name + ".log")); }
+  [[nodiscard]] std::string log(const std::string& name) const {
+    return slurp(out() / "logs" / (name + ".log"));
+  }
 
   TempDir tmp_;
 };
@@ -35,12 +38,17 @@ TEST_F(LauncherTest, RunEndsWhenExitProcessesFinishAndServersGetSigterm) {
   ASSERT_EQ(pids.size(), 1u);
   ASSERT_EQ(worker.size(), 1u);
   // The server stopped through its SIGTERM handler, not by being killed.
-  EXPECT_NE(log("server").find("@status stopping 0 got SIGTERM"), std::string::npos) << log("server");
+  EXPECT_NE(log("server").find("@status stopping 0 got SIGTERM"), std::string::npos)
+      << log("server");
   EXPECT_NE(log("worker").find("@status running 0.5 half way"), std::string::npos);
   // A line per state change, then the results table from summary.json.
   const std::string o = l->out();
-  EXPECT_NE(o.find("server (pid " + std::to_string(pids[0]) + "): ready t=0.000"), std::string::npos) << o;
-  EXPECT_NE(o.find("worker (pid " + std::to_string(worker[0]) + "): running t=0.500  half way"), std::string::npos) << o;
+  EXPECT_NE(o.find("server (pid " + std::to_string(pids[0]) + "): ready t=0.000"),
+            std::string::npos)
+      << o;
+  EXPECT_NE(o.find("worker (pid " + std::to_string(worker[0]) + "): running t=0.500  half way"),
+            std::string::npos)
+      << o;
   EXPECT_NE(o.find("fbsched simulate: scenario launch-test, policy ffs"), std::string::npos) << o;
   EXPECT_EQ(l->err(), "");
   expect_gone({pids[0], worker[0]});
@@ -84,7 +92,8 @@ TEST_P(KillOne, KillingAnyComponentStopsTheRestAndNamesIt) {
   expect_gone(all);
 }
 
-INSTANTIATE_TEST_SUITE_P(EachComponent, KillOne, ::testing::Values("plant", "executor", "scheduler"));
+INSTANTIATE_TEST_SUITE_P(EachComponent, KillOne,
+                         ::testing::Values("plant", "executor", "scheduler"));
 
 TEST_F(LauncherTest, NonZeroExitIsReportedWithTheLastLinesOfTheLog) {
   auto l = launch("fail.yaml");
@@ -93,7 +102,9 @@ TEST_F(LauncherTest, NonZeroExitIsReportedWithTheLastLinesOfTheLog) {
   const auto server = wait_pids(out() / "server.pid", 1);
   ASSERT_EQ(worker.size(), 1u);
   const std::string e = l->err();
-  EXPECT_NE(e.find("component 'worker' (pid " + std::to_string(worker[0]) + ") exited with status 3"), std::string::npos)
+  EXPECT_NE(
+      e.find("component 'worker' (pid " + std::to_string(worker[0]) + ") exited with status 3"),
+      std::string::npos)
       << e;
   EXPECT_NE(e.find("  | first line"), std::string::npos) << e;
   EXPECT_NE(e.find("  | boom: the plant diverged"), std::string::npos) << e;
@@ -122,11 +133,13 @@ TEST_F(LauncherTest, ServerFailingOnItsOwnEndsTheRun) {
 TEST_F(LauncherTest, SigintIsForwardedAndExits130) {
   auto l = launch("three.yaml");
   std::vector<pid_t> all;
-  for (const char* name : {"plant", "executor", "scheduler"}) all.push_back(wait_pids(out() / (std::string(name) + ".pid"), 1).at(0));
+  for (const char* name : {"plant", "executor", "scheduler"})
+    all.push_back(wait_pids(out() / (std::string(name) + ".pid"), 1).at(0));
   ASSERT_EQ(::kill(l->pid(), SIGINT), 0);
   EXPECT_EQ(l->wait(), 130);
   EXPECT_NE(l->err().find("got SIGINT"), std::string::npos) << l->err();
-  for (const char* name : {"plant", "executor", "scheduler"}) EXPECT_NE(log(name).find("got SIGTERM"), std::string::npos) << name;
+  for (const char* name : {"plant", "executor", "scheduler"})
+    EXPECT_NE(log(name).find("got SIGTERM"), std::string::npos) << name;
   expect_gone(all);
 }
 
@@ -144,7 +157,8 @@ TEST_F(LauncherTest, ChildIgnoringSigtermIsKilledAfterTheGrace) {
   EXPECT_EQ(l->wait(), 1);
   const pid_t server = wait_pids(out() / "server.pid", 1).at(0);
   const std::string e = l->err();
-  EXPECT_NE(e.find("component 'server' (pid " + std::to_string(server) + ") did not stop within 0.5 s of SIGTERM"),
+  EXPECT_NE(e.find("component 'server' (pid " + std::to_string(server) +
+                   ") did not stop within 0.5 s of SIGTERM"),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("did not stop cleanly"), std::string::npos) << e;
@@ -167,7 +181,8 @@ TEST_F(LauncherTest, GrandchildrenDieWithTheirGroup) {
 TEST_F(LauncherTest, TimeoutStopsEverything) {
   auto l = launch("timeout.yaml");
   EXPECT_EQ(l->wait(), 1);
-  EXPECT_NE(l->err().find("timeout: the run did not finish within 0.5 s"), std::string::npos) << l->err();
+  EXPECT_NE(l->err().find("timeout: the run did not finish within 0.5 s"), std::string::npos)
+      << l->err();
   EXPECT_LT(l->elapsed(), 3.0);
   expect_gone(wait_pids(out() / "worker.pid", 1));
 }
@@ -181,7 +196,8 @@ TEST_F(LauncherTest, TimeoutOptionOverridesTheFile) {
 TEST_F(LauncherTest, KillingTheLauncherKillsItsChildren) {
   auto l = launch("three.yaml");
   std::vector<pid_t> all;
-  for (const char* name : {"plant", "executor", "scheduler"}) all.push_back(wait_pids(out() / (std::string(name) + ".pid"), 1).at(0));
+  for (const char* name : {"plant", "executor", "scheduler"})
+    all.push_back(wait_pids(out() / (std::string(name) + ".pid"), 1).at(0));
   ASSERT_EQ(::kill(l->pid(), SIGKILL), 0);
   EXPECT_EQ(l->wait(), 1000 + SIGKILL);
   // PR_SET_PDEATHSIG: the children get SIGKILL; they come to this process to be reaped.
@@ -193,9 +209,10 @@ TEST_F(LauncherTest, ArgumentsEnvironmentAndCommands) {
   ASSERT_EQ(l->wait(), 0) << l->err();
   const auto dump = lines_of(slurp(out() / "dump.txt"));
   ASSERT_EQ(dump.size(), 10u) << slurp(out() / "dump.txt");
-  EXPECT_EQ(std::vector<std::string>(dump.begin() + 1, dump.end()),
-            (std::vector<std::string>{"dump", (out() / "dump.txt").string(), "--dds-vendor", "cyclonedds", "--domain",
-                                      "42", "--id", "dumper", "FBSCHED_TEST_VAR=env-42"}));
+  EXPECT_EQ(
+      std::vector<std::string>(dump.begin() + 1, dump.end()),
+      (std::vector<std::string>{"dump", (out() / "dump.txt").string(), "--dds-vendor", "cyclonedds",
+                                "--domain", "42", "--id", "dumper", "FBSCHED_TEST_VAR=env-42"}));
   // fbsched_args: false, so nothing appended.
   const auto late = lines_of(slurp(out() / "late.txt"));
   ASSERT_EQ(late.size(), 4u);
@@ -217,14 +234,18 @@ TEST_F(LauncherTest, LogKeepsEveryLineOfAFastTalker) {
 
 TEST_F(LauncherTest, ProgramThatCannotBeExecutedIsReported) {
   const fs::path prog = tmp_.path() / "not-a-program";
-  std::ofstream(prog) << "\x7f" "ELF but not really";
+  std::ofstream(prog) << "\x7f"
+                         "ELF but not really";
   fs::permissions(prog, fs::perms::owner_all);
   const fs::path file = tmp_.path() / "d.yaml";
-  std::ofstream(file) << "processes:\n  - {name: server, component: test-child, until: stop, args: [pidfile, \"${out}/s.pid\", wait]}\n"
+  std::ofstream(file) << "processes:\n  - {name: server, component: test-child, until: stop, args: "
+                         "[pidfile, \"${out}/s.pid\", wait]}\n"
                          "  - {name: broken, command: [./not-a-program], start_delay: 0.2}\n";
   Launcher l(tmp_.path(), {file.string(), "--out", out().string()});
   EXPECT_EQ(l.wait(), 1);
-  EXPECT_NE(l.err().find("process 'broken': cannot execute " + prog.string() + ": Exec format error"), std::string::npos)
+  EXPECT_NE(
+      l.err().find("process 'broken': cannot execute " + prog.string() + ": Exec format error"),
+      std::string::npos)
       << l.err();
   expect_gone(wait_pids(out() / "s.pid", 1));
 }
@@ -251,7 +272,8 @@ TEST_F(LauncherTest, DryRunPrintsCommandLinesAndStartsNothing) {
   ASSERT_EQ(l->wait(), 0) << l->err();
   const std::string o = l->out();
   const std::string child = (fs::path(FBSCHED_BIN_DIR) / "fbsched-test-child").string();
-  EXPECT_NE(o.find(child + " pidfile " + (out() / "server.pid").string() + " status ready 0 - wait --dds-vendor fastdds "
+  EXPECT_NE(o.find(child + " pidfile " + (out() / "server.pid").string() +
+                   " status ready 0 - wait --dds-vendor fastdds "
                    "--domain 42 --id server\n"),
             std::string::npos)
       << o;
@@ -283,9 +305,12 @@ const BadCase kBad[] = {
     {"ArgsNotAList", "processes:\n  - name: a\n    component: test-child\n    args: --x\n",
      R"(bad\.yaml:4:11: processes\[0\]\.args: expected a list of strings)"},
     {"MissingProcesses", "name: x\n", R"(bad\.yaml:1:1: processes: missing key)"},
-    {"EmptyProcesses", "processes: []\n", R"(bad\.yaml:1:12: processes: must list at least one process)"},
-    {"MissingName", "processes:\n  - component: test-child\n", R"(bad\.yaml:2:5: processes\[0\]\.name: missing key)"},
-    {"MissingComponent", "processes:\n  - name: a\n", R"(bad\.yaml:2:5: processes\[0\]: missing key 'component' \(or 'command'\))"},
+    {"EmptyProcesses", "processes: []\n",
+     R"(bad\.yaml:1:12: processes: must list at least one process)"},
+    {"MissingName", "processes:\n  - component: test-child\n",
+     R"(bad\.yaml:2:5: processes\[0\]\.name: missing key)"},
+    {"MissingComponent", "processes:\n  - name: a\n",
+     R"(bad\.yaml:2:5: processes\[0\]: missing key 'component' \(or 'command'\))"},
     {"BothComponentAndCommand", "processes:\n  - {name: a, component: test-child, command: [ls]}\n",
      R"(bad\.yaml:2:.*: processes\[0\]\.command: give either 'component' or 'command', not both)"},
     {"DuplicateName",
@@ -295,11 +320,14 @@ const BadCase kBad[] = {
      R"(bad\.yaml:1:9: vendor: unknown vendor 'opendds' \(available: fastdds, cyclonedds\))"},
     {"UnknownProcessVendor", "processes:\n  - {name: a, component: test-child, vendor: rti}\n",
      R"(bad\.yaml:2:.*: processes\[0\]\.vendor: unknown vendor 'rti')"},
-    {"UnknownVariable", "processes:\n  - {name: a, component: test-child, args: [\"${outdir}/x\"]}\n",
+    {"UnknownVariable",
+     "processes:\n  - {name: a, component: test-child, args: [\"${outdir}/x\"]}\n",
      R"(bad\.yaml:2:.*: processes\[0\]\.args\[0\]: unknown variable \$\{outdir\})"},
-    {"ScenarioVariableWithoutScenario", "processes:\n  - {name: a, component: test-child, args: [\"${scenario}\"]}\n",
+    {"ScenarioVariableWithoutScenario",
+     "processes:\n  - {name: a, component: test-child, args: [\"${scenario}\"]}\n",
      R"(processes\[0\]\.args\[0\]: \$\{scenario\} is used but the deployment names no 'scenario')"},
-    {"MissingScenarioFile", "scenario: nope.yaml\nprocesses:\n  - {name: a, component: test-child}\n",
+    {"MissingScenarioFile",
+     "scenario: nope.yaml\nprocesses:\n  - {name: a, component: test-child}\n",
      R"(bad\.yaml:1:11: scenario: scenario file .*/nope\.yaml not found)"},
     {"MissingExecutable", "processes:\n  - {name: plant, component: plant-that-is-not-built}\n",
      R"(bad\.yaml:2:.*: processes\[0\]\.component: component 'plant-that-is-not-built': executable .*/fbsched-plant-that-is-not-built not found)"},
@@ -311,7 +339,8 @@ const BadCase kBad[] = {
      R"(bad\.yaml:1:9: domain: must lie in 0\.\.232)"},
     {"NegativeDelay", "processes:\n  - {name: a, component: test-child, start_delay: -1}\n",
      R"(processes\[0\]\.start_delay: must be >= 0 seconds)"},
-    {"BadTimeout", "timeout: 0\nprocesses:\n  - {name: a, component: test-child}\n", R"(bad\.yaml:1:10: timeout: must be > 0)"},
+    {"BadTimeout", "timeout: 0\nprocesses:\n  - {name: a, component: test-child}\n",
+     R"(bad\.yaml:1:10: timeout: must be > 0)"},
     {"BadProcessName", "processes:\n  - {name: ../a, component: test-child}\n",
      R"(processes\[0\]\.name: '\.\./a' is not a valid process name)"},
     {"MalformedYaml", "processes:\n  - name: [a\n", R"(bad\.yaml:[0-9]+:[0-9]+: malformed YAML)"},
@@ -320,7 +349,9 @@ const BadCase kBad[] = {
 };
 
 // Names the case in test output instead of dumping its bytes.
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class BadDeployment : public LauncherTest, public ::testing::WithParamInterface<BadCase> {};
 
@@ -331,7 +362,8 @@ TEST_P(BadDeployment, GivesOneLineErrorAndExit2) {
   EXPECT_EQ(l.wait(), 2);
   const auto err = lines_of(l.err());
   ASSERT_EQ(err.size(), 1u) << l.err();
-  EXPECT_TRUE(std::regex_search(err[0], std::regex(std::string("^fbsched-launch: .*") + GetParam().pattern)))
+  EXPECT_TRUE(std::regex_search(
+      err[0], std::regex(std::string("^fbsched-launch: .*") + GetParam().pattern)))
       << err[0] << "\n  !~ " << GetParam().pattern;
   EXPECT_FALSE(fs::exists(out())) << "nothing may start for a bad deployment";
 }
@@ -346,9 +378,13 @@ TEST_F(LauncherTest, MissingDeploymentFileExits2) {
 }
 
 TEST_F(LauncherTest, BadOptionsExit2WithUsage) {
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{}, {"a.yaml", "b.yaml"}, {"a.yaml", "--grace"}, {"a.yaml", "--dds-vendor", "rti"},
-        {"a.yaml", "--domain", "-1"}, {"a.yaml", "--timeout", "0"}, {"a.yaml", "--frobnicate"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{},
+                                               {"a.yaml", "b.yaml"},
+                                               {"a.yaml", "--grace"},
+                                               {"a.yaml", "--dds-vendor", "rti"},
+                                               {"a.yaml", "--domain", "-1"},
+                                               {"a.yaml", "--timeout", "0"},
+                                               {"a.yaml", "--frobnicate"}}) {
     Launcher l(tmp_.path(), args);
     EXPECT_EQ(l.wait(), 2) << ::testing::PrintToString(args);
     EXPECT_NE(l.err().find("usage: fbsched-launch"), std::string::npos) << l.err();

@@ -1,10 +1,10 @@
 // The status protocol, the live display and wait-status wording: pure functions.
+#include "fbsched/launch/status.hpp"
+
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 
-#include <gtest/gtest.h>
-
-#include "fbsched/launch/status.hpp"
 #include "fbsched/launch/supervisor.hpp"
 
 namespace fbsched::launch {
@@ -27,8 +27,8 @@ TEST(StatusLine, MessageIsOptionalAndTrimmed) {
 }
 
 TEST(StatusLine, EveryStateRoundTrips) {
-  for (const State st : {State::Starting, State::Ready, State::Running, State::Degraded, State::Stopping, State::Stopped,
-                         State::Failed}) {
+  for (const State st : {State::Starting, State::Ready, State::Running, State::Degraded,
+                         State::Stopping, State::Stopped, State::Failed}) {
     const auto s = parse_status("@status " + std::string(to_string(st)) + " 0");
     ASSERT_TRUE(s) << to_string(st);
     EXPECT_EQ(s->state, st);
@@ -36,9 +36,9 @@ TEST(StatusLine, EveryStateRoundTrips) {
 }
 
 TEST(StatusLine, OrdinaryAndMalformedLinesAreNotStatus) {
-  for (const char* l : {"", "hello", "@statusrunning 1", "@status", "@status running", "@status sleeping 1",
-                        "@status running one", "@status running nan", "@status running inf", "@status running 1x",
-                        "  info: @status running 1"}) {
+  for (const char* l : {"", "hello", "@statusrunning 1", "@status", "@status running",
+                        "@status sleeping 1", "@status running one", "@status running nan",
+                        "@status running inf", "@status running 1x", "  info: @status running 1"}) {
     EXPECT_FALSE(parse_status(l)) << l;
   }
 }
@@ -46,12 +46,14 @@ TEST(StatusLine, OrdinaryAndMalformedLinesAreNotStatus) {
 TEST(WaitStatus, DescribesExitAndSignal) {
   EXPECT_EQ(describe_wait_status(3 << 8), "exited with status 3");
   EXPECT_EQ(describe_wait_status(SIGKILL), "was killed by signal 9 (Killed)");
-  EXPECT_EQ(describe_wait_status(SIGSEGV | 0x80), "was killed by signal 11 (Segmentation fault), core dumped");
+  EXPECT_EQ(describe_wait_status(SIGSEGV | 0x80),
+            "was killed by signal 11 (Segmentation fault), core dumped");
 }
 
 TEST(LiveDisplay, RowsShowProcessStateAndFitTheWidth) {
-  const std::vector<ProcessView> rows{{"scheduler", 1234, "cyclonedds", "running", 1.5, true, "policy ffs"},
-                                      {"logger", 0, "fastdds", "pending", 0.0, false, std::string(200, 'x')}};
+  const std::vector<ProcessView> rows{
+      {"scheduler", 1234, "cyclonedds", "running", 1.5, true, "policy ffs"},
+      {"logger", 0, "fastdds", "pending", 0.0, false, std::string(200, 'x')}};
   const auto lines = render_display("paper-mixed", 2.3, rows, 80);
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_NE(lines[0].find("paper-mixed"), std::string::npos);
@@ -64,7 +66,8 @@ TEST(LiveDisplay, RowsShowProcessStateAndFitTheWidth) {
 }
 
 TEST(LiveDisplay, ControlCharactersAreReplaced) {
-  const auto lines = render_display("d", 0.0, {{"a", 1, "fastdds", "running", 0.0, true, "bad\x1b[2Jesc"}}, 200);
+  const auto lines =
+      render_display("d", 0.0, {{"a", 1, "fastdds", "running", 0.0, true, "bad\x1b[2Jesc"}}, 200);
   EXPECT_EQ(lines[2].find('\x1b'), std::string::npos);
 }
 

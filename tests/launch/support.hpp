@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for the launcher tests: run fbsched-launch as a child, wait with a
 // deadline, read pid files, and check that processes are gone.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -13,8 +14,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace fbsched::launch::test {
 
@@ -43,7 +42,8 @@ class TempDir {
     std::string name = std::string(info->test_suite_name()) + "." + info->name();
     for (char& c : name)
       if (c == '/') c = '_';
-    path_ = fs::temp_directory_path() / ("fbsched-launch-" + std::to_string(::getpid()) + "-" + name);
+    path_ =
+        fs::temp_directory_path() / ("fbsched-launch-" + std::to_string(::getpid()) + "-" + name);
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -61,7 +61,9 @@ class TempDir {
 
 // Orphans of a launcher killed with SIGKILL are re-parented to this process
 // (a subreaper), so reap_orphans() can collect them instead of init.
-inline void become_subreaper() { ::prctl(PR_SET_CHILD_SUBREAPER, 1); }
+inline void become_subreaper() {
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+}
 
 inline void reap_orphans() {
   int st = 0;
@@ -72,7 +74,8 @@ inline void reap_orphans() {
 // fbsched-launch running as a child of the test, stdout/stderr into files.
 class Launcher {
  public:
-  Launcher(const fs::path& dir, const std::vector<std::string>& args) : out_(dir / "launch.out"), err_(dir / "launch.err") {
+  Launcher(const fs::path& dir, const std::vector<std::string>& args)
+      : out_(dir / "launch.out"), err_(dir / "launch.err") {
     std::vector<std::string> argv{FBSCHED_LAUNCH_EXE};
     argv.insert(argv.end(), args.begin(), args.end());
     std::vector<char*> cargv;
@@ -81,7 +84,8 @@ class Launcher {
     start_ = std::chrono::steady_clock::now();
     pid_ = ::fork();
     if (pid_ == 0) {
-      if (!std::freopen(out_.c_str(), "w", stdout) || !std::freopen(err_.c_str(), "w", stderr)) ::_exit(126);
+      if (!std::freopen(out_.c_str(), "w", stdout) || !std::freopen(err_.c_str(), "w", stderr))
+        ::_exit(126);
       ::execv(cargv[0], cargv.data());
       ::_exit(127);
     }
@@ -112,7 +116,9 @@ class Launcher {
         return 1000 + WTERMSIG(st);  // so a signal death never looks like an exit code
       }
       if (std::chrono::steady_clock::now() > deadline) {
-        ADD_FAILURE() << "fbsched-launch did not finish within " << limit.count() << " ms\nstderr:\n" << err();
+        ADD_FAILURE() << "fbsched-launch did not finish within " << limit.count()
+                      << " ms\nstderr:\n"
+                      << err();
         return -1;
       }
       std::this_thread::sleep_for(10ms);
@@ -132,7 +138,8 @@ class Launcher {
 };
 
 // Waits until `file` holds at least `n` pids (one per line).
-inline std::vector<pid_t> wait_pids(const fs::path& file, std::size_t n, std::chrono::milliseconds limit = 5000ms) {
+inline std::vector<pid_t> wait_pids(const fs::path& file, std::size_t n,
+                                    std::chrono::milliseconds limit = 5000ms) {
   const auto deadline = std::chrono::steady_clock::now() + limit;
   for (;;) {
     std::vector<pid_t> pids;
@@ -145,7 +152,9 @@ inline std::vector<pid_t> wait_pids(const fs::path& file, std::size_t n, std::ch
   }
 }
 
-inline bool is_gone(pid_t pid) { return ::kill(pid, 0) != 0 && errno == ESRCH; }
+inline bool is_gone(pid_t pid) {
+  return ::kill(pid, 0) != 0 && errno == ESRCH;
+}
 
 // Every pid must be gone (not even a zombie). With reap, orphans handed to
 // this process are reaped first, for the case where the launcher itself was killed.

@@ -14,10 +14,10 @@
 //   crash                 abort() (SIGABRT)
 //   ignore-term           ignore SIGTERM from now on
 //   term-exit N           on SIGTERM, exit with status N (default 0)
-//   grandchild PATH       fork a grandchild in this process group that writes its pid to PATH and waits
-//   grandchild-stubborn PATH   the same, but the grandchild ignores SIGTERM
-//   dump PATH             write argv and $FBSCHED_TEST_VAR to PATH
-//   copy SRC DST          copy a file (stands in for a component writing its results)
+//   grandchild PATH       fork a grandchild in this process group that writes its pid to PATH and
+//   waits grandchild-stubborn PATH   the same, but the grandchild ignores SIGTERM dump PATH write
+//   argv and $FBSCHED_TEST_VAR to PATH copy SRC DST          copy a file (stands in for a component
+//   writing its results)
 // With no `exit`, the child exits 0 after the last action.
 #include <fcntl.h>
 #include <signal.h>
@@ -37,7 +37,9 @@ namespace {
 volatile sig_atomic_t g_term = 0;
 int g_term_exit = 0;
 
-void on_term(int) { g_term = 1; }
+void on_term(int) {
+  g_term = 1;
+}
 
 void append_pid(const std::string& path) {
   const std::string line = std::to_string(::getpid()) + "\n";
@@ -56,14 +58,19 @@ void append_pid(const std::string& path) {
 }
 
 void nap(double seconds) {
-  timespec ts{static_cast<time_t>(seconds), static_cast<long>((seconds - static_cast<double>(static_cast<time_t>(seconds))) * 1e9)};
+  timespec ts{
+      static_cast<time_t>(seconds),
+      static_cast<long>((seconds - static_cast<double>(static_cast<time_t>(seconds))) * 1e9)};
   while (!g_term && ::nanosleep(&ts, &ts) != 0 && errno == EINTR) {
   }
   if (g_term) stop_now();
 }
 
 [[noreturn]] void grandchild(const std::string& pidfile, bool stubborn) {
-  if (stubborn) ::signal(SIGTERM, SIG_IGN); else ::signal(SIGTERM, SIG_DFL);
+  if (stubborn)
+    ::signal(SIGTERM, SIG_IGN);
+  else
+    ::signal(SIGTERM, SIG_DFL);
   append_pid(pidfile);
   for (;;) ::pause();
 }
@@ -80,7 +87,8 @@ int main(int argc, char** argv) {
   // need(first, n): the action before `first` takes n arguments.
   const auto need = [&](std::size_t first, std::size_t n) {
     if (first + n > a.size()) {
-      std::fprintf(stderr, "fbsched-test-child: '%s' needs %zu argument(s)\n", a[first - 1].c_str(), n);
+      std::fprintf(stderr, "fbsched-test-child: '%s' needs %zu argument(s)\n", a[first - 1].c_str(),
+                   n);
       std::exit(64);
     }
   };
@@ -143,7 +151,8 @@ int main(int argc, char** argv) {
       out << "FBSCHED_TEST_VAR=" << (v ? v : "(unset)") << "\n";
     } else if (w == "copy") {
       need(i + 1, 2);
-      std::filesystem::copy_file(a[i + 1], a[i + 2], std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::copy_file(a[i + 1], a[i + 2],
+                                 std::filesystem::copy_options::overwrite_existing);
       i += 2;
     } else {
       std::fprintf(stderr, "fbsched-test-child: unknown action '%s'\n", w.c_str());

@@ -1,8 +1,7 @@
 #include "fbsched/launch/deployment.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -44,7 +43,8 @@ bool is_word(const std::string& s) {
 bool is_env_name(const std::string& s) {
   if (s.empty() || (s.front() >= '0' && s.front() <= '9')) return false;
   for (const char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
     if (!ok) return false;
   }
   return true;
@@ -61,7 +61,9 @@ std::string join_list(const std::vector<std::string>& v) {
   return s;
 }
 
-fs::path absolute_normal(const fs::path& p) { return fs::absolute(p).lexically_normal(); }
+fs::path absolute_normal(const fs::path& p) {
+  return fs::absolute(p).lexically_normal();
+}
 
 class Parser {
  public:
@@ -72,15 +74,19 @@ class Parser {
 
   Deployment parse(const YAML::Node& root) {
     const At top{root, ""};
-    if (!root.IsDefined() || root.IsNull()) fail(root, "", "empty deployment (expected a mapping with 'processes')");
-    expect_map(top, {"name", "vendor", "domain", "scenario", "out", "summary", "timeout", "processes"});
+    if (!root.IsDefined() || root.IsNull())
+      fail(root, "", "empty deployment (expected a mapping with 'processes')");
+    expect_map(top,
+               {"name", "vendor", "domain", "scenario", "out", "summary", "timeout", "processes"});
     d_.source = file_;
     has_scenario_ = static_cast<bool>(root["scenario"]);
 
     // Variables become available in this order, so each field may use the ones before it.
     if (const At a = child(top, "name"); a.node) {
       d_.name = scalar(a);
-      if (!is_word(d_.name)) fail(a.node, a.key, "'" + d_.name + "' is not a valid name (letters, digits, '_', '-', '.')");
+      if (!is_word(d_.name))
+        fail(a.node, a.key,
+             "'" + d_.name + "' is not a valid name (letters, digits, '_', '-', '.')");
     } else {
       d_.name = fs::path(file_).stem().string();
     }
@@ -95,14 +101,16 @@ class Parser {
     if (const At a = child(top, "scenario"); a.node) {
       d_.scenario = absolute_normal(d_.deployment_dir / subst(a, scalar(a)));
       std::error_code ec;
-      if (!fs::is_regular_file(d_.scenario, ec)) fail(a.node, a.key, "scenario file " + d_.scenario.string() + " not found");
+      if (!fs::is_regular_file(d_.scenario, ec))
+        fail(a.node, a.key, "scenario file " + d_.scenario.string() + " not found");
       vars_["scenario"] = d_.scenario.string();
     }
 
     {
       const At a = child(top, "out");
       // The file's value is still checked when --out replaces it, so a bad file fails everywhere.
-      const fs::path from_file = a.node ? fs::path(subst(a, scalar(a))) : fs::path("results") / d_.name;
+      const fs::path from_file =
+          a.node ? fs::path(subst(a, scalar(a))) : fs::path("results") / d_.name;
       if (a.node && from_file.empty()) fail(a.node, a.key, "must not be empty");
       d_.out = absolute_normal(over_.out ? *over_.out : from_file);
       vars_["out"] = d_.out.string();
@@ -140,25 +148,31 @@ class Parser {
 
  private:
   ProcessSpec process(const At& p) {
-    expect_map(p, {"name", "component", "command", "args", "vendor", "env", "until", "start_delay", "fbsched_args"});
+    expect_map(p, {"name", "component", "command", "args", "vendor", "env", "until", "start_delay",
+                   "fbsched_args"});
     ProcessSpec s;
     s.line = p.node.Mark().line + 1;
 
     const At name = child(p, "name");
     if (!name.node) fail(p.node, name.key, "missing key");
     s.name = scalar(name);
-    if (!is_word(s.name)) fail(name.node, name.key, "'" + s.name + "' is not a valid process name (letters, digits, '_', '-', '.')");
+    if (!is_word(s.name))
+      fail(name.node, name.key,
+           "'" + s.name + "' is not a valid process name (letters, digits, '_', '-', '.')");
 
     const At comp = child(p, "component");
     const At cmd = child(p, "command");
-    if (comp.node && cmd.node) fail(cmd.node, cmd.key, "give either 'component' or 'command', not both");
+    if (comp.node && cmd.node)
+      fail(cmd.node, cmd.key, "give either 'component' or 'command', not both");
     if (!comp.node && !cmd.node) fail(p.node, p.key, "missing key 'component' (or 'command')");
     if (comp.node) {
       s.component = scalar(comp);
-      if (!is_word(s.component)) fail(comp.node, comp.key, "'" + s.component + "' is not a valid component name");
+      if (!is_word(s.component))
+        fail(comp.node, comp.key, "'" + s.component + "' is not a valid component name");
       const fs::path exe = bin_ / ("fbsched-" + s.component);
       if (!is_executable_file(exe))
-        fail(comp.node, comp.key, "component '" + s.component + "': executable " + exe.string() + " not found");
+        fail(comp.node, comp.key,
+             "component '" + s.component + "': executable " + exe.string() + " not found");
       s.executable = exe.string();
       s.fbsched_args = true;
     } else {
@@ -184,7 +198,8 @@ class Parser {
       for (const auto& kv : a.node) {
         const At k{kv.first, a.key + "." + kv.first.as<std::string>()};
         const std::string var = kv.first.as<std::string>();
-        if (!is_env_name(var)) fail(kv.first, k.key, "'" + var + "' is not a valid environment variable name");
+        if (!is_env_name(var))
+          fail(kv.first, k.key, "'" + var + "' is not a valid environment variable name");
         s.env[var] = subst(At{kv.second, k.key}, scalar(At{kv.second, k.key}));
       }
     }
@@ -217,7 +232,8 @@ class Parser {
   std::string resolve_command(const At& a, const std::string& word) const {
     if (word.find('/') != std::string::npos) {
       const fs::path exe = absolute_normal(d_.deployment_dir / word);
-      if (!is_executable_file(exe)) fail(a.node, a.key, "command " + exe.string() + " not found or not executable");
+      if (!is_executable_file(exe))
+        fail(a.node, a.key, "command " + exe.string() + " not found or not executable");
       return exe.string();
     }
     // A bare name is looked up on PATH now, so a typo fails before anything starts.
@@ -233,13 +249,16 @@ class Parser {
     const std::string v = scalar(a);
     for (const auto& k : known_vendors())
       if (k == v) return v;
-    fail(a.node, a.key, "unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");
+    fail(a.node, a.key,
+         "unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");
   }
 
   int domain(const At& a) const {
     int v = 0;
-    if (!a.node.IsScalar() || !YAML::convert<int>::decode(a.node, v)) fail(a.node, a.key, "expected an integer");
-    if (v < 0 || v > kMaxDomain) fail(a.node, a.key, "must lie in 0.." + std::to_string(kMaxDomain));
+    if (!a.node.IsScalar() || !YAML::convert<int>::decode(a.node, v))
+      fail(a.node, a.key, "expected an integer");
+    if (v < 0 || v > kMaxDomain)
+      fail(a.node, a.key, "must lie in 0.." + std::to_string(kMaxDomain));
     return v;
   }
 
@@ -283,12 +302,16 @@ class Parser {
       const std::string var = s.substr(i + 2, end - i - 2);
       const auto it = vars_.find(var);
       if (it == vars_.end()) {
-        static const std::set<std::string> all{"name", "deployment_dir", "domain", "scenario", "out"};
+        static const std::set<std::string> all{"name", "deployment_dir", "domain", "scenario",
+                                               "out"};
         if (var == "scenario" && !has_scenario_)
           fail(a.node, a.key, "${scenario} is used but the deployment names no 'scenario'");
-        if (all.count(var)) fail(a.node, a.key, "${" + var + "} is not available here (it is defined after this key)");
+        if (all.count(var))
+          fail(a.node, a.key,
+               "${" + var + "} is not available here (it is defined after this key)");
         fail(a.node, a.key,
-             "unknown variable ${" + var + "} (known: ${name}, ${deployment_dir}, ${domain}, ${scenario}, ${out})");
+             "unknown variable ${" + var +
+                 "} (known: ${name}, ${deployment_dir}, ${domain}, ${scenario}, ${out})");
       }
       out += it->second;
       i = end;
@@ -319,11 +342,16 @@ class Parser {
     }
   }
 
-  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+  static std::string join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
 
-  [[nodiscard]] static At child(const At& a, const char* name) { return {a.node[name], join(a.key, name)}; }
+  [[nodiscard]] static At child(const At& a, const char* name) {
+    return {a.node[name], join(a.key, name)};
+  }
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& msg) const {
     const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
     const bool known = m.line >= 0;
     throw ConfigError(file_, known ? m.line + 1 : 0, known ? m.column + 1 : 0, key, msg);
@@ -339,8 +367,9 @@ class Parser {
 
 }  // namespace
 
-Deployment parse_deployment(const std::string& yaml, const std::string& name, const fs::path& base_dir,
-                            const fs::path& bin_dir, const Overrides& overrides) {
+Deployment parse_deployment(const std::string& yaml, const std::string& name,
+                            const fs::path& base_dir, const fs::path& bin_dir,
+                            const Overrides& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -354,9 +383,12 @@ Deployment parse_deployment(const std::string& yaml, const std::string& name, co
   }
 }
 
-Deployment load_deployment(const fs::path& file, const fs::path& bin_dir, const Overrides& overrides) {
+Deployment load_deployment(const fs::path& file, const fs::path& bin_dir,
+                           const Overrides& overrides) {
   std::ifstream in(file);
-  if (!in) throw ConfigError(file.string(), 0, 0, "", "cannot open deployment file (no such file or unreadable)");
+  if (!in)
+    throw ConfigError(file.string(), 0, 0, "",
+                      "cannot open deployment file (no such file or unreadable)");
   std::stringstream ss;
   ss << in.rdbuf();
   const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
@@ -367,16 +399,21 @@ std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p)
   std::vector<std::string> argv{p.executable};
   argv.insert(argv.end(), p.args.begin(), p.args.end());
   if (p.fbsched_args) {
-    argv.insert(argv.end(), {"--dds-vendor", p.vendor, "--domain", std::to_string(d.domain), "--id", p.name});
+    argv.insert(argv.end(),
+                {"--dds-vendor", p.vendor, "--domain", std::to_string(d.domain), "--id", p.name});
   }
   return argv;
 }
 
-fs::path log_file(const Deployment& d, const ProcessSpec& p) { return d.out / "logs" / (p.name + ".log"); }
+fs::path log_file(const Deployment& d, const ProcessSpec& p) {
+  return d.out / "logs" / (p.name + ".log");
+}
 
 std::string shell_quote(const std::string& w) {
-  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
-                        std::string::npos)
+  if (!w.empty() &&
+      w.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
+          std::string::npos)
     return w;
   std::string q = "'";
   for (const char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);

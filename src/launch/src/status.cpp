@@ -18,7 +18,9 @@ constexpr std::array<std::pair<State, std::string_view>, 7> kNames{{
     {State::Failed, "failed"},
 }};
 
-bool is_space(char c) { return c == ' ' || c == '\t'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t';
+}
 
 // Next whitespace-separated word of `s` from `pos`, advancing `pos`.
 std::string_view word(std::string_view s, std::size_t& pos) {
@@ -50,7 +52,8 @@ std::optional<StatusLine> parse_status(std::string_view line) {
   if (!known) return std::nullopt;
   const std::string_view t = word(line, pos);
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), out.virtual_time);
-  if (t.empty() || ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(out.virtual_time))
+  if (t.empty() || ec != std::errc{} || end != t.data() + t.size() ||
+      !std::isfinite(out.virtual_time))
     return std::nullopt;
   while (pos < line.size() && is_space(line[pos])) ++pos;
   std::size_t last = line.size();

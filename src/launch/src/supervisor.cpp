@@ -31,7 +31,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 Clock::duration from_seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
@@ -103,7 +105,9 @@ std::string cut(std::string s, std::size_t width) {
   return s;
 }
 
-std::string pad(const std::string& s, std::size_t w) { return s.size() >= w ? s : s + std::string(w - s.size(), ' '); }
+std::string pad(const std::string& s, std::size_t w) {
+  return s.size() >= w ? s : s + std::string(w - s.size(), ' ');
+}
 
 constexpr std::size_t kTailLines = 5;
 // A child that never prints a newline still gets its output logged.
@@ -135,7 +139,9 @@ struct Child {
   [[nodiscard]] std::string label() const {
     return (spec->component.empty() ? "process '" : "component '") + spec->name + "'";
   }
-  [[nodiscard]] bool exited_ok() const { return reaped && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+  [[nodiscard]] bool exited_ok() const {
+    return reaped && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
 };
 
 // Everything the user sees, in one place, so that messages and the live table do not interleave.
@@ -164,21 +170,24 @@ class Console {
   // A process changed state: a line in Lines mode; the live table shows it anyway.
   void event(double wall, const Child& c) {
     if (mode_ != DisplayMode::Lines) return;
-    std::string s = "[" + fmt("%6.1f", wall) + "s] " + c.spec->name + " (pid " + std::to_string(c.pid) + "): " + c.state;
+    std::string s = "[" + fmt("%6.1f", wall) + "s] " + c.spec->name + " (pid " +
+                    std::to_string(c.pid) + "): " + c.state;
     // After exit the last status message is stale; the exit status says it all.
     if (c.has_vt && !c.reaped) s += " t=" + fmt("%.3f", c.vt);
     if (!c.message.empty() && !c.reaped) s += "  " + printable(c.message);
     write_all(STDOUT_FILENO, s + "\n");
   }
 
-  void tick(Clock::time_point now, double wall, const std::vector<Child>& children, bool force = false) {
+  void tick(Clock::time_point now, double wall, const std::vector<Child>& children,
+            bool force = false) {
     if (mode_ == DisplayMode::Live) {
       if (!force && now - last_draw_ < kLiveInterval) return;
       last_draw_ = now;
       erase();
       winsize ws{};
-      const std::size_t width =
-          ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : std::size_t{100};
+      const std::size_t width = ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0
+                                    ? ws.ws_col
+                                    : std::size_t{100};
       const auto lines = render_display(name_, wall, views(children), width - 1);
       std::string s;
       for (const auto& l : lines) s += "\x1b[2K" + l + "\n";
@@ -232,7 +241,8 @@ class SignalScope {
     sigemptyset(&set_);
     for (const int s : {SIGCHLD, SIGINT, SIGTERM, SIGHUP}) sigaddset(&set_, s);
     if (::sigprocmask(SIG_BLOCK, &set_, &old_mask_) != 0) throw_errno("sigprocmask");
-    // An inherited SIG_IGN (e.g. `cmd &` in a script) would discard these before the signalfd sees them.
+    // An inherited SIG_IGN (e.g. `cmd &` in a script) would discard these before the signalfd sees
+    // them.
     struct sigaction dfl {};
     dfl.sa_handler = SIG_DFL;
     ::sigaction(SIGINT, &dfl, &old_int_);
@@ -265,14 +275,16 @@ class SignalScope {
 
  private:
   sigset_t set_{}, old_mask_{};
-  struct sigaction old_int_ {}, old_term_{}, old_pipe_{};
+  struct sigaction old_int_ {
+  }, old_term_{}, old_pipe_{};
   int old_subreaper_ = 0;
   Fd fd_;
 };
 
 class Supervisor {
  public:
-  Supervisor(const Deployment& d, const SupervisorOptions& o) : d_(d), opt_(o), console_(o.display, d.name) {
+  Supervisor(const Deployment& d, const SupervisorOptions& o)
+      : d_(d), opt_(o), console_(o.display, d.name) {
     std::filesystem::create_directories(d_.out / "logs");
     children_.resize(d_.processes.size());
     for (std::size_t i = 0; i < d_.processes.size(); ++i) {
@@ -298,8 +310,8 @@ class Supervisor {
         if (finished()) break;
         if (!killed_ && now >= kill_at_) kill_all();
         if (killed_ && now >= kill_at_ + kReapLimit) {
-          console_.error("some processes could not be reaped " + std::to_string(seconds(kReapLimit)) +
-                         " s after SIGKILL; giving up");
+          console_.error("some processes could not be reaped " +
+                         std::to_string(seconds(kReapLimit)) + " s after SIGKILL; giving up");
           break;
         }
       }
@@ -333,7 +345,8 @@ class Supervisor {
       begin_stop(Ending::Success, "", 0);
       console_.info("run finished; stopping the servers");
     } else if (d_.timeout && now >= t0_ + from_seconds(*d_.timeout)) {
-      const std::string why = "timeout: the run did not finish within " + fmt("%g", *d_.timeout) + " s";
+      const std::string why =
+          "timeout: the run did not finish within " + fmt("%g", *d_.timeout) + " s";
       begin_stop(Ending::Timeout, why, 1);
       console_.error(why + "; stopping everything");
     }
@@ -425,7 +438,8 @@ class Supervisor {
       c.reaped = true;
       c.status = st;
       c.group_alive = false;
-      return start_failed(c, "cannot execute " + c.spec->executable + ": " + std::strerror(exec_errno));
+      return start_failed(
+          c, "cannot execute " + c.spec->executable + ": " + std::strerror(exec_errno));
     }
     console_.event(wall(Clock::now()), c);
   }
@@ -456,8 +470,8 @@ class Supervisor {
     for (Child& c : children_) {
       if (c.started && !c.reaped) {
         c.killed = true;
-        console_.error(c.label() + " (pid " + std::to_string(c.pid) + ") did not stop within " + fmt("%g", opt_.grace) +
-                       " s of SIGTERM; sending SIGKILL");
+        console_.error(c.label() + " (pid " + std::to_string(c.pid) + ") did not stop within " +
+                       fmt("%g", opt_.grace) + " s of SIGTERM; sending SIGKILL");
       }
     }
     signal_groups(SIGKILL);
@@ -474,7 +488,8 @@ class Supervisor {
   // A group outlives its leader while grandchildren remain in it.
   void refresh_groups() {
     for (Child& c : children_) {
-      if (c.group_alive && c.reaped && ::kill(-c.pid, 0) != 0 && errno == ESRCH) c.group_alive = false;
+      if (c.group_alive && c.reaped && ::kill(-c.pid, 0) != 0 && errno == ESRCH)
+        c.group_alive = false;
     }
   }
 
@@ -548,7 +563,8 @@ class Supervisor {
       if (pid <= 0) return;
       for (Child& c : children_)
         if (c.started && !c.reaped && c.pid == pid) on_exit(c, st);
-      // Anything else was an orphaned grandchild handed to us as subreaper: reaped, nothing to report.
+      // Anything else was an orphaned grandchild handed to us as subreaper: reaped, nothing to
+      // report.
     }
   }
 
@@ -562,10 +578,12 @@ class Supervisor {
     c.state = WIFEXITED(st) ? "exited " + std::to_string(WEXITSTATUS(st))
                             : "killed by " + signal_name(WIFSIGNALED(st) ? WTERMSIG(st) : 0);
     console_.event(wall(Clock::now()), c);
-    const std::string what = c.label() + " (pid " + std::to_string(c.pid) + ") " + describe_wait_status(st);
+    const std::string what =
+        c.label() + " (pid " + std::to_string(c.pid) + ") " + describe_wait_status(st);
     if (!stopping_) {
       if (ok) {
-        if (c.spec->until == Until::Stop) console_.info(c.label() + " exited 0 before the end of the run");
+        if (c.spec->until == Until::Stop)
+          console_.info(c.label() + " exited 0 before the end of the run");
         return;
       }
       console_.error(what);
@@ -573,7 +591,8 @@ class Supervisor {
       begin_stop(Ending::ProcessFailed, what, 1);
       std::size_t others = 0;
       for (const Child& o : children_) others += o.started && !o.reaped ? 1 : 0;
-      if (others > 0) console_.info("stopping the " + std::to_string(others) + " other process(es)");
+      if (others > 0)
+        console_.info("stopping the " + std::to_string(others) + " other process(es)");
       return;
     }
     if (ending_ == Ending::Success && !ok && !stopped_by_us) {
@@ -687,19 +706,22 @@ std::vector<std::string> render_display(const std::string& deployment, double wa
   out.push_back(cut("fbsched-launch " + printable(deployment) + "   wall " + fmt("%.1f", wall) +
                         " s   (Ctrl-C stops the run)",
                     width));
-  out.push_back(cut(pad("NAME", name_w) + " " + pad("PID", 7) + " " + pad("VENDOR", 10) + " " + pad("STATE", 16) + " " +
-                        pad("VTIME", 9) + " MESSAGE",
+  out.push_back(cut(pad("NAME", name_w) + " " + pad("PID", 7) + " " + pad("VENDOR", 10) + " " +
+                        pad("STATE", 16) + " " + pad("VTIME", 9) + " MESSAGE",
                     width));
   for (const auto& r : rows) {
     const std::string pid = r.pid > 0 ? std::to_string(r.pid) : "-";
     const std::string vt = r.has_time ? fmt("%.3f", r.virtual_time) : "-";
-    out.push_back(cut(pad(r.name, name_w) + " " + pad(pid, 7) + " " + pad(r.vendor, 10) + " " + pad(printable(r.state), 16) +
-                          " " + pad(vt, 9) + " " + printable(r.message),
+    out.push_back(cut(pad(r.name, name_w) + " " + pad(pid, 7) + " " + pad(r.vendor, 10) + " " +
+                          pad(printable(r.state), 16) + " " + pad(vt, 9) + " " +
+                          printable(r.message),
                       width));
   }
   return out;
 }
 
-Outcome supervise(const Deployment& d, const SupervisorOptions& options) { return Supervisor(d, options).run(); }
+Outcome supervise(const Deployment& d, const SupervisorOptions& options) {
+  return Supervisor(d, options).run();
+}
 
 }  // namespace fbsched::launch

@@ -45,7 +45,8 @@ struct ProcessSpec {
   Until until = Until::Exit;
   /// Seconds after the run starts before this process is started.
   double start_delay = 0.0;
-  /// Append `--dds-vendor V --domain N --id NAME` (default: true for components, false for commands).
+  /// Append `--dds-vendor V --domain N --id NAME` (default: true for components, false for
+  /// commands).
   bool fbsched_args = true;
   /// Line of the entry in the deployment file, for messages.
   int line = 0;

@@ -84,8 +84,10 @@ struct ProcessView {
 
 /// The live display's lines: a heading, a header row and one row per process,
 /// each cut to `width` columns so that the cursor arithmetic stays exact.
-[[nodiscard]] std::vector<std::string> render_display(const std::string& deployment, double wall_seconds,
-                                                      const std::vector<ProcessView>& rows, std::size_t width);
+[[nodiscard]] std::vector<std::string> render_display(const std::string& deployment,
+                                                      double wall_seconds,
+                                                      const std::vector<ProcessView>& rows,
+                                                      std::size_t width);
 
 /// "exited with status 3", "was killed by signal 9 (Killed)" for a waitpid status.
 [[nodiscard]] std::string describe_wait_status(int status);
