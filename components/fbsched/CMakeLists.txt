@@ -1,8 +1,3 @@
-add_executable(fbsched main.cpp policies.cpp)
-target_link_libraries(fbsched PRIVATE fbsched::report fbsched::sim fbsched::config fbsched::sched fbsched::warnings)
-if(TARGET fbsched::fuzzy)
-  target_link_libraries(fbsched PRIVATE fbsched::fuzzy)
-  target_compile_definitions(fbsched PRIVATE FBSCHED_HAVE_FUZZY=1)
-else()
-  target_compile_definitions(fbsched PRIVATE FBSCHED_HAVE_FUZZY=0)
-endif()
+add_executable(fbsched main.cpp fuzzy_table.cpp)
+target_link_libraries(fbsched PRIVATE fbsched::component_args fbsched::report fbsched::sim fbsched::config
+  fbsched::sched fbsched::fuzzy fbsched::warnings)

@@ -18,7 +18,9 @@
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
-#include "policies.hpp"
+#include "fbsched/component/args.hpp"
+#include "fbsched/component/policies.hpp"
+#include "fuzzy_table.hpp"
 #include "fbsched/report/table.hpp"
 
 namespace {
@@ -32,67 +34,19 @@ constexpr const char* kUsage = R"(usage:
   fbsched policies
 )";
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// Minimal option parser: positional arguments plus --key value / --flag.
-struct Args {
-  std::vector<std::string> positional;
-  std::map<std::string, std::string> options;
-  Args(const std::vector<std::string>& argv, const std::vector<std::string>& with_value,
-       const std::vector<std::string>& flags) {
-    for (std::size_t i = 0; i < argv.size(); ++i) {
-      const std::string& a = argv[i];
-      if (a.rfind("--", 0) != 0) {
-        positional.push_back(a);
-        continue;
-      }
-      if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
-        options[a] = "1";
-      } else if (std::find(with_value.begin(), with_value.end(), a) != with_value.end()) {
-        if (i + 1 >= argv.size()) throw UsageError(a + " needs a value");
-        options[a] = argv[++i];
-      } else {
-        throw UsageError("unknown option " + a);
-      }
-    }
-  }
-  [[nodiscard]] std::optional<std::string> get(const std::string& k) const {
-    const auto it = options.find(k);
-    return it == options.end() ? std::nullopt : std::optional(it->second);
-  }
-  [[nodiscard]] bool has(const std::string& k) const { return options.count(k) > 0; }
-};
+using fbsched::component::Args;
+using fbsched::component::UsageError;
 
 double parse_double(const std::string& opt, const std::string& s, double lo, double hi) {
-  double v = 0.0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || p != s.data() + s.size() || !std::isfinite(v))
-    throw UsageError(opt + ": '" + s + "' is not a number");
-  if (v < lo || v > hi)
-    throw UsageError(opt + ": " + s + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
+  return fbsched::component::parse_number(opt, s, lo, hi);
 }
 
 std::uint64_t parse_uint(const std::string& opt, const std::string& s) {
-  std::uint64_t v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || p != s.data() + s.size()) throw UsageError(opt + ": '" + s + "' is not a non-negative integer");
-  return v;
+  const Args a({opt, s}, {opt}, {});
+  return *a.uint(opt);
 }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const auto end = s.find(',', start);
-    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
+std::vector<std::string> split(const std::string& s) { return fbsched::component::split_list(s); }
 
 // An unknown policy named in the scenario file is reported at its line.
 void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg, const char* cli_option) {
@@ -108,9 +62,9 @@ void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg,
 
 int cmd_simulate(const std::vector<std::string>& argv) {
   const Args a(argv, {"--policy", "--noise", "--seed", "--out"}, {"--no-jobs", "--quiet"});
-  if (a.positional.size() != 1) throw UsageError("simulate needs exactly one SCENARIO");
-  Scenario sc = fbsched::config::load_scenario(a.positional[0]);
-  const auto reg = fbsched::cli::policy_registry();
+  if (a.positional().size() != 1) throw UsageError("simulate needs exactly one SCENARIO");
+  Scenario sc = fbsched::config::load_scenario(a.positional()[0]);
+  const auto reg = fbsched::component::policy_registry();
   if (auto p = a.get("--policy")) sc.scheduler.policy.name = *p;
   check_policy(sc, reg, a.has("--policy") ? "--policy" : nullptr);
   if (auto r = a.get("--noise")) sc.utilisation_noise = parse_double("--noise", *r, 0.0, 1.0);
@@ -127,9 +81,9 @@ int cmd_simulate(const std::vector<std::string>& argv) {
 
 int cmd_sweep(const std::vector<std::string>& argv) {
   const Args a(argv, {"--policies", "--noise", "--seeds", "--jobs", "--out"}, {});
-  if (a.positional.size() != 1) throw UsageError("sweep needs exactly one SCENARIO");
-  const Scenario base = fbsched::config::load_scenario(a.positional[0]);
-  const auto reg = fbsched::cli::policy_registry();
+  if (a.positional().size() != 1) throw UsageError("sweep needs exactly one SCENARIO");
+  const Scenario base = fbsched::config::load_scenario(a.positional()[0]);
+  const auto reg = fbsched::component::policy_registry();
   auto policies = base.sweep.policies;
   if (auto p = a.get("--policies")) policies = split(*p);
   for (const auto& p : policies)
@@ -208,7 +162,7 @@ int cmd_sweep(const std::vector<std::string>& argv) {
 }
 
 int cmd_policies() {
-  for (const auto& n : fbsched::cli::policy_registry().names()) std::cout << n << '\n';
+  for (const auto& n : fbsched::component::policy_registry().names()) std::cout << n << '\n';
   return 0;
 }
 

@@ -71,6 +71,14 @@ profiles:
     durability: transient_local
     history: {kind: keep_last, depth: 8}
 
+  # A lockstep run's traces for the logger (grid outputs, invocations, windows,
+  # the job log): a byte-identical trace needs every sample, in order. The
+  # logger takes them on arrival, so the executor is not held back in practice.
+  trace:
+    reliability: reliable
+    durability: volatile
+    history: {kind: keep_all}
+
 # The profile each fbsched topic uses by default.
 topics:
   fbsched/plant_sample_request: lockstep
@@ -79,7 +87,10 @@ topics:
   fbsched/utilisation_report: report
   fbsched/period_command: command
   fbsched/true_execution_times: report
-  fbsched/job_statistics: telemetry
+  fbsched/job_statistics: trace
+  fbsched/plant_trace: trace
+  fbsched/invocation_record: trace
+  fbsched/job_events: trace
   fbsched/component_status: status
   fbsched/heartbeat: heartbeat
   fbsched/time_control: lockstep

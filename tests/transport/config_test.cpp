@@ -100,7 +100,8 @@ TEST(QosLibrary, BuiltinProfilesMatchTheDocumentedDesign) {
   for (auto t : {tr::topics::plant_sample_request, tr::topics::plant_output, tr::topics::actuator_command,
                  tr::topics::utilisation_report, tr::topics::period_command, tr::topics::true_execution_times,
                  tr::topics::job_statistics, tr::topics::component_status, tr::topics::heartbeat,
-                 tr::topics::time_control}) {
+                 tr::topics::time_control, tr::topics::plant_trace, tr::topics::invocation_record,
+                 tr::topics::job_events}) {
     EXPECT_NO_THROW((void)lib->for_topic(t)) << t;
   }
 }

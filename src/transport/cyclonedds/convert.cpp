@@ -14,7 +14,7 @@ namespace d = fbsched::msg;
 
 static_assert(d::kMaxTasks == fbsched_msg_MAX_TASKS && d::kMaxState == fbsched_msg_MAX_STATE &&
                   d::kMaxSignals == fbsched_msg_MAX_SIGNALS && d::kMaxName == fbsched_msg_MAX_NAME &&
-                  d::kMaxText == fbsched_msg_MAX_TEXT,
+                  d::kMaxText == fbsched_msg_MAX_TEXT && d::kMaxJobEvents == fbsched_msg_MAX_JOB_EVENTS,
               "messages.hpp bounds differ from idl/fbsched_msg.idl");
 
 // Cyclone only reads a sample passed to dds_write, so lending the vector's
@@ -137,6 +137,35 @@ void to(const d::TimeControl& s, fbsched_msg_TimeControl& o, Scratch&) {
   put(o.run_id, s.run_id);
   o.wall_ns = s.wall_ns;
   put(o.message, s.message);
+  o.invocations = s.invocations;
+  o.job_events = s.job_events;
+  o.rejected_commands = s.rejected_commands;
+}
+void to(const d::InvocationRecord& s, fbsched_msg_InvocationRecord& o, Scratch&) {
+  o.executor_id = s.executor_id;
+  o.seq = s.seq;
+  o.t_ns = s.t_ns;
+  o.measured_utilisation = s.measured_utilisation;
+  o.actual_utilisation = s.actual_utilisation;
+  o.outcome = s.outcome;
+  o.periods = lend(s.periods);
+  o.applied_ns = s.applied_ns;
+}
+void to(const d::JobEventBatch& s, fbsched_msg_JobEventBatch& o, Scratch& scratch) {
+  o.executor_id = s.executor_id;
+  o.seq = s.seq;
+  scratch.events.assign(s.events.size() * sizeof(fbsched_msg_JobEvent), 0);
+  auto* events = reinterpret_cast<fbsched_msg_JobEvent*>(scratch.events.data());
+  for (std::size_t i = 0; i < s.events.size(); ++i) {
+    events[i].t_ns = s.events[i].t_ns;
+    events[i].task = s.events[i].task;
+    events[i].job = s.events[i].job;
+    events[i].kind = s.events[i].kind;
+  }
+  o.events._maximum = static_cast<std::uint32_t>(s.events.size());
+  o.events._length = static_cast<std::uint32_t>(s.events.size());
+  o.events._buffer = events;
+  o.events._release = false;
 }
 
 // ---- wire -> domain ----
@@ -227,6 +256,28 @@ void from(const fbsched_msg_TimeControl& s, d::TimeControl& o) {
   o.run_id = get(s.run_id);
   o.wall_ns = s.wall_ns;
   o.message = get(s.message);
+  o.invocations = s.invocations;
+  o.job_events = s.job_events;
+  o.rejected_commands = s.rejected_commands;
+}
+void from(const fbsched_msg_InvocationRecord& s, d::InvocationRecord& o) {
+  o.executor_id = s.executor_id;
+  o.seq = s.seq;
+  o.t_ns = s.t_ns;
+  o.measured_utilisation = s.measured_utilisation;
+  o.actual_utilisation = s.actual_utilisation;
+  o.outcome = s.outcome;
+  o.periods = copy(s.periods);
+  o.applied_ns = s.applied_ns;
+}
+void from(const fbsched_msg_JobEventBatch& s, d::JobEventBatch& o) {
+  o.executor_id = s.executor_id;
+  o.seq = s.seq;
+  o.events.resize(s.events._length);
+  for (std::uint32_t i = 0; i < s.events._length; ++i) {
+    const auto& e = s.events._buffer[i];
+    o.events[i] = {e.t_ns, e.task, e.job, e.kind};
+  }
 }
 
 template <class D, class W>
@@ -253,8 +304,10 @@ const TypeOps& type_ops(TypeId id) {
       ops<d::ComponentStatus, fbsched_msg_ComponentStatus>(fbsched_msg_ComponentStatus_desc),
       ops<d::Heartbeat, fbsched_msg_Heartbeat>(fbsched_msg_Heartbeat_desc),
       ops<d::TimeControl, fbsched_msg_TimeControl>(fbsched_msg_TimeControl_desc),
+      ops<d::InvocationRecord, fbsched_msg_InvocationRecord>(fbsched_msg_InvocationRecord_desc),
+      ops<d::JobEventBatch, fbsched_msg_JobEventBatch>(fbsched_msg_JobEventBatch_desc),
   };
-  static_assert(static_cast<int>(TypeId::time_control) == 9);  // table follows TypeId
+  static_assert(static_cast<int>(TypeId::job_event_batch) == 11);  // table follows TypeId
   return table[static_cast<std::size_t>(id)];
 }
 

@@ -14,7 +14,8 @@ namespace fbsched::transport::cyclonedds {
 
 /// Temporary storage a conversion to the wire may need; reused per writer.
 struct Scratch {
-  std::vector<unsigned char> tasks;  // fbsched_msg_TaskStatistics[], raw storage
+  std::vector<unsigned char> tasks;   // fbsched_msg_TaskStatistics[], raw storage
+  std::vector<unsigned char> events;  // fbsched_msg_JobEvent[], raw storage
 };
 
 struct TypeOps {

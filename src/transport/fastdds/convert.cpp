@@ -112,6 +112,31 @@ void to(const d::TimeControl& s, w::TimeControl& o) {
   o.run_id() = s.run_id;
   o.wall_ns(s.wall_ns);
   o.message() = s.message;
+  o.invocations(s.invocations);
+  o.job_events(s.job_events);
+  o.rejected_commands(s.rejected_commands);
+}
+void to(const d::InvocationRecord& s, w::InvocationRecord& o) {
+  o.executor_id(s.executor_id);
+  o.seq(s.seq);
+  o.t_ns(s.t_ns);
+  o.measured_utilisation(s.measured_utilisation);
+  o.actual_utilisation(s.actual_utilisation);
+  o.outcome(s.outcome);
+  o.periods() = s.periods;
+  o.applied_ns(s.applied_ns);
+}
+void to(const d::JobEventBatch& s, w::JobEventBatch& o) {
+  o.executor_id(s.executor_id);
+  o.seq(s.seq);
+  o.events().resize(s.events.size());
+  for (std::size_t i = 0; i < s.events.size(); ++i) {
+    auto& e = o.events()[i];
+    e.t_ns(s.events[i].t_ns);
+    e.task(s.events[i].task);
+    e.job(s.events[i].job);
+    e.kind(s.events[i].kind);
+  }
 }
 
 // ---- wire -> domain (validated afterwards) ----
@@ -203,6 +228,28 @@ void from(const w::TimeControl& s, d::TimeControl& o) {
   o.run_id = str(s.run_id());
   o.wall_ns = s.wall_ns();
   o.message = str(s.message());
+  o.invocations = s.invocations();
+  o.job_events = s.job_events();
+  o.rejected_commands = s.rejected_commands();
+}
+void from(const w::InvocationRecord& s, d::InvocationRecord& o) {
+  o.executor_id = s.executor_id();
+  o.seq = s.seq();
+  o.t_ns = s.t_ns();
+  o.measured_utilisation = s.measured_utilisation();
+  o.actual_utilisation = s.actual_utilisation();
+  o.outcome = s.outcome();
+  o.periods = s.periods();
+  o.applied_ns = s.applied_ns();
+}
+void from(const w::JobEventBatch& s, d::JobEventBatch& o) {
+  o.executor_id = s.executor_id();
+  o.seq = s.seq();
+  o.events.resize(s.events().size());
+  for (std::size_t i = 0; i < s.events().size(); ++i) {
+    const auto& e = s.events()[i];
+    o.events[i] = {e.t_ns(), e.task(), e.job(), e.kind()};
+  }
 }
 
 template <class D, class W, class PubSub>
@@ -227,9 +274,11 @@ const TypeOps& type_ops(TypeId id) {
       ops<d::ComponentStatus, w::ComponentStatus, w::ComponentStatusPubSubType>(),
       ops<d::Heartbeat, w::Heartbeat, w::HeartbeatPubSubType>(),
       ops<d::TimeControl, w::TimeControl, w::TimeControlPubSubType>(),
+      ops<d::InvocationRecord, w::InvocationRecord, w::InvocationRecordPubSubType>(),
+      ops<d::JobEventBatch, w::JobEventBatch, w::JobEventBatchPubSubType>(),
   };
   // The table follows TypeId's order.
-  static_assert(static_cast<int>(TypeId::time_control) == 9);
+  static_assert(static_cast<int>(TypeId::job_event_batch) == 11);
   return table[static_cast<std::size_t>(id)];
 }
 

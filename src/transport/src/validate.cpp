@@ -102,6 +102,17 @@ Status check(const TimeControl& s) {
   return c.done();
 }
 
+Status check(const InvocationRecord& s) {
+  Checker c("InvocationRecord");
+  c.sequence("periods", s.periods, kMaxTasks);
+  return c.done();
+}
+Status check(const JobEventBatch& s) {
+  Checker c("JobEventBatch");
+  c.sequence("events", s.events, kMaxJobEvents);
+  return c.done();
+}
+
 template <class T>
 Status as(const void* p) {
   return check(*static_cast<const T*>(p));
@@ -121,6 +132,8 @@ Status validate(TypeId type, const void* sample) {
     case TypeId::component_status: return as<ComponentStatus>(sample);
     case TypeId::heartbeat: return as<Heartbeat>(sample);
     case TypeId::time_control: return as<TimeControl>(sample);
+    case TypeId::invocation_record: return as<InvocationRecord>(sample);
+    case TypeId::job_event_batch: return as<JobEventBatch>(sample);
   }
   return {Errc::bad_parameter, "unknown type id"};
 }

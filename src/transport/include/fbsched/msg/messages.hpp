@@ -15,6 +15,7 @@ inline constexpr std::size_t kMaxState = 8;    ///< plant state dimension
 inline constexpr std::size_t kMaxSignals = 4;  ///< plant outputs / actuator inputs
 inline constexpr std::size_t kMaxName = 32;    ///< identifier length, bytes
 inline constexpr std::size_t kMaxText = 256;   ///< message length, bytes
+inline constexpr std::size_t kMaxJobEvents = 256;  ///< job-log entries per JobEventBatch
 
 /// Executor -> plant (lockstep): "give me loop `loop_id`'s output at `virtual_time`".
 struct PlantSampleRequest {
@@ -147,7 +148,40 @@ struct TimeControl {
   std::string run_id;    ///< at most kMaxName bytes
   std::int64_t wall_ns = 0;
   std::string message;   ///< at most kMaxText bytes
+  std::uint64_t invocations = 0;  ///< run_end: InvocationRecord samples sent
+  std::uint64_t job_events = 0;   ///< run_end: JobEvent entries sent in all batches
+  std::uint64_t rejected_commands = 0;  ///< run_end: commands the executor refused
   bool operator==(const TimeControl&) const = default;
+};
+
+/// Executor -> logger: one FS invocation as the executor decided it.
+struct InvocationRecord {
+  std::uint32_t executor_id = 0;  ///< key
+  std::uint64_t seq = 0;          ///< j, from 0
+  std::int64_t t_ns = 0;          ///< virtual time, ns
+  double measured_utilisation = 0.0;
+  double actual_utilisation = 0.0;  ///< NaN at j = 0
+  std::uint32_t outcome = 0;        ///< 0 applied, 1 no answer, 2 rejected (both: fallback)
+  std::vector<double> periods;      ///< in force afterwards, s; at most kMaxTasks
+  std::int64_t applied_ns = -1;     ///< when they took effect
+  bool operator==(const InvocationRecord&) const = default;
+};
+
+/// One entry of the virtual CPU's job log.
+struct JobEvent {
+  std::int64_t t_ns = 0;
+  std::uint32_t task = 0;  ///< kernel task index (FS last)
+  std::uint64_t job = 0;
+  std::uint32_t kind = 0;  ///< kernel::EventKind
+  bool operator==(const JobEvent&) const = default;
+};
+
+/// Executor -> logger: the job log, in batches, after the run.
+struct JobEventBatch {
+  std::uint32_t executor_id = 0;  ///< key
+  std::uint64_t seq = 0;          ///< batch number, from 0
+  std::vector<JobEvent> events;   ///< at most kMaxJobEvents
+  bool operator==(const JobEventBatch&) const = default;
 };
 
 }  // namespace fbsched::msg

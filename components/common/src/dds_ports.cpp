@@ -1,0 +1,181 @@
+#include "fbsched/component/dds_ports.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "fbsched/component/runtime.hpp"
+
+namespace fbsched::component {
+
+using namespace std::chrono;
+
+DdsPlantPort::DdsPlantPort(transport::Participant& p, std::uint32_t executor_id, double timeout_s)
+    : id_(executor_id),
+      timeout_s_(timeout_s),
+      requests_(p.create_writer<msg::PlantSampleRequest>(transport::topics::plant_sample_request)),
+      actuations_(p.create_writer<msg::ActuatorCommand>(transport::topics::actuator_command)),
+      outputs_(p.create_reader<msg::PlantOutput>(transport::topics::plant_output)) {}
+
+bool DdsPlantPort::connected() const {
+  return requests_.matched_count() > 0 && actuations_.matched_count() > 0 && outputs_.matched_count() > 0;
+}
+
+bool DdsPlantPort::handshake(double timeout_s) {
+  const auto until = steady_clock::now() + duration<double>(timeout_s);
+  msg::PlantSampleRequest probe;
+  probe.executor_id = id_;
+  msg::ActuatorCommand act;
+  act.executor_id = id_;
+  while (steady_clock::now() < until && !stop_requested()) {
+    (void)actuations_.write(act);
+    (void)requests_.write(probe);
+    const auto next = steady_clock::now() + milliseconds(50);
+    while (steady_clock::now() < next) {
+      (void)outputs_.wait_for_data(milliseconds(10));
+      buf_.clear();
+      outputs_.take(buf_);
+      for (const auto& s : buf_)
+        if (s.info.valid_data && s.data.executor_id == id_ && s.data.request_seq == 0) return true;
+    }
+  }
+  return false;
+}
+
+double DdsPlantPort::sample(std::size_t loop, sim::Time t) {
+  if (loop >= request_seq_.size()) {
+    request_seq_.resize(loop + 1, 0);
+    actuation_seq_.resize(loop + 1, 0);
+  }
+  msg::PlantSampleRequest req;
+  req.executor_id = id_;
+  req.loop_id = static_cast<std::uint32_t>(loop);
+  req.seq = ++request_seq_[loop];
+  req.virtual_time = kernel::to_seconds(t);
+  req.actuation_seq = actuation_seq_[loop];
+  if (auto st = requests_.write(req); !st) throw std::runtime_error("plant request: " + st.message());
+  ++round_trips_;
+  const auto until = steady_clock::now() + duration<double>(timeout_s_);
+  while (true) {
+    buf_.clear();
+    outputs_.take(buf_);
+    for (const auto& s : buf_)
+      if (s.info.valid_data && s.data.executor_id == id_ && s.data.loop_id == req.loop_id &&
+          s.data.request_seq == req.seq) {
+        if (s.data.output.empty()) throw std::runtime_error("plant answered with no output");
+        return s.data.output[0];
+      }
+    const auto left = until - steady_clock::now();
+    if (left <= nanoseconds(0) || stop_requested())
+      throw std::runtime_error("the plant did not answer sample " + std::to_string(req.seq) + " of loop " +
+                               std::to_string(loop) + " within " + std::to_string(timeout_s_) + " s");
+    (void)outputs_.wait_for_data(std::min<nanoseconds>(duration_cast<nanoseconds>(left), milliseconds(50)));
+  }
+}
+
+void DdsPlantPort::actuate(std::size_t loop, sim::Time t, double u) {
+  if (loop >= actuation_seq_.size()) {
+    request_seq_.resize(loop + 1, 0);
+    actuation_seq_.resize(loop + 1, 0);
+  }
+  msg::ActuatorCommand a;
+  a.executor_id = id_;
+  a.loop_id = static_cast<std::uint32_t>(loop);
+  a.seq = ++actuation_seq_[loop];
+  a.virtual_time = kernel::to_seconds(t);
+  a.u = {u};
+  a.wall_ns = wall_ns();
+  if (auto st = actuations_.write(a); !st) throw std::runtime_error("actuation: " + st.message());
+}
+
+DdsSchedulerPort::DdsSchedulerPort(transport::Participant& p, std::uint32_t executor_id, double timeout_s,
+                                   bool send_truth)
+    : id_(executor_id),
+      timeout_s_(timeout_s),
+      send_truth_(send_truth),
+      reports_(p.create_writer<msg::UtilisationReport>(transport::topics::utilisation_report)),
+      commands_(p.create_reader<msg::PeriodCommand>(
+          transport::topics::period_command,
+          {.on_event = [this](const transport::StatusEvent& e) {
+             if (e.kind == transport::EventKind::liveliness_changed) {
+               alive_writers_ = e.alive_count;
+               liveliness_known_ = true;
+             } else if (e.kind == transport::EventKind::unmatched && e.current_count == 0) {
+               alive_writers_ = 0;
+               liveliness_known_ = true;
+             }
+           }})) {
+  if (send_truth_)
+    truth_.emplace(p.create_writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
+}
+
+bool DdsSchedulerPort::connected() const {
+  return reports_.matched_count() > 0 && commands_.matched_count() > 0 &&
+         (!truth_ || truth_->matched_count() > 0);
+}
+
+bool DdsSchedulerPort::alive() const {
+  if (commands_.matched_count() == 0) return false;
+  // Before the first liveliness event a matched writer counts as alive.
+  return !liveliness_known_ || alive_writers_ > 0;
+}
+
+bool DdsSchedulerPort::degraded_changed() {
+  const bool a = alive();
+  const bool changed = a != was_alive_;
+  was_alive_ = a;
+  return changed;
+}
+
+std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
+  // Wire sequence numbers start at 1; the executor counts from 0.
+  const std::uint64_t seq = r.seq + 1;
+  last_seq_ = seq;
+  if (truth_) {
+    msg::TrueExecutionTimes t;
+    t.executor_id = id_;
+    t.seq = seq;
+    t.virtual_time = kernel::to_seconds(r.t);
+    t.execution_times = r.truth.control_exec;
+    t.others_utilisation = r.truth.others_utilisation;
+    if (auto st = truth_->write(t); !st) throw std::runtime_error("true execution times: " + st.message());
+  }
+  msg::UtilisationReport rep;
+  rep.executor_id = id_;
+  rep.seq = seq;
+  rep.virtual_time = kernel::to_seconds(r.t);
+  rep.measured_utilisation = r.measured_utilisation;
+  rep.periods = r.periods;
+  rep.wall_ns = wall_ns();
+  if (auto st = reports_.write(rep); !st) throw std::runtime_error("utilisation report: " + st.message());
+  ++round_trips_;
+
+  // A scheduler known to be gone costs no wait at all.
+  const bool waiting = alive();
+  const auto until = steady_clock::now() + duration<double>(waiting ? timeout_s_ : 0.0);
+  while (true) {
+    buf_.clear();
+    commands_.take(buf_);
+    for (const auto& s : buf_) {
+      if (!s.info.valid_data) continue;
+      const auto& c = s.data;
+      if (c.executor_id != id_) {
+        ++foreign_;  // another executor's instance: not for us
+        continue;
+      }
+      sim::Command cmd{c.seq == 0 ? UINT64_MAX : c.seq - 1, c.periods};
+      const auto why = executor_ ? executor_->validate(cmd, r.seq) : std::nullopt;
+      if (!why) return cmd;
+      if (executor_) executor_->count_rejected();
+      std::fprintf(stderr, "fbsched-executor: rejected a command (seq %llu): %s\n",
+                   static_cast<unsigned long long>(c.seq), why->c_str());
+    }
+    const auto left = until - steady_clock::now();
+    if (left <= nanoseconds(0) || stop_requested()) return std::nullopt;
+    if (!alive() && waiting) return std::nullopt;  // lost while we waited
+    (void)commands_.wait_for_data(std::min<nanoseconds>(duration_cast<nanoseconds>(left), milliseconds(20)));
+  }
+}
+
+}  // namespace fbsched::component

@@ -1,0 +1,194 @@
+#include "fbsched/component/executor.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "fbsched/component/dds_ports.hpp"
+#include "fbsched/component/policies.hpp"
+
+namespace fbsched::component {
+namespace {
+
+constexpr std::size_t kJobBatch = 256;
+
+msg::JobStatistics window_message(std::uint32_t executor_id, std::uint64_t seq, const sim::Window& w,
+                                  const config::Scenario& sc, const kernel::Kernel& k) {
+  msg::JobStatistics m;
+  m.executor_id = executor_id;
+  m.seq = seq;
+  m.virtual_time = kernel::to_seconds(w.t1);
+  m.busy_fraction = w.busy_fraction;
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const auto& st = k.stats(i);
+    m.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName), st.arrivals,
+                       st.completed, w.missed[i]});
+  }
+  return m;
+}
+
+}  // namespace
+
+int run_executor(const ExecutorOptions& opt, transport::Participant& participant, const std::string& id) {
+  const config::Scenario sc = opt.run.load();
+  const auto policy = policy_registry().create(sc.scheduler.policy);  // validates the name
+  const bool fs = policy->invoked();
+  const bool truth = policy->needs_truth();
+  if (sc.tasks.size() > msg::kMaxTasks)
+    throw std::runtime_error("scenario has " + std::to_string(sc.tasks.size()) + " tasks; the wire limit is " +
+                             std::to_string(msg::kMaxTasks));
+
+  StatusReporter status(participant, id, msg::ComponentKind::executor);
+  status.set(msg::ComponentState::starting, 0.0, "executor " + std::to_string(opt.executor_id));
+
+  DdsPlantPort plant(participant, opt.executor_id, opt.plant_timeout);
+  std::unique_ptr<DdsSchedulerPort> scheduler;
+  if (fs) scheduler = std::make_unique<DdsSchedulerPort>(participant, opt.executor_id, opt.scheduler_timeout, truth);
+  auto invocations = participant.create_writer<msg::InvocationRecord>(transport::topics::invocation_record);
+  auto windows = participant.create_writer<msg::JobStatistics>(transport::topics::job_statistics);
+  auto jobs = participant.create_writer<msg::JobEventBatch>(transport::topics::job_events);
+  auto time = participant.create_writer<msg::TimeControl>(transport::topics::time_control);
+  auto peers = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
+
+  // Every peer must be there before virtual time starts, or the run is not the scenario's.
+  const auto need = [&](bool ok, const std::string& what) {
+    if (!ok) {
+      status.set(msg::ComponentState::failed, 0.0, "no " + what);
+      throw std::runtime_error("no " + what + " appeared within " + std::to_string(opt.peer_timeout) +
+                               " s (domain " + std::to_string(participant.domain_id()) + ", vendor " +
+                               participant.vendor() + ")");
+    }
+  };
+  const auto secs = std::chrono::duration<double>(opt.peer_timeout);
+  need(wait_until([&] { return plant.connected(); }, secs), "plant (topics fbsched/plant_sample_request, fbsched/plant_output)");
+  if (scheduler)
+    need(wait_until([&] { return scheduler->connected(); }, secs),
+         "scheduler (topics fbsched/utilisation_report, fbsched/period_command)");
+  if (opt.require_logger)
+    need(wait_until([&] { return invocations.matched_count() > 0 && jobs.matched_count() > 0 &&
+                                 windows.matched_count() > 0 && time.matched_count() > 0; }, secs),
+         "logger (topics fbsched/invocation_record, fbsched/job_statistics, fbsched/job_events)");
+  need(plant.handshake(opt.peer_timeout), "answer from the plant to the start-up handshake");
+  // The logger's streams are volatile too: give its readers time to finish
+  // discovering our writers before the first sample (docs/transport.md).
+  if (opt.require_logger) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  if (stop_requested()) return 130;
+
+  sim::Executor ex(sc, plant, scheduler.get(), {fs, true});
+  if (scheduler) scheduler->attach(ex);
+  const auto write = [&](auto& writer, const auto& m, const char* what) {
+    if (auto st = writer.write(m); !st) throw std::runtime_error(std::string("publishing ") + what + ": " + st.message());
+  };
+  ex.on_invocation([&](const sim::Invocation& inv) {
+    msg::InvocationRecord m;
+    m.executor_id = opt.executor_id;
+    m.seq = inv.seq;
+    m.t_ns = inv.t;
+    m.measured_utilisation = inv.measured_utilisation;
+    m.actual_utilisation = inv.actual_utilisation;
+    m.outcome = static_cast<std::uint32_t>(inv.outcome);
+    m.periods = inv.periods;
+    m.applied_ns = inv.applied_at;
+    write(invocations, m, "an invocation record");
+    if (inv.outcome != sim::Invocation::Outcome::Applied)
+      status.set(msg::ComponentState::degraded, kernel::to_seconds(inv.t), "scheduler: no valid command, fallback");
+  });
+  ex.on_window([&](std::size_t k, const sim::Window& w) {
+    write(windows, window_message(opt.executor_id, k, w, sc, ex.kernel()), "job statistics");
+  });
+
+  msg::TimeControl tc;
+  tc.executor_id = opt.executor_id;
+  tc.kind = msg::TimeControlKind::run_start;
+  tc.horizon = sc.duration;
+  tc.run_id = sc.name.substr(0, msg::kMaxName);
+  tc.wall_ns = wall_ns();
+  write(time, tc, "run start");
+  status.set(msg::ComponentState::running, 0.0);
+
+  // Lockstep, optionally paced: one window at a time.
+  const std::int64_t start_wall = wall_ns();
+  const kernel::Time step = kernel::from_seconds(sc.window);
+  for (kernel::Time t = step; ex.now() < ex.end(); t += step) {
+    if (stop_requested()) {
+      tc.kind = msg::TimeControlKind::run_abort;
+      tc.virtual_time = kernel::to_seconds(ex.now());
+      tc.message = "stopped by signal";
+      (void)time.write(tc);
+      status.set(msg::ComponentState::stopped, tc.virtual_time, "stopped by signal");
+      return 130;
+    }
+    if (opt.speed > 0.0) {
+      const auto due = start_wall + static_cast<std::int64_t>(static_cast<double>(t) / opt.speed);
+      while (wall_ns() < due && !stop_requested()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    ex.run_until(t);
+    if (scheduler && scheduler->degraded_changed()) {
+      if (scheduler->alive())
+        status.set(msg::ComponentState::running, kernel::to_seconds(ex.now()), "scheduler is back");
+    }
+    status.progress(kernel::to_seconds(ex.now()));
+  }
+  ex.finish();
+
+  // The job log, in batches; then the totals; then the end with the counts.
+  const auto& rec = ex.record();
+  msg::JobEventBatch batch;
+  batch.executor_id = opt.executor_id;
+  for (std::size_t i = 0; i < rec.jobs.size(); i += kJobBatch) {
+    batch.events.clear();
+    for (std::size_t k = i; k < std::min(rec.jobs.size(), i + kJobBatch); ++k) {
+      const auto& e = rec.jobs[k];
+      batch.events.push_back({e.t, e.task, e.job, static_cast<std::uint32_t>(e.kind)});
+    }
+    write(jobs, batch, "the job log");
+    ++batch.seq;
+  }
+  msg::JobStatistics totals;
+  totals.executor_id = opt.executor_id;
+  totals.seq = rec.windows.size();  // one past the last window: the totals after the run
+  totals.virtual_time = sc.duration;
+  totals.busy_fraction = static_cast<double>(ex.kernel().busy()) / static_cast<double>(ex.end());
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i)
+    totals.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName),
+                            rec.totals[i].arrivals, rec.totals[i].completed, rec.totals[i].deadline_misses});
+  write(windows, totals, "job totals");
+  tc.kind = msg::TimeControlKind::run_end;
+  tc.seq = 1;
+  tc.virtual_time = sc.duration;
+  tc.invocations = rec.invocations.size();
+  tc.job_events = rec.jobs.size();
+  tc.rejected_commands = rec.rejected;
+  tc.wall_ns = wall_ns();
+  write(time, tc, "run end");
+
+  const double wall = static_cast<double>(wall_ns() - start_wall) * 1e-9;
+  char text[160];
+  std::snprintf(text, sizeof text, "done: %.3f s virtual in %.3f s wall, %llu plant round trips, %llu scheduler round trips",
+                sc.duration, wall, static_cast<unsigned long long>(plant.round_trips()),
+                static_cast<unsigned long long>(scheduler ? scheduler->round_trips() : 0));
+  status.set(msg::ComponentState::stopping, sc.duration, text);
+
+  // Leave only after the logger has its data (its status says stopped), so
+  // no reliable sample is dropped with our writers.
+  if (opt.require_logger) {
+    std::vector<transport::Sample<msg::ComponentStatus>> got;
+    const bool done = wait_until(
+        [&] {
+          got.clear();
+          peers.take(got);
+          for (const auto& s : got)
+            if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
+                (s.data.state == msg::ComponentState::stopped || s.data.state == msg::ComponentState::failed))
+              return true;
+          return false;
+        },
+        std::chrono::duration<double>(opt.peer_timeout));
+    if (!done && !stop_requested()) std::fprintf(stderr, "fbsched-executor: warning: the logger did not confirm the end of the run\n");
+  }
+  status.set(msg::ComponentState::stopped, sc.duration, text);
+  return 0;
+}
+
+}  // namespace fbsched::component

@@ -1,0 +1,169 @@
+#include "fbsched/component/plant.hpp"
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+#include "fbsched/sim/plant_sim.hpp"
+
+namespace fbsched::component {
+namespace {
+
+// One executor's plants, with the requests and actuations not yet applied.
+struct Instance {
+  std::unique_ptr<sim::PlantSim> sim;
+  std::vector<std::deque<msg::PlantSampleRequest>> requests;  // per loop, in seq order
+  std::vector<std::map<std::uint64_t, msg::ActuatorCommand>> actuations;  // per loop, by seq
+  std::vector<std::uint64_t> applied;    // last actuation seq applied, per loop
+  std::vector<std::size_t> published;    // grid points published, per loop
+  bool actuation_probe = false;          // the executor's seq-0 actuation arrived
+  bool request_probe = false;            // ... and its seq-0 request, still to answer
+  bool ended = false;
+};
+
+}  // namespace
+
+int run_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id) {
+  const config::Scenario sc = opt.run.load();
+  StatusReporter status(participant, id, msg::ComponentKind::plant);
+  auto requests = participant.create_reader<msg::PlantSampleRequest>(transport::topics::plant_sample_request);
+  auto actuations = participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
+  auto time = participant.create_reader<msg::TimeControl>(transport::topics::time_control);
+  auto outputs = participant.create_writer<msg::PlantOutput>(transport::topics::plant_output);
+  auto trace = participant.create_writer<msg::PlantOutput>(transport::topics::plant_trace);
+  status.set(msg::ComponentState::ready, 0.0, std::to_string(sc.loops.size()) + " loops");
+
+  std::map<std::uint32_t, Instance> instances;
+  const auto instance = [&](std::uint32_t e) -> Instance& {
+    auto& in = instances[e];
+    if (!in.sim) {
+      in.sim = std::make_unique<sim::PlantSim>(sc);
+      in.requests.resize(sc.loops.size());
+      in.actuations.resize(sc.loops.size());
+      in.applied.assign(sc.loops.size(), 0);
+      in.published.assign(sc.loops.size(), 0);
+    }
+    return in;
+  };
+  const auto write = [](auto& w, const msg::PlantOutput& m) {
+    if (auto st = w.write(m); !st) throw std::runtime_error("plant output: " + st.message());
+  };
+  // Publishes grid points recorded since the last call.
+  const auto publish_grid = [&](std::uint32_t e, Instance& in) {
+    for (std::size_t l = 0; l < sc.loops.size(); ++l) {
+      const auto& rec = in.sim->recorded(l);
+      for (; in.published[l] < rec.size(); ++in.published[l]) {
+        msg::PlantOutput m;
+        m.executor_id = e;
+        m.loop_id = static_cast<std::uint32_t>(l);
+        m.virtual_time = kernel::to_seconds(static_cast<kernel::Time>(in.published[l]) * in.sim->grid_period());
+        m.output = {rec[in.published[l]]};
+        write(trace, m);
+      }
+    }
+  };
+  // Applies actuations up to `upto` on loop l, in seq order; false if one is missing.
+  const auto apply_until = [&](Instance& in, std::size_t l, std::uint64_t upto) {
+    auto& pending = in.actuations[l];
+    while (in.applied[l] < upto) {
+      const auto it = pending.find(in.applied[l] + 1);
+      if (it == pending.end()) return false;
+      in.sim->actuate(l, kernel::from_seconds(it->second.virtual_time), it->second.u.empty() ? 0.0 : it->second.u[0]);
+      in.applied[l] = it->first;
+      pending.erase(it);
+    }
+    return true;
+  };
+
+  std::vector<transport::Sample<msg::PlantSampleRequest>> req_buf;
+  std::vector<transport::Sample<msg::ActuatorCommand>> act_buf;
+  std::vector<transport::Sample<msg::TimeControl>> time_buf;
+  const std::int64_t started = wall_ns();
+  bool any_run = false;
+  double last_time = 0.0;
+  while (!stop_requested()) {
+    (void)requests.wait_for_data(std::chrono::milliseconds(20));
+    act_buf.clear();
+    actuations.take(act_buf);
+    for (auto& s : act_buf) {
+      if (!s.info.valid_data || s.data.loop_id >= sc.loops.size()) continue;
+      if (s.data.seq == 0)
+        instance(s.data.executor_id).actuation_probe = true;
+      else
+        instance(s.data.executor_id).actuations[s.data.loop_id].emplace(s.data.seq, std::move(s.data));
+    }
+    req_buf.clear();
+    requests.take(req_buf);
+    for (auto& s : req_buf) {
+      if (!s.info.valid_data || s.data.loop_id >= sc.loops.size()) continue;
+      if (s.data.seq == 0)
+        instance(s.data.executor_id).request_probe = true;
+      else
+        instance(s.data.executor_id).requests[s.data.loop_id].push_back(s.data);
+    }
+    time_buf.clear();
+    time.take(time_buf);
+    for (const auto& s : time_buf) {
+      if (!s.info.valid_data) continue;
+      if (s.data.kind == msg::TimeControlKind::run_start) {
+        instance(s.data.executor_id);
+        any_run = true;
+      } else if (s.data.kind == msg::TimeControlKind::run_end || s.data.kind == msg::TimeControlKind::run_abort) {
+        auto& in = instance(s.data.executor_id);
+        // Every actuation is in by now (the executor sent them before the end).
+        for (std::size_t l = 0; l < sc.loops.size(); ++l) {
+          const auto last = in.actuations[l].empty() ? in.applied[l] : in.actuations[l].rbegin()->first;
+          (void)apply_until(in, l, last);
+        }
+        if (s.data.kind == msg::TimeControlKind::run_end) in.sim->finish(kernel::from_seconds(s.data.virtual_time));
+        publish_grid(s.data.executor_id, in);
+        in.ended = true;
+        any_run = true;
+      }
+    }
+    for (auto& [e, in] : instances) {
+      // Answer the handshake once both topics have carried a probe, and once
+      // the logger listens to the grid trace (it must see every point).
+      if (in.request_probe && in.actuation_probe && (!opt.require_logger || trace.matched_count() > 0)) {
+        msg::PlantOutput m;
+        m.executor_id = e;
+        m.wall_ns = wall_ns();
+        write(outputs, m);
+        in.request_probe = false;
+      }
+      for (std::size_t l = 0; l < sc.loops.size(); ++l) {
+        auto& q = in.requests[l];
+        while (!q.empty() && apply_until(in, l, q.front().actuation_seq)) {
+          const auto& r = q.front();
+          msg::PlantOutput m;
+          m.executor_id = e;
+          m.loop_id = r.loop_id;
+          m.request_seq = r.seq;
+          m.virtual_time = r.virtual_time;
+          m.output = {in.sim->sample(l, kernel::from_seconds(r.virtual_time))};
+          m.wall_ns = wall_ns();
+          write(outputs, m);
+          if (last_time == 0.0) status.set(msg::ComponentState::running, r.virtual_time);
+          last_time = r.virtual_time;
+          q.pop_front();
+        }
+      }
+      publish_grid(e, in);
+    }
+    status.progress(last_time);
+    if (opt.exit_after_run && any_run) {
+      bool all = true;
+      for (const auto& [e, in] : instances) all = all && in.ended;
+      if (all) break;
+    }
+    if (!any_run && static_cast<double>(wall_ns() - started) * 1e-9 > opt.start_timeout)
+      throw std::runtime_error("no executor started a run within " + std::to_string(opt.start_timeout) + " s");
+  }
+  // Give reliable samples a moment to reach their readers before the writers go.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  status.set(msg::ComponentState::stopped, last_time);
+  return 0;
+}
+
+}  // namespace fbsched::component

@@ -1,0 +1,14 @@
+#include "fbsched/component/policies.hpp"
+
+#include "fbsched/fuzzy/online_policy.hpp"
+#include "fbsched/sched/policies.hpp"
+
+namespace fbsched::component {
+
+sched::PolicyRegistry policy_registry() {
+  auto reg = sched::PolicyRegistry::builtin();
+  fuzzy::register_policies(reg);
+  return reg;
+}
+
+}  // namespace fbsched::component

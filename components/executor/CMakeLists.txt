@@ -1,0 +1,2 @@
+add_executable(fbsched-executor main.cpp)
+target_link_libraries(fbsched-executor PRIVATE fbsched::component fbsched::warnings)

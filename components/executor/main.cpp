@@ -1,0 +1,35 @@
+// fbsched-executor: the control-task executor with its virtual CPU (docs/deploy.md).
+#include "fbsched/component/executor.hpp"
+
+namespace {
+constexpr const char* kUsage = R"(usage: fbsched-executor --scenario FILE [--policy P] [--noise R] [--seed N]
+                        [--executor-id N] [--scheduler-timeout S] [--plant-timeout S]
+                        [--peer-timeout S] [--speed X] [--no-logger]
+                        [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
+)";
+
+int body(const std::vector<std::string>& argv) {
+  using namespace fbsched::component;
+  auto names = kRunOptionNames;
+  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
+  for (const char* n : {"--executor-id", "--scheduler-timeout", "--plant-timeout", "--peer-timeout", "--speed"})
+    names.push_back(n);
+  const Args a(argv, names, {"--no-logger"});
+  if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
+  ExecutorOptions o;
+  o.run = run_options(a);
+  o.executor_id = static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(o.executor_id));
+  o.scheduler_timeout = a.number("--scheduler-timeout", 0.0, 3600).value_or(o.scheduler_timeout);
+  o.plant_timeout = a.number("--plant-timeout", 0.001, 3600).value_or(o.plant_timeout);
+  o.peer_timeout = a.number("--peer-timeout", 0.001, 3600).value_or(o.peer_timeout);
+  o.speed = a.number("--speed", 0.0, 1e6).value_or(o.speed);
+  o.require_logger = !a.has("--no-logger");
+  const std::string id = a.get("--id").value_or("executor");
+  auto participant = make_participant(a, id);
+  return run_executor(o, participant, id);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  return fbsched::component::guarded_main("fbsched-executor", kUsage, argc, argv, body);
+}

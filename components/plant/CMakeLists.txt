@@ -1,0 +1,2 @@
+add_executable(fbsched-plant main.cpp)
+target_link_libraries(fbsched-plant PRIVATE fbsched::component fbsched::warnings)

@@ -1,0 +1,28 @@
+// fbsched-plant: the plant simulator component (docs/deploy.md).
+#include "fbsched/component/plant.hpp"
+
+namespace {
+constexpr const char* kUsage = R"(usage: fbsched-plant --scenario FILE [--policy P] [--noise R] [--seed N]
+                     [--keep-running] [--no-logger] [--start-timeout S]
+                     [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
+)";
+
+int body(const std::vector<std::string>& argv) {
+  using namespace fbsched::component;
+  auto names = kRunOptionNames;
+  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
+  names.push_back("--start-timeout");
+  const Args a(argv, names, {"--keep-running", "--no-logger"});
+  if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
+  PlantOptions o;
+  o.run = run_options(a);
+  o.exit_after_run = !a.has("--keep-running");
+  o.require_logger = !a.has("--no-logger");
+  o.start_timeout = a.number("--start-timeout", 0.1, 86400).value_or(o.start_timeout);
+  const std::string id = a.get("--id").value_or("plant");
+  auto participant = make_participant(a, id);
+  return run_plant(o, participant, id);
+}
+}  // namespace
+
+int main(int argc, char** argv) { return fbsched::component::guarded_main("fbsched-plant", kUsage, argc, argv, body); }

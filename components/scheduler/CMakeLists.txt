@@ -1,0 +1,2 @@
+add_executable(fbsched-scheduler main.cpp)
+target_link_libraries(fbsched-scheduler PRIVATE fbsched::component fbsched::warnings)
