@@ -23,6 +23,7 @@ constexpr const char* kUsage = R"(usage: fbsched-launch DEPLOYMENT.yaml [options
   --out DIR         output directory (logs in DIR/logs), overrides the file
   --grace S         seconds between SIGTERM and SIGKILL when stopping (default 3)
   --timeout S       wall-clock limit of the whole run (overrides the file)
+  --set NAME=VALUE  replace a variable declared under the deployment's vars:
   --quiet           print only errors and the final results table
   --dry-run         print the command lines and environments, start nothing
 exit status: 0 success, 1 the run failed or timed out, 2 bad usage or deployment,
@@ -94,6 +95,11 @@ Cli parse_cli(const std::vector<std::string>& argv) {
       const std::string v = value();
       if (v.empty()) throw UsageError("--out: must not be empty");
       cli.overrides.out = v;
+    } else if (a == "--set") {
+      const std::string v = value();
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError("--set: expected NAME=VALUE, got '" + v + "'");
+      cli.overrides.vars[v.substr(0, eq)] = v.substr(eq + 1);
     } else if (a == "--grace") {
       cli.supervisor.grace = parse_seconds(a, value(), true);
     } else if (a == "--timeout") {

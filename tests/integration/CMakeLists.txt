@@ -2,3 +2,45 @@ add_test(NAME cli.bad_input
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:fbsched> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bad_input PROPERTIES
   ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS integration TIMEOUT 120)
+
+# ---- Distributed components (issue 5): every test owns its DDS domain id ----
+add_executable(fbsched-test-injector tools/injector.cpp)
+target_link_libraries(fbsched-test-injector PRIVATE fbsched::component fbsched::warnings)
+
+find_program(FBSCHED_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(_bin ${CMAKE_BINARY_DIR}/bin)
+set(_env "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+set(_dist_deps fbsched fbsched-launch fbsched-plant fbsched-executor fbsched-scheduler fbsched-logger
+  fbsched-test-injector)
+
+set(_domain 40)
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  foreach(case "ffs;0.1" "ideal;0")
+    list(GET case 0 policy)
+    list(GET case 1 noise)
+    set(name dist.lockstep.${deployment}.${policy})
+    add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_equality.sh
+      ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ${policy} ${noise} ${_domain})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endforeach()
+
+add_test(NAME dist.bad_commands COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_commands.py
+  ${_bin} ${PROJECT_SOURCE_DIR} 46)
+set_tests_properties(dist.bad_commands PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
+
+set(_domain 47)
+foreach(vendor fastdds cyclonedds)
+  add_test(NAME dist.scheduler_loss.${vendor} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/scheduler_loss.py ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${vendor})
+  set_tests_properties(dist.scheduler_loss.${vendor} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
+
+foreach(victim plant executor scheduler logger)
+  add_test(NAME dist.launcher_kill.${victim} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/launcher_kill.py ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${victim})
+  set_tests_properties(dist.launcher_kill.${victim} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 120)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()

@@ -97,12 +97,12 @@ processes:
   EXPECT_EQ(
       command_line(d, d.processes[0]),
       (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs",
-                                "--dds-vendor", "cyclonedds", "--domain", "3", "--id", "sched"}));
+                                "--dds-vendor", "cyclonedds", "--dds-domain", "3", "--id", "sched"}));
   EXPECT_EQ(d.processes[0].until, Until::Stop);
   EXPECT_DOUBLE_EQ(d.processes[0].start_delay, 0.5);
   EXPECT_EQ(command_line(d, d.processes[1]), (std::vector<std::string>{"sh", "-c", "true"}));
   EXPECT_EQ(command_line(d, d.processes[2]),
-            (std::vector<std::string>{"sh", "--dds-vendor", "fastdds", "--domain", "3", "--id",
+            (std::vector<std::string>{"sh", "--dds-vendor", "fastdds", "--dds-domain", "3", "--id",
                                       "tool2"}));
   EXPECT_EQ(log_file(d, d.processes[0]), d.out / "logs" / "sched.log");
 }

@@ -212,7 +212,7 @@ TEST_F(LauncherTest, ArgumentsEnvironmentAndCommands) {
   EXPECT_EQ(
       std::vector<std::string>(dump.begin() + 1, dump.end()),
       (std::vector<std::string>{"dump", (out() / "dump.txt").string(), "--dds-vendor", "cyclonedds",
-                                "--domain", "42", "--id", "dumper", "FBSCHED_TEST_VAR=env-42"}));
+                                "--dds-domain", "42", "--id", "dumper", "FBSCHED_TEST_VAR=env-42"}));
   // fbsched_args: false, so nothing appended.
   const auto late = lines_of(slurp(out() / "late.txt"));
   ASSERT_EQ(late.size(), 4u);

@@ -11,6 +11,17 @@ namespace fbsched::component {
 
 using namespace std::chrono;
 
+namespace {
+// The writer keeps only the latest command per executor (for late joiners),
+// but the reader keeps many: a burst of bogus commands from another writer
+// on the same instance must not overwrite the real one before it is read.
+transport::QosProfile command_reader_qos(const transport::Participant& p) {
+  transport::QosProfile q = p.qos().for_topic(transport::topics::period_command);
+  q.depth = std::max(q.depth, 64);
+  return q;
+}
+}  // namespace
+
 DdsPlantPort::DdsPlantPort(transport::Participant& p, std::uint32_t executor_id, double timeout_s)
     : id_(executor_id),
       timeout_s_(timeout_s),
@@ -96,7 +107,7 @@ DdsSchedulerPort::DdsSchedulerPort(transport::Participant& p, std::uint32_t exec
       send_truth_(send_truth),
       reports_(p.create_writer<msg::UtilisationReport>(transport::topics::utilisation_report)),
       commands_(p.create_reader<msg::PeriodCommand>(
-          transport::topics::period_command,
+          transport::topics::period_command, command_reader_qos(p),
           {.on_event = [this](const transport::StatusEvent& e) {
              if (e.kind == transport::EventKind::liveliness_changed) {
                alive_writers_ = e.alive_count;
@@ -128,6 +139,25 @@ bool DdsSchedulerPort::degraded_changed() {
   return changed;
 }
 
+bool DdsSchedulerPort::handshake(double timeout_s) {
+  const auto until = steady_clock::now() + duration<double>(timeout_s);
+  msg::UtilisationReport probe;
+  probe.executor_id = id_;
+  while (steady_clock::now() < until && !stop_requested()) {
+    probe.wall_ns = wall_ns();
+    (void)reports_.write(probe);
+    const auto next = steady_clock::now() + milliseconds(50);
+    while (steady_clock::now() < next) {
+      (void)commands_.wait_for_data(milliseconds(10));
+      buf_.clear();
+      commands_.take(buf_);
+      for (const auto& s : buf_)
+        if (s.info.valid_data && s.data.executor_id == id_ && s.data.seq == 0) return true;
+    }
+  }
+  return false;
+}
+
 std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
   // Wire sequence numbers start at 1; the executor counts from 0.
   const std::uint64_t seq = r.seq + 1;
@@ -154,23 +184,35 @@ std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
   // A scheduler known to be gone costs no wait at all.
   const bool waiting = alive();
   const auto until = steady_clock::now() + duration<double>(waiting ? timeout_s_ : 0.0);
+  std::optional<sim::Command> answer;
   while (true) {
     buf_.clear();
     commands_.take(buf_);
+    // Judge every sample taken, so none goes uncounted: the first valid one
+    // is the answer, any other is refused (a second valid one is a duplicate).
     for (const auto& s : buf_) {
       if (!s.info.valid_data) continue;
       const auto& c = s.data;
+      if (c.seq == 0 && c.executor_id == id_) continue;  // a late answer to a start-up probe
       if (c.executor_id != id_) {
-        ++foreign_;  // another executor's instance: not for us
+        // Addressed to another executor: never applied, counted and logged.
+        if (executor_) executor_->count_foreign();
+        std::fprintf(stderr, "fbsched-executor: ignored a command for executor %u (this is executor %u)\n",
+                     c.executor_id, id_);
         continue;
       }
       sim::Command cmd{c.seq == 0 ? UINT64_MAX : c.seq - 1, c.periods};
-      const auto why = executor_ ? executor_->validate(cmd, r.seq) : std::nullopt;
-      if (!why) return cmd;
+      auto why = executor_ ? executor_->validate(cmd, r.seq) : std::nullopt;
+      if (!why && !answer) {
+        answer = std::move(cmd);
+        continue;
+      }
+      if (!why) why = "duplicate command for report " + std::to_string(r.seq);
       if (executor_) executor_->count_rejected();
       std::fprintf(stderr, "fbsched-executor: rejected a command (seq %llu): %s\n",
                    static_cast<unsigned long long>(c.seq), why->c_str());
     }
+    if (answer) return answer;
     const auto left = until - steady_clock::now();
     if (left <= nanoseconds(0) || stop_requested()) return std::nullopt;
     if (!alive() && waiting) return std::nullopt;  // lost while we waited

@@ -61,15 +61,30 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     }
   };
   const auto secs = std::chrono::duration<double>(opt.peer_timeout);
+  // The logger says `ready` once its own readers have matched every trace
+  // writer, so no trace sample can go to a half-discovered reader.
+  bool logger_ready = false;
+  std::vector<transport::Sample<msg::ComponentStatus>> seen;
+  const auto logger_listening = [&] {
+    seen.clear();
+    peers.take(seen);
+    for (const auto& s : seen)
+      if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
+          (s.data.state == msg::ComponentState::ready || s.data.state == msg::ComponentState::running))
+        logger_ready = true;
+    return logger_ready;
+  };
   need(wait_until([&] { return plant.connected(); }, secs), "plant (topics fbsched/plant_sample_request, fbsched/plant_output)");
   if (scheduler)
     need(wait_until([&] { return scheduler->connected(); }, secs),
          "scheduler (topics fbsched/utilisation_report, fbsched/period_command)");
   if (opt.require_logger)
     need(wait_until([&] { return invocations.matched_count() > 0 && jobs.matched_count() > 0 &&
-                                 windows.matched_count() > 0 && time.matched_count() > 0; }, secs),
+                                 windows.matched_count() > 0 && time.matched_count() > 0 && logger_listening(); },
+                    secs),
          "logger (topics fbsched/invocation_record, fbsched/job_statistics, fbsched/job_events)");
   need(plant.handshake(opt.peer_timeout), "answer from the plant to the start-up handshake");
+  if (scheduler) need(scheduler->handshake(opt.peer_timeout), "answer from the scheduler to the start-up handshake");
   // The logger's streams are volatile too: give its readers time to finish
   // discovering our writers before the first sample (docs/transport.md).
   if (opt.require_logger) std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -160,8 +175,14 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   tc.invocations = rec.invocations.size();
   tc.job_events = rec.jobs.size();
   tc.rejected_commands = rec.rejected;
+  tc.foreign_commands = rec.foreign;
   tc.wall_ns = wall_ns();
   write(time, tc, "run end");
+  for (auto st : {invocations.wait_for_acknowledgments(std::chrono::seconds(10)),
+                  windows.wait_for_acknowledgments(std::chrono::seconds(10)),
+                  jobs.wait_for_acknowledgments(std::chrono::seconds(10)),
+                  time.wait_for_acknowledgments(std::chrono::seconds(10))})
+    if (!st) std::fprintf(stderr, "fbsched-executor: warning: %s\n", st.message().c_str());
 
   const double wall = static_cast<double>(wall_ns() - start_wall) * 1e-9;
   char text[160];

@@ -49,7 +49,8 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
         else if (e.kind == transport::EventKind::deadline_missed)
           event("heartbeat", "a component missed its heartbeat deadline", -1.0);
       }});
-  status.set(msg::ComponentState::ready, 0.0, "writing to " + opt.out.string());
+  status.set(msg::ComponentState::starting, 0.0, "writing to " + opt.out.string());
+  bool listening = false;
 
   const kernel::Time end = kernel::from_seconds(sc.duration);
   const kernel::Time grid_period = kernel::from_seconds(sc.sample_period);
@@ -72,6 +73,15 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
   std::vector<transport::Sample<msg::JobEventBatch>> jbuf;
   std::vector<transport::Sample<msg::TimeControl>> tbuf;
   std::vector<transport::Sample<msg::ComponentStatus>> sbuf;
+  std::vector<transport::Sample<msg::Heartbeat>> hbuf;
+  // Heartbeats come every 200 ms; a second of silence names the lost component.
+  constexpr std::int64_t kSilence = 1'000'000'000;
+  struct Seen {
+    std::int64_t last = 0;
+    double virtual_time = 0.0;
+    bool lost = false;
+  };
+  std::map<std::string, Seen> seen;
   const auto complete = [&] {
     if (!run_end) return false;
     for (std::size_t n : grid_got)
@@ -79,7 +89,24 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     return inv.size() >= run_end->invocations && job_events >= run_end->job_events && win_msgs.size() > windows_n;
   };
   std::int64_t end_seen = 0;
+  const auto missing = [&] {
+    std::string m;
+    for (std::size_t l = 0; l < sc.loops.size(); ++l)
+      m += " grid[" + std::to_string(l) + "] " + std::to_string(grid_got[l]) + "/" + std::to_string(grid_n);
+    std::uint64_t first_missing = 0;
+    while (inv.count(first_missing)) ++first_missing;
+    return m + ", invocations " + std::to_string(inv.size()) + "/" + std::to_string(run_end ? run_end->invocations : 0) +
+           " (first missing " + std::to_string(first_missing) + "), job events " + std::to_string(job_events) + "/" +
+           std::to_string(run_end ? run_end->job_events : 0) + ", windows " + std::to_string(win_msgs.size()) + "/" +
+           std::to_string(windows_n + 1);
+  };
   while (!stop_requested()) {
+    // Ready means: every trace reader has matched its writer (docs/deploy.md).
+    if (!listening && grid.matched_count() > 0 && invocations.matched_count() > 0 && windows.matched_count() > 0 &&
+        jobs.matched_count() > 0 && time.matched_count() > 0) {
+      listening = true;
+      status.set(msg::ComponentState::ready, 0.0, "listening");
+    }
     (void)grid.wait_for_data(std::chrono::milliseconds(20));
     gbuf.clear();
     grid.take(gbuf);
@@ -142,14 +169,25 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
       if (s.info.valid_data && s.data.component_id != id)
         event(s.data.component_id, std::string(to_string(s.data.state)) + (s.data.message.empty() ? "" : ": ") +
                                        s.data.message, s.data.virtual_time);
+    hbuf.clear();
+    heartbeats.take(hbuf);
+    const std::int64_t now = wall_ns();
+    for (const auto& s : hbuf) {
+      if (!s.info.valid_data || s.data.component_id == id) continue;
+      auto& c = seen[s.data.component_id];
+      if (c.lost) event(s.data.component_id, "heartbeat is back", s.data.virtual_time);
+      c = {now, s.data.virtual_time, false};
+    }
+    for (auto& [name, c] : seen)
+      if (!c.lost && now - c.last > kSilence) {
+        c.lost = true;
+        event(name, "lost: no heartbeat for 1 s", c.virtual_time);
+      }
     if (!inv.empty()) status.progress(kernel::to_seconds(inv.rbegin()->second.t));
     if (complete()) break;
     if (run_end && static_cast<double>(wall_ns() - end_seen) * 1e-9 > opt.drain_timeout)
       throw std::runtime_error("the run ended but its traces are incomplete after " +
-                               std::to_string(opt.drain_timeout) + " s (grid " + std::to_string(grid_got[0]) + "/" +
-                               std::to_string(grid_n) + ", invocations " + std::to_string(inv.size()) + "/" +
-                               std::to_string(run_end->invocations) + ", job events " + std::to_string(job_events) +
-                               "/" + std::to_string(run_end->job_events) + ")");
+                               std::to_string(opt.drain_timeout) + " s:" + missing());
     if (!started && !run_end && static_cast<double>(wall_ns() - t0) * 1e-9 > opt.start_timeout)
       throw std::runtime_error("no run started within " + std::to_string(opt.start_timeout) + " s");
   }
@@ -177,6 +215,7 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     for (const auto& e : b) rec.jobs.push_back({e.t_ns, e.task, e.job, static_cast<kernel::EventKind>(e.kind)});
   // Commands refused while waiting (stale, duplicate, invalid) are only in the executor's count.
   rec.rejected = run_end->rejected_commands;
+  rec.foreign = run_end->foreign_commands;
 
   const auto result = sim::collect(sc, fs, rec, outputs, grid_period);
   sim::write_outputs(result, opt.out);

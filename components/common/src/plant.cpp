@@ -1,5 +1,6 @@
 #include "fbsched/component/plant.hpp"
 
+#include <cstdio>
 #include <deque>
 #include <map>
 #include <memory>
@@ -160,8 +161,10 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
     if (!any_run && static_cast<double>(wall_ns() - started) * 1e-9 > opt.start_timeout)
       throw std::runtime_error("no executor started a run within " + std::to_string(opt.start_timeout) + " s");
   }
-  // Give reliable samples a moment to reach their readers before the writers go.
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Every reliable sample must reach its readers before the writers go.
+  for (auto* w : {&outputs, &trace})
+    if (auto st = w->wait_for_acknowledgments(std::chrono::seconds(10)); !st)
+      std::fprintf(stderr, "fbsched-plant: warning: %s\n", st.message().c_str());
   status.set(msg::ComponentState::stopped, last_time);
   return 0;
 }

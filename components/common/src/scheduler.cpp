@@ -90,6 +90,16 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
         status.set(msg::ComponentState::running, s.data.virtual_time);
         running = true;
       }
+      if (s.data.seq == 0) {  // an executor's start-up probe: echo it, decide nothing
+        msg::PeriodCommand c;
+        c.executor_id = s.data.executor_id;
+        c.periods = s.data.periods;
+        c.report_wall_ns = s.data.wall_ns;
+        c.wall_ns = wall_ns();
+        c.policy = spec.name.substr(0, msg::kMaxName);
+        if (auto st = commands.write(c); !st) throw std::runtime_error("probe answer: " + st.message());
+        continue;
+      }
       auto& x = executor(s.data.executor_id);
       if (s.data.seq == 1 && x.last_seq >= 1) {  // that executor started a new run
         x.policy->reset();

@@ -77,7 +77,7 @@ class Parser {
     if (!root.IsDefined() || root.IsNull())
       fail(root, "", "empty deployment (expected a mapping with 'processes')");
     expect_map(top,
-               {"name", "vendor", "domain", "scenario", "out", "summary", "timeout", "processes"});
+               {"name", "vars", "vendor", "domain", "scenario", "out", "summary", "timeout", "processes"});
     d_.source = file_;
     has_scenario_ = static_cast<bool>(root["scenario"]);
 
@@ -92,6 +92,27 @@ class Parser {
     }
     vars_["name"] = d_.name;
     vars_["deployment_dir"] = d_.deployment_dir.string();
+
+    // User variables with defaults, e.g. the policy; --set NAME=VALUE replaces one.
+    std::set<std::string> declared;
+    if (const At a = child(top, "vars"); a.node) {
+      if (!a.node.IsMap()) fail(a.node, a.key, "expected a mapping of NAME: value");
+      for (const auto& kv : a.node) {
+        const std::string k = kv.first.as<std::string>();
+        const At v{kv.second, join(a.key, k)};
+        if (!is_word(k)) fail(kv.first, v.key, "'" + k + "' is not a valid variable name");
+        if (vars_.count(k) || k == "domain" || k == "scenario" || k == "out")
+          fail(kv.first, v.key, "'" + k + "' is a built-in variable");
+        vars_[k] = subst(v, scalar(v));
+        declared.insert(k);
+      }
+    }
+    for (const auto& [k, v] : over_.vars) {
+      if (!declared.count(k))
+        throw ConfigError(file_, 0, 0, "vars",
+                          "--set " + k + ": the deployment declares no variable '" + k + "' under vars:");
+      vars_[k] = v;
+    }
 
     if (const At a = child(top, "vendor"); a.node) d_.vendor = vendor(a);
     if (const At a = child(top, "domain"); a.node) d_.domain = domain(a);
@@ -311,7 +332,7 @@ class Parser {
                "${" + var + "} is not available here (it is defined after this key)");
         fail(a.node, a.key,
              "unknown variable ${" + var +
-                 "} (known: ${name}, ${deployment_dir}, ${domain}, ${scenario}, ${out})");
+                 "} (known: ${name}, ${deployment_dir}, ${domain}, ${scenario}, ${out} and those under vars:)");
       }
       out += it->second;
       i = end;
@@ -400,7 +421,7 @@ std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p)
   argv.insert(argv.end(), p.args.begin(), p.args.end());
   if (p.fbsched_args) {
     argv.insert(argv.end(),
-                {"--dds-vendor", p.vendor, "--domain", std::to_string(d.domain), "--id", p.name});
+                {"--dds-vendor", p.vendor, "--dds-domain", std::to_string(d.domain), "--id", p.name});
   }
   return argv;
 }

@@ -45,6 +45,7 @@ sim::Summary read_summary(const std::filesystem::path& file) {
     s.invocations = j["scheduler"]["invocations"].as<std::uint64_t>();
     s.rejected_commands = j["scheduler"]["rejected_commands"].as<std::uint64_t>();
     s.unanswered_reports = j["scheduler"]["unanswered_reports"].as<std::uint64_t>();
+    if (j["scheduler"]["foreign_commands"]) s.foreign_commands = j["scheduler"]["foreign_commands"].as<std::uint64_t>();
     return s;
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(file.string() + ": not a valid fbsched summary: " + e.what());

@@ -34,7 +34,7 @@ Stat stat(const std::vector<sim::Summary>& runs, F f) {
 }  // namespace
 
 void print_run(std::ostream& os, const sim::Summary& s) {
-  os << "fbsched simulate: scenario " << s.scenario << ", policy " << s.policy << ", r = " << fmt("%g", s.noise)
+  os << "results: scenario " << s.scenario << ", policy " << s.policy << ", r = " << fmt("%g", s.noise)
      << ", seed " << s.seed << "\n";
   os << "  mean tracking error   " << fmt("%.4f", s.mean_error * 1e3) << " mm   (max " << fmt("%.3f", s.max_error * 1e3)
      << " mm)\n";
@@ -47,8 +47,8 @@ void print_run(std::ostream& os, const sim::Summary& s) {
   for (double u : s.measured_utilisation_per_second) os << fmt("%.3f", u) << "  ";
   os << "\n  deadline misses       ";
   for (const auto& t : s.tasks) os << t.name << " " << t.deadline_misses << "/" << t.jobs << "  ";
-  os << "\n  FS invocations        " << s.invocations << " (rejected " << s.rejected_commands << ", unanswered "
-     << s.unanswered_reports << ")\n";
+  os << "\n  FS invocations        " << s.invocations << " (rejected commands " << s.rejected_commands
+     << ", unanswered " << s.unanswered_reports << ", for other executors " << s.foreign_commands << ")\n";
 }
 
 void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const std::vector<SweepRow>& rows) {

@@ -117,6 +117,7 @@ RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord
   }
   s.invocations = r.invocations.size();
   s.rejected_commands = rec.rejected;
+  s.foreign_commands = rec.foreign;
   for (const auto& inv : rec.invocations)
     if (inv.outcome == Invocation::Outcome::NoAnswer) ++s.unanswered_reports;
   return r;
@@ -205,7 +206,7 @@ std::string summary_json(const Summary& s) {
   o += "\n  ],\n";
   o += "  \"scheduler\": {\"invocations\": " + std::to_string(s.invocations) + ", \"rejected_commands\": " +
        std::to_string(s.rejected_commands) + ", \"unanswered_reports\": " + std::to_string(s.unanswered_reports) +
-       "}\n}\n";
+       ", \"foreign_commands\": " + std::to_string(s.foreign_commands) + "}\n}\n";
   return o;
 }
 

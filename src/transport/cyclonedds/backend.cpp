@@ -231,6 +231,12 @@ class CycloneWriter final : public detail::WriterImpl {
   }
   Status write(const void* sample) override { return send(sample, false); }
   Status dispose(const void* sample) override { return send(sample, true); }
+  Status wait_for_acknowledgments(Duration timeout) override {
+    const dds_return_t rc = dds_wait_for_acks(writer_, to_dds(timeout));
+    if (rc == DDS_RETCODE_OK) return {};
+    if (rc == DDS_RETCODE_TIMEOUT) return {Errc::timeout, "acknowledgments on " + state_->topic() + ": timed out"};
+    return {Errc::middleware, "acknowledgments on " + state_->topic() + ": " + rc_text(rc)};
+  }
 
  private:
   Status send(const void* sample, bool dispose) {

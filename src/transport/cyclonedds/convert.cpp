@@ -140,6 +140,7 @@ void to(const d::TimeControl& s, fbsched_msg_TimeControl& o, Scratch&) {
   o.invocations = s.invocations;
   o.job_events = s.job_events;
   o.rejected_commands = s.rejected_commands;
+  o.foreign_commands = s.foreign_commands;
 }
 void to(const d::InvocationRecord& s, fbsched_msg_InvocationRecord& o, Scratch&) {
   o.executor_id = s.executor_id;
@@ -259,6 +260,7 @@ void from(const fbsched_msg_TimeControl& s, d::TimeControl& o) {
   o.invocations = s.invocations;
   o.job_events = s.job_events;
   o.rejected_commands = s.rejected_commands;
+  o.foreign_commands = s.foreign_commands;
 }
 void from(const fbsched_msg_InvocationRecord& s, d::InvocationRecord& o) {
   o.executor_id = s.executor_id;

@@ -119,6 +119,12 @@ class FastWriter final : public detail::WriterImpl, private dds::DataWriterListe
     ops_.to_wire(sample, wire_);
     return from_rc(writer_->dispose(wire_, dds::HANDLE_NIL), "dispose on " + state_->topic());
   }
+  Status wait_for_acknowledgments(Duration timeout) override {
+    const auto rc = writer_->wait_for_acknowledgments(to_fast(timeout));
+    if (rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_TIMEOUT)
+      return {Errc::timeout, "acknowledgments on " + state_->topic() + ": timed out"};
+    return from_rc(rc, "acknowledgments on " + state_->topic());
+  }
 
  private:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {

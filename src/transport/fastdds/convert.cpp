@@ -115,6 +115,7 @@ void to(const d::TimeControl& s, w::TimeControl& o) {
   o.invocations(s.invocations);
   o.job_events(s.job_events);
   o.rejected_commands(s.rejected_commands);
+  o.foreign_commands(s.foreign_commands);
 }
 void to(const d::InvocationRecord& s, w::InvocationRecord& o) {
   o.executor_id(s.executor_id);
@@ -231,6 +232,7 @@ void from(const w::TimeControl& s, d::TimeControl& o) {
   o.invocations = s.invocations();
   o.job_events = s.job_events();
   o.rejected_commands = s.rejected_commands();
+  o.foreign_commands = s.foreign_commands();
 }
 void from(const w::InvocationRecord& s, d::InvocationRecord& o) {
   o.executor_id = s.executor_id();

@@ -53,12 +53,14 @@ class DdsSchedulerPort final : public sim::SchedulerPort {
   void attach(sim::Executor& ex) { executor_ = &ex; }
   std::optional<sim::Command> decide(const sim::Report& report) override;
   [[nodiscard]] bool connected() const;
+  /// Before the run: sends probe reports (seq 0) until the scheduler answers
+  /// one, which proves both directions carry data (docs/transport.md).
+  [[nodiscard]] bool handshake(double timeout_s);
   /// A scheduler is matched and alive.
   [[nodiscard]] bool alive() const;
   /// True once each time alive() changed since the last call.
   [[nodiscard]] bool degraded_changed();
   [[nodiscard]] std::uint64_t round_trips() const noexcept { return round_trips_; }
-  [[nodiscard]] std::uint64_t foreign_commands() const noexcept { return foreign_; }
 
  private:
   std::uint32_t id_;
@@ -72,7 +74,7 @@ class DdsSchedulerPort final : public sim::SchedulerPort {
   transport::Reader<msg::PeriodCommand> commands_;
   std::vector<transport::Sample<msg::PeriodCommand>> buf_;
   std::uint64_t last_seq_ = 0;  // wire seq of the last report sent
-  std::uint64_t round_trips_ = 0, foreign_ = 0;
+  std::uint64_t round_trips_ = 0;
   bool was_alive_ = true;
 };
 

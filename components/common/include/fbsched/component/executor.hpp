@@ -16,7 +16,7 @@ struct ExecutorOptions {
   /// Key of this executor's instances on every topic.
   std::uint32_t executor_id = 1;
   /// Wall-clock wait for the scheduler's command per FS invocation [s].
-  double scheduler_timeout = 0.5;
+  double scheduler_timeout = 1.0;
   /// Wall-clock wait for the plant's answer per sample [s]; the plant is required.
   double plant_timeout = 5.0;
   /// Wall-clock wait for the plant, scheduler and logger to appear at start [s].

@@ -82,6 +82,8 @@ struct Overrides {
   /// Relative to the current directory.
   std::optional<std::filesystem::path> out;
   std::optional<double> timeout;
+  /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`.
+  std::map<std::string, std::string> vars;
 };
 
 /// Reads and validates a deployment. `bin_dir` is where the component

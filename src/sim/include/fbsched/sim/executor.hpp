@@ -61,6 +61,8 @@ struct ExecutorRecord {
   std::vector<TaskTotals> totals;
   /// Commands refused for any reason (bad values, stale or duplicate seq).
   std::uint64_t rejected = 0;
+  /// Commands addressed to another executor id: never applied, only counted.
+  std::uint64_t foreign = 0;
 };
 
 struct ExecutorSettings {
@@ -99,6 +101,7 @@ class Executor final : private kernel::Hooks {
   [[nodiscard]] std::optional<std::string> validate(const Command& c, std::uint64_t seq) const;
   /// Counts a refused command (ports that receive candidates call this).
   void count_rejected() noexcept { ++record_.rejected; }
+  void count_foreign() noexcept { ++record_.foreign; }
 
  private:
   kernel::Time on_arrival(std::size_t task, std::uint64_t job, kernel::Time t) override;

@@ -28,7 +28,7 @@ struct Summary {
     std::vector<std::uint64_t> misses_per_second;
   };
   std::vector<Task> tasks;
-  std::uint64_t invocations = 0, rejected_commands = 0, unanswered_reports = 0;
+  std::uint64_t invocations = 0, rejected_commands = 0, unanswered_reports = 0, foreign_commands = 0;
 };
 
 /// Everything one run produces: traces and summary.

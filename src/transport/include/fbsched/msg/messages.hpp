@@ -151,6 +151,7 @@ struct TimeControl {
   std::uint64_t invocations = 0;  ///< run_end: InvocationRecord samples sent
   std::uint64_t job_events = 0;   ///< run_end: JobEvent entries sent in all batches
   std::uint64_t rejected_commands = 0;  ///< run_end: commands the executor refused
+  std::uint64_t foreign_commands = 0;   ///< run_end: commands for another executor id, ignored
   bool operator==(const TimeControl&) const = default;
 };
 

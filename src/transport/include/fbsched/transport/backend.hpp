@@ -78,6 +78,8 @@ class WriterImpl {
   /// `sample` points to the domain struct of the endpoint's TypeId.
   virtual Status write(const void* sample) = 0;
   virtual Status dispose(const void* sample) = 0;
+  /// Blocks until every matched reliable reader acknowledged every sample.
+  virtual Status wait_for_acknowledgments(Duration timeout) = 0;
 };
 
 class ReaderImpl {

@@ -46,6 +46,10 @@ class Writer {
   Status write(const T& sample) { return impl_->write(&sample); }
   /// Disposes the instance whose key fields `sample` carries.
   Status dispose(const T& sample) { return impl_->dispose(&sample); }
+  /// Blocks until every matched reliable reader has acknowledged every
+  /// sample written so far, or `timeout` passes (Errc::timeout). Call it
+  /// before destroying a writer whose last samples must arrive.
+  Status wait_for_acknowledgments(Duration timeout) { return impl_->wait_for_acknowledgments(timeout); }
   /// Remote readers matched now.
   [[nodiscard]] std::int32_t matched_count() const noexcept { return state_->matched(); }
   /// Blocks until at least `n` readers matched; false on timeout.

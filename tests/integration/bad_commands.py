@@ -1,0 +1,45 @@
+#!/usr/bin/python3
+"""Issue 5, Deliver 7: malformed commands are rejected, counted, never applied.
+
+Runs tests/integration/data/inject.yaml: the paper run with ffs at r = 0.1 and
+an injector that sends, for 10 reports, NaN / inf / zero / negative / above
+h_max periods, a stale and a duplicate sequence number (7 to reject) and a
+command for another executor id (1 foreign). The run's traces must equal
+`fbsched simulate` byte for byte, and the counters must be exact.
+usage: bad_commands.py BIN_DIR SOURCE_DIR DOMAIN
+"""
+import filecmp
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+from harness import Group, check  # noqa: E402
+
+bin_dir, src, domain = sys.argv[1], sys.argv[2], sys.argv[3]
+with Group() as g:
+    out = os.path.join(g.tmp, "dist")
+    launch = g.start("launch", [os.path.join(bin_dir, "fbsched-launch"),
+                                os.path.join(src, "tests/integration/data/inject.yaml"),
+                                "--domain", domain, "--out", out])
+    rc = launch.wait(150)
+    check(rc == 0, f"the injected run completes (launcher exit {rc})")
+    ref = os.path.join(g.tmp, "ref")
+    g.start("simulate", [os.path.join(bin_dir, "fbsched"), "simulate",
+                         os.path.join(src, "deploy/scenarios/paper.yaml"), "--policy", "ffs", "--noise", "0.1",
+                         "--out", ref, "--quiet"]).wait(60)
+    for f in ["trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv", "jobs.csv"]:
+        check(filecmp.cmp(os.path.join(ref, f), os.path.join(out, f), shallow=False),
+              f"{f} is byte-identical to the in-process run: no bad command was applied")
+    s = json.load(open(os.path.join(out, "summary.json")))
+    r = json.load(open(os.path.join(ref, "summary.json")))
+    check(s["scheduler"]["rejected_commands"] == 70, f"70 commands rejected (got {s['scheduler']['rejected_commands']})")
+    check(s["scheduler"]["foreign_commands"] == 10, f"10 foreign commands ignored (got {s['scheduler']['foreign_commands']})")
+    check(s["scheduler"]["unanswered_reports"] == 0, "every report got its valid answer")
+    check(s["error"] == r["error"] and s["tasks"] == r["tasks"], "error and deadline figures unchanged")
+    injected = open(os.path.join(out, "logs", "injector.log")).read().count("injected 8 commands")
+    check(injected == 10, f"the injector hit 10 reports (got {injected})")
+    log = open(os.path.join(out, "logs", "executor.log")).read()
+    check(log.count("rejected a command") == 70, "each rejection is logged")
+    check("not finite" in log and "not positive" in log and "exceeds h_max" in log and "does not match report" in log,
+          "the log names each reason")

@@ -1,0 +1,102 @@
+// fbsched-test-injector: publishes malformed period commands while a real
+// scheduler runs, to check that the executor rejects, counts and never
+// applies them. For every report whose seq is a multiple of --every (up to
+// --count reports) it sends 8 bad commands:
+//   NaN, +inf, 0, negative and above-h_max periods (with the report's seq),
+//   a stale seq (seq - 2), a duplicate of the real command for seq - 1,
+//   and a valid-looking command for another executor id.
+// 7 of them count as rejected, 1 as foreign.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "fbsched/component/runtime.hpp"
+
+namespace {
+constexpr const char* kUsage = R"(usage: fbsched-test-injector [--executor-id N] [--from SEQ] [--every K] [--count N] [--h-max S]
+                            [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
+)";
+
+int body(const std::vector<std::string>& argv) {
+  using namespace fbsched;
+  using namespace fbsched::component;
+  auto names = kTransportOptionNames;
+  for (const char* n : {"--executor-id", "--every", "--count", "--h-max", "--from"}) names.push_back(n);
+  const Args a(argv, names, {});
+  const auto id = static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(1));
+  const auto every = a.uint("--every").value_or(10);
+  const auto count = a.uint("--count").value_or(10);
+  const auto from = a.uint("--from").value_or(3);
+  const double h_max = a.number("--h-max", 1e-9, 1e3).value_or(0.007);
+  auto participant = make_participant(a, a.get("--id").value_or("injector"));
+  StatusReporter status(participant, a.get("--id").value_or("injector"), msg::ComponentKind::other);
+  // Deep reader histories: a keep-last-1 reader would miss reports (and so targets) when it lags.
+  auto deep = [&](std::string_view topic) {
+    auto q = participant.qos().for_topic(topic);
+    q.depth = 256;
+    return q;
+  };
+  auto reports = participant.create_reader<msg::UtilisationReport>(
+      transport::topics::utilisation_report, deep(transport::topics::utilisation_report));
+  auto real = participant.create_reader<msg::PeriodCommand>(transport::topics::period_command,
+                                                             deep(transport::topics::period_command));
+  // A keep-last-1 writer would overwrite its own burst before sending it.
+  auto qos = participant.qos().for_topic(transport::topics::period_command);
+  qos.depth = 64;
+  auto commands = participant.create_writer<msg::PeriodCommand>(transport::topics::period_command, qos);
+  status.set(msg::ComponentState::ready, 0.0);
+
+  std::map<std::uint64_t, msg::PeriodCommand> seen;  // real commands by seq
+  std::vector<transport::Sample<msg::UtilisationReport>> rbuf;
+  std::vector<transport::Sample<msg::PeriodCommand>> cbuf;
+  std::uint64_t targeted = 0, sent = 0;
+  const auto send = [&](msg::PeriodCommand c) {
+    c.policy = "injector";
+    if (auto st = commands.write(c); st) ++sent;
+  };
+  while (!stop_requested()) {
+    (void)reports.wait_for_data(std::chrono::milliseconds(20));
+    cbuf.clear();
+    real.take(cbuf);
+    for (auto& s : cbuf)
+      if (s.info.valid_data && s.data.policy != "injector") seen[s.data.seq] = s.data;
+    rbuf.clear();
+    reports.take(rbuf);
+    for (const auto& s : rbuf) {
+      const auto& r = s.data;
+      if (!s.info.valid_data || r.executor_id != id || targeted >= count || r.seq < std::max<std::uint64_t>(from, 3) || r.seq % every != 0) continue;
+      ++targeted;
+      msg::PeriodCommand c;
+      c.executor_id = id;
+      c.seq = r.seq;
+      for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 0.0,
+                         -0.003, 10.0 * h_max}) {
+        c.periods.assign(r.periods.size(), 0.003);
+        c.periods[0] = bad;
+        send(c);
+      }
+      c.periods = r.periods;
+      c.seq = r.seq - 2;  // stale
+      send(c);
+      if (const auto it = seen.find(r.seq - 1); it != seen.end()) {
+        send(it->second);  // duplicate of the real, already applied command
+      } else {
+        c.seq = r.seq - 1;
+        send(c);
+      }
+      c.seq = r.seq;
+      c.executor_id = id + 1;  // another executor's instance
+      send(c);
+      std::printf("injected 8 commands for report %llu\n", static_cast<unsigned long long>(r.seq));
+      std::fflush(stdout);
+    }
+  }
+  status.set(msg::ComponentState::stopped, 0.0, std::to_string(sent) + " commands injected");
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  return fbsched::component::guarded_main("fbsched-test-injector", kUsage, argc, argv, body);
+}
