@@ -12,6 +12,9 @@ namespace fbsched::component {
 using namespace std::chrono;
 
 namespace {
+// How long a report waits for an answer while the scheduler is believed lost [s].
+constexpr double kProbeWait = 0.02;
+
 // The writer keeps only the latest command per executor (for late joiners),
 // but the reader keeps many: a burst of bogus commands from another writer
 // on the same instance must not overwrite the real one before it is read.
@@ -109,13 +112,13 @@ DdsSchedulerPort::DdsSchedulerPort(transport::Participant& p, std::uint32_t exec
       commands_(p.create_reader<msg::PeriodCommand>(
           transport::topics::period_command, command_reader_qos(p),
           {.on_event = [this](const transport::StatusEvent& e) {
-             if (e.kind == transport::EventKind::liveliness_changed) {
-               alive_writers_ = e.alive_count;
-               liveliness_known_ = true;
-             } else if (e.kind == transport::EventKind::unmatched && e.current_count == 0) {
-               alive_writers_ = 0;
-               liveliness_known_ = true;
-             }
+             // Middleware hints only: a valid answer always proves a scheduler is there.
+             if (e.kind == transport::EventKind::liveliness_changed)
+               lost_ = e.alive_count == 0;
+             else if (e.kind == transport::EventKind::unmatched && e.current_count == 0)
+               lost_ = true;
+             else if (e.kind == transport::EventKind::matched)
+               lost_ = false;
            }})) {
   if (send_truth_)
     truth_.emplace(p.create_writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
@@ -126,11 +129,7 @@ bool DdsSchedulerPort::connected() const {
          (!truth_ || truth_->matched_count() > 0);
 }
 
-bool DdsSchedulerPort::alive() const {
-  if (commands_.matched_count() == 0) return false;
-  // Before the first liveliness event a matched writer counts as alive.
-  return !liveliness_known_ || alive_writers_ > 0;
-}
+bool DdsSchedulerPort::alive() const { return commands_.matched_count() > 0 && !lost_; }
 
 bool DdsSchedulerPort::degraded_changed() {
   const bool a = alive();
@@ -181,9 +180,11 @@ std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
   if (auto st = reports_.write(rep); !st) throw std::runtime_error("utilisation report: " + st.message());
   ++round_trips_;
 
-  // A scheduler known to be gone costs no wait at all.
+  // A scheduler known to be gone costs only a short probe wait, in which a
+  // returning one is noticed by its answer.
   const bool waiting = alive();
-  const auto until = steady_clock::now() + duration<double>(waiting ? timeout_s_ : 0.0);
+  const double wait_s = waiting ? timeout_s_ : std::min(timeout_s_, kProbeWait);
+  const auto until = steady_clock::now() + duration<double>(wait_s);
   std::optional<sim::Command> answer;
   while (true) {
     buf_.clear();
@@ -212,7 +213,10 @@ std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
       std::fprintf(stderr, "fbsched-executor: rejected a command (seq %llu): %s\n",
                    static_cast<unsigned long long>(c.seq), why->c_str());
     }
-    if (answer) return answer;
+    if (answer) {
+      lost_ = false;
+      return answer;
+    }
     const auto left = until - steady_clock::now();
     if (left <= nanoseconds(0) || stop_requested()) return std::nullopt;
     if (!alive() && waiting) return std::nullopt;  // lost while we waited

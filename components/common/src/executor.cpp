@@ -45,9 +45,12 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   DdsPlantPort plant(participant, opt.executor_id, opt.plant_timeout);
   std::unique_ptr<DdsSchedulerPort> scheduler;
   if (fs) scheduler = std::make_unique<DdsSchedulerPort>(participant, opt.executor_id, opt.scheduler_timeout, truth);
-  auto invocations = participant.create_writer<msg::InvocationRecord>(transport::topics::invocation_record);
-  auto windows = participant.create_writer<msg::JobStatistics>(transport::topics::job_statistics);
-  auto jobs = participant.create_writer<msg::JobEventBatch>(transport::topics::job_events);
+  // The logger's streams are written from their own threads: the lockstep
+  // loop waits only for the plant and the scheduler.
+  AsyncWriter<msg::InvocationRecord> invocations(
+      participant.create_writer<msg::InvocationRecord>(transport::topics::invocation_record));
+  AsyncWriter<msg::JobStatistics> windows(participant.create_writer<msg::JobStatistics>(transport::topics::job_statistics));
+  AsyncWriter<msg::JobEventBatch> jobs(participant.create_writer<msg::JobEventBatch>(transport::topics::job_events));
   auto time = participant.create_writer<msg::TimeControl>(transport::topics::time_control);
   auto peers = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
 
@@ -79,8 +82,9 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     need(wait_until([&] { return scheduler->connected(); }, secs),
          "scheduler (topics fbsched/utilisation_report, fbsched/period_command)");
   if (opt.require_logger)
-    need(wait_until([&] { return invocations.matched_count() > 0 && jobs.matched_count() > 0 &&
-                                 windows.matched_count() > 0 && time.matched_count() > 0 && logger_listening(); },
+    need(wait_until([&] { return invocations.writer().matched_count() > 0 && jobs.writer().matched_count() > 0 &&
+                                 windows.writer().matched_count() > 0 && time.matched_count() > 0 &&
+                                 logger_listening(); },
                     secs),
          "logger (topics fbsched/invocation_record, fbsched/job_statistics, fbsched/job_events)");
   need(plant.handshake(opt.peer_timeout), "answer from the plant to the start-up handshake");
@@ -105,12 +109,12 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     m.outcome = static_cast<std::uint32_t>(inv.outcome);
     m.periods = inv.periods;
     m.applied_ns = inv.applied_at;
-    write(invocations, m, "an invocation record");
+    invocations.push(std::move(m));
     if (inv.outcome != sim::Invocation::Outcome::Applied)
       status.set(msg::ComponentState::degraded, kernel::to_seconds(inv.t), "scheduler: no valid command, fallback");
   });
   ex.on_window([&](std::size_t k, const sim::Window& w) {
-    write(windows, window_message(opt.executor_id, k, w, sc, ex.kernel()), "job statistics");
+    windows.push(window_message(opt.executor_id, k, w, sc, ex.kernel()));
   });
 
   msg::TimeControl tc;
@@ -146,6 +150,7 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     status.progress(kernel::to_seconds(ex.now()));
   }
   ex.finish();
+  const double run_wall = static_cast<double>(wall_ns() - start_wall) * 1e-9;
 
   // The job log, in batches; then the totals; then the end with the counts.
   const auto& rec = ex.record();
@@ -157,7 +162,7 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
       const auto& e = rec.jobs[k];
       batch.events.push_back({e.t, e.task, e.job, static_cast<std::uint32_t>(e.kind)});
     }
-    write(jobs, batch, "the job log");
+    jobs.push(batch);
     ++batch.seq;
   }
   msg::JobStatistics totals;
@@ -168,7 +173,11 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   for (std::size_t i = 0; i < sc.tasks.size(); ++i)
     totals.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName),
                             rec.totals[i].arrivals, rec.totals[i].completed, rec.totals[i].deadline_misses});
-  write(windows, totals, "job totals");
+  windows.push(std::move(totals));
+  // Everything the logger counts must be out before the end announces the counts.
+  for (auto st : {invocations.flush(std::chrono::seconds(10)), windows.flush(std::chrono::seconds(10)),
+                  jobs.flush(std::chrono::seconds(10))})
+    if (!st) throw std::runtime_error("publishing the run's traces: " + st.message());
   tc.kind = msg::TimeControlKind::run_end;
   tc.seq = 1;
   tc.virtual_time = sc.duration;
@@ -178,16 +187,13 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   tc.foreign_commands = rec.foreign;
   tc.wall_ns = wall_ns();
   write(time, tc, "run end");
-  for (auto st : {invocations.wait_for_acknowledgments(std::chrono::seconds(10)),
-                  windows.wait_for_acknowledgments(std::chrono::seconds(10)),
-                  jobs.wait_for_acknowledgments(std::chrono::seconds(10)),
-                  time.wait_for_acknowledgments(std::chrono::seconds(10))})
-    if (!st) std::fprintf(stderr, "fbsched-executor: warning: %s\n", st.message().c_str());
 
   const double wall = static_cast<double>(wall_ns() - start_wall) * 1e-9;
-  char text[160];
-  std::snprintf(text, sizeof text, "done: %.3f s virtual in %.3f s wall, %llu plant round trips, %llu scheduler round trips",
-                sc.duration, wall, static_cast<unsigned long long>(plant.round_trips()),
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "done: %.3f s virtual in %.3f s wall (%.3f s with the traces sent), %llu plant round trips, "
+                "%llu scheduler round trips",
+                sc.duration, run_wall, wall, static_cast<unsigned long long>(plant.round_trips()),
                 static_cast<unsigned long long>(scheduler ? scheduler->round_trips() : 0));
   status.set(msg::ComponentState::stopping, sc.duration, text);
 

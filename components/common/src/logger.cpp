@@ -35,7 +35,7 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     const std::lock_guard lock(events_mutex);
     events.push_back(head + csv_text(component) + "," + csv_text(what));
   };
-  auto grid = participant.create_reader<msg::PlantOutput>(transport::topics::plant_trace);
+  auto grid = participant.create_reader<msg::PlantTrace>(transport::topics::plant_trace);
   auto invocations = participant.create_reader<msg::InvocationRecord>(transport::topics::invocation_record);
   auto windows = participant.create_reader<msg::JobStatistics>(transport::topics::job_statistics);
   auto jobs = participant.create_reader<msg::JobEventBatch>(transport::topics::job_events);
@@ -67,7 +67,7 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
   std::optional<msg::TimeControl> run_end;
   bool started = false;
 
-  std::vector<transport::Sample<msg::PlantOutput>> gbuf;
+  std::vector<transport::Sample<msg::PlantTrace>> gbuf;
   std::vector<transport::Sample<msg::InvocationRecord>> ibuf;
   std::vector<transport::Sample<msg::JobStatistics>> wbuf;
   std::vector<transport::Sample<msg::JobEventBatch>> jbuf;
@@ -111,14 +111,12 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     gbuf.clear();
     grid.take(gbuf);
     for (const auto& s : gbuf) {
-      if (!s.info.valid_data || s.data.executor_id != opt.executor_id || s.data.loop_id >= sc.loops.size() ||
-          s.data.output.empty())
-        continue;
-      const auto k = static_cast<std::size_t>(kernel::from_seconds(s.data.virtual_time) / grid_period);
-      if (k < grid_n) {
-        outputs[s.data.loop_id][k] = s.data.output[0];
-        ++grid_got[s.data.loop_id];
-      }
+      if (!s.info.valid_data || s.data.executor_id != opt.executor_id || s.data.loop_id >= sc.loops.size()) continue;
+      for (std::size_t i = 0; i < s.data.outputs.size(); ++i)
+        if (s.data.first + i < grid_n) {
+          outputs[s.data.loop_id][s.data.first + i] = s.data.outputs[i];
+          ++grid_got[s.data.loop_id];
+        }
     }
     ibuf.clear();
     invocations.take(ibuf);

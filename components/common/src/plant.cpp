@@ -32,7 +32,8 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
   auto actuations = participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
   auto time = participant.create_reader<msg::TimeControl>(transport::topics::time_control);
   auto outputs = participant.create_writer<msg::PlantOutput>(transport::topics::plant_output);
-  auto trace = participant.create_writer<msg::PlantOutput>(transport::topics::plant_trace);
+  auto trace = participant.create_writer<msg::PlantTrace>(transport::topics::plant_trace);
+  auto peers = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
   status.set(msg::ComponentState::ready, 0.0, std::to_string(sc.loops.size()) + " loops");
 
   std::map<std::uint32_t, Instance> instances;
@@ -47,20 +48,24 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
     }
     return in;
   };
-  const auto write = [](auto& w, const msg::PlantOutput& m) {
+  const auto write = [](auto& w, const auto& m) {
     if (auto st = w.write(m); !st) throw std::runtime_error("plant output: " + st.message());
   };
-  // Publishes grid points recorded since the last call.
-  const auto publish_grid = [&](std::uint32_t e, Instance& in) {
+  // Publishes recorded grid points in full blocks, and the rest when `all`.
+  msg::PlantTrace block;
+  const auto publish_grid = [&](std::uint32_t e, Instance& in, bool all) {
     for (std::size_t l = 0; l < sc.loops.size(); ++l) {
       const auto& rec = in.sim->recorded(l);
-      for (; in.published[l] < rec.size(); ++in.published[l]) {
-        msg::PlantOutput m;
-        m.executor_id = e;
-        m.loop_id = static_cast<std::uint32_t>(l);
-        m.virtual_time = kernel::to_seconds(static_cast<kernel::Time>(in.published[l]) * in.sim->grid_period());
-        m.output = {rec[in.published[l]]};
-        write(trace, m);
+      while (in.published[l] < rec.size() && (all || rec.size() - in.published[l] >= msg::kMaxTrace)) {
+        const std::size_t n = std::min(msg::kMaxTrace, rec.size() - in.published[l]);
+        block.executor_id = e;
+        block.loop_id = static_cast<std::uint32_t>(l);
+        block.first = in.published[l];
+        block.grid_period = kernel::to_seconds(in.sim->grid_period());
+        block.outputs.assign(rec.begin() + static_cast<std::ptrdiff_t>(in.published[l]),
+                             rec.begin() + static_cast<std::ptrdiff_t>(in.published[l] + n));
+        if (auto st = trace.write(block); !st) throw std::runtime_error("plant trace: " + st.message());
+        in.published[l] += n;
       }
     }
   };
@@ -118,7 +123,7 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
           (void)apply_until(in, l, last);
         }
         if (s.data.kind == msg::TimeControlKind::run_end) in.sim->finish(kernel::from_seconds(s.data.virtual_time));
-        publish_grid(s.data.executor_id, in);
+        publish_grid(s.data.executor_id, in, true);
         in.ended = true;
         any_run = true;
       }
@@ -150,7 +155,7 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
           q.pop_front();
         }
       }
-      publish_grid(e, in);
+      publish_grid(e, in, false);
     }
     status.progress(last_time);
     if (opt.exit_after_run && any_run) {
@@ -161,10 +166,24 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
     if (!any_run && static_cast<double>(wall_ns() - started) * 1e-9 > opt.start_timeout)
       throw std::runtime_error("no executor started a run within " + std::to_string(opt.start_timeout) + " s");
   }
-  // Every reliable sample must reach its readers before the writers go.
-  for (auto* w : {&outputs, &trace})
-    if (auto st = w->wait_for_acknowledgments(std::chrono::seconds(10)); !st)
-      std::fprintf(stderr, "fbsched-plant: warning: %s\n", st.message().c_str());
+  // The trace must reach the logger before our writer goes. Its `stopped`
+  // status proves it; waiting for acknowledgments instead could stall on a
+  // logger that already left (until its participant lease expires).
+  if (opt.require_logger && !stop_requested()) {
+    std::vector<transport::Sample<msg::ComponentStatus>> got;
+    const bool done = wait_until(
+        [&] {
+          got.clear();
+          peers.take(got);
+          for (const auto& s : got)
+            if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
+                (s.data.state == msg::ComponentState::stopped || s.data.state == msg::ComponentState::failed))
+              return true;
+          return false;
+        },
+        std::chrono::seconds(15));
+    if (!done) std::fprintf(stderr, "fbsched-plant: warning: the logger did not confirm the end of the run\n");
+  }
   status.set(msg::ComponentState::stopped, last_time);
   return 0;
 }

@@ -14,7 +14,8 @@ namespace d = fbsched::msg;
 
 static_assert(d::kMaxTasks == fbsched_msg_MAX_TASKS && d::kMaxState == fbsched_msg_MAX_STATE &&
                   d::kMaxSignals == fbsched_msg_MAX_SIGNALS && d::kMaxName == fbsched_msg_MAX_NAME &&
-                  d::kMaxText == fbsched_msg_MAX_TEXT && d::kMaxJobEvents == fbsched_msg_MAX_JOB_EVENTS,
+                  d::kMaxText == fbsched_msg_MAX_TEXT && d::kMaxJobEvents == fbsched_msg_MAX_JOB_EVENTS &&
+                  d::kMaxTrace == fbsched_msg_MAX_TRACE,
               "messages.hpp bounds differ from idl/fbsched_msg.idl");
 
 // Cyclone only reads a sample passed to dds_write, so lending the vector's
@@ -152,6 +153,13 @@ void to(const d::InvocationRecord& s, fbsched_msg_InvocationRecord& o, Scratch&)
   o.periods = lend(s.periods);
   o.applied_ns = s.applied_ns;
 }
+void to(const d::PlantTrace& s, fbsched_msg_PlantTrace& o, Scratch&) {
+  o.executor_id = s.executor_id;
+  o.loop_id = s.loop_id;
+  o.first = s.first;
+  o.grid_period = s.grid_period;
+  o.outputs = lend(s.outputs);
+}
 void to(const d::JobEventBatch& s, fbsched_msg_JobEventBatch& o, Scratch& scratch) {
   o.executor_id = s.executor_id;
   o.seq = s.seq;
@@ -272,6 +280,13 @@ void from(const fbsched_msg_InvocationRecord& s, d::InvocationRecord& o) {
   o.periods = copy(s.periods);
   o.applied_ns = s.applied_ns;
 }
+void from(const fbsched_msg_PlantTrace& s, d::PlantTrace& o) {
+  o.executor_id = s.executor_id;
+  o.loop_id = s.loop_id;
+  o.first = s.first;
+  o.grid_period = s.grid_period;
+  o.outputs = copy(s.outputs);
+}
 void from(const fbsched_msg_JobEventBatch& s, d::JobEventBatch& o) {
   o.executor_id = s.executor_id;
   o.seq = s.seq;
@@ -308,8 +323,9 @@ const TypeOps& type_ops(TypeId id) {
       ops<d::TimeControl, fbsched_msg_TimeControl>(fbsched_msg_TimeControl_desc),
       ops<d::InvocationRecord, fbsched_msg_InvocationRecord>(fbsched_msg_InvocationRecord_desc),
       ops<d::JobEventBatch, fbsched_msg_JobEventBatch>(fbsched_msg_JobEventBatch_desc),
+      ops<d::PlantTrace, fbsched_msg_PlantTrace>(fbsched_msg_PlantTrace_desc),
   };
-  static_assert(static_cast<int>(TypeId::job_event_batch) == 11);  // table follows TypeId
+  static_assert(static_cast<int>(TypeId::plant_trace) == 12);  // table follows TypeId
   return table[static_cast<std::size_t>(id)];
 }
 

@@ -127,6 +127,13 @@ void to(const d::InvocationRecord& s, w::InvocationRecord& o) {
   o.periods() = s.periods;
   o.applied_ns(s.applied_ns);
 }
+void to(const d::PlantTrace& s, w::PlantTrace& o) {
+  o.executor_id(s.executor_id);
+  o.loop_id(s.loop_id);
+  o.first(s.first);
+  o.grid_period(s.grid_period);
+  o.outputs() = s.outputs;
+}
 void to(const d::JobEventBatch& s, w::JobEventBatch& o) {
   o.executor_id(s.executor_id);
   o.seq(s.seq);
@@ -244,6 +251,13 @@ void from(const w::InvocationRecord& s, d::InvocationRecord& o) {
   o.periods = s.periods();
   o.applied_ns = s.applied_ns();
 }
+void from(const w::PlantTrace& s, d::PlantTrace& o) {
+  o.executor_id = s.executor_id();
+  o.loop_id = s.loop_id();
+  o.first = s.first();
+  o.grid_period = s.grid_period();
+  o.outputs = s.outputs();
+}
 void from(const w::JobEventBatch& s, d::JobEventBatch& o) {
   o.executor_id = s.executor_id();
   o.seq = s.seq();
@@ -278,9 +292,10 @@ const TypeOps& type_ops(TypeId id) {
       ops<d::TimeControl, w::TimeControl, w::TimeControlPubSubType>(),
       ops<d::InvocationRecord, w::InvocationRecord, w::InvocationRecordPubSubType>(),
       ops<d::JobEventBatch, w::JobEventBatch, w::JobEventBatchPubSubType>(),
+      ops<d::PlantTrace, w::PlantTrace, w::PlantTracePubSubType>(),
   };
   // The table follows TypeId's order.
-  static_assert(static_cast<int>(TypeId::job_event_batch) == 11);
+  static_assert(static_cast<int>(TypeId::plant_trace) == 12);
   return table[static_cast<std::size_t>(id)];
 }
 

@@ -107,6 +107,11 @@ Status check(const InvocationRecord& s) {
   c.sequence("periods", s.periods, kMaxTasks);
   return c.done();
 }
+Status check(const PlantTrace& s) {
+  Checker c("PlantTrace");
+  c.sequence("outputs", s.outputs, kMaxTrace);
+  return c.done();
+}
 Status check(const JobEventBatch& s) {
   Checker c("JobEventBatch");
   c.sequence("events", s.events, kMaxJobEvents);
@@ -134,6 +139,7 @@ Status validate(TypeId type, const void* sample) {
     case TypeId::time_control: return as<TimeControl>(sample);
     case TypeId::invocation_record: return as<InvocationRecord>(sample);
     case TypeId::job_event_batch: return as<JobEventBatch>(sample);
+    case TypeId::plant_trace: return as<PlantTrace>(sample);
   }
   return {Errc::bad_parameter, "unknown type id"};
 }

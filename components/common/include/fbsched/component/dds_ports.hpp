@@ -69,8 +69,7 @@ class DdsSchedulerPort final : public sim::SchedulerPort {
   sim::Executor* executor_ = nullptr;
   transport::Writer<msg::UtilisationReport> reports_;
   std::optional<transport::Writer<msg::TrueExecutionTimes>> truth_;
-  std::atomic<int> alive_writers_{0};
-  std::atomic<bool> liveliness_known_{false};
+  std::atomic<bool> lost_{false};
   transport::Reader<msg::PeriodCommand> commands_;
   std::vector<transport::Sample<msg::PeriodCommand>> buf_;
   std::uint64_t last_seq_ = 0;  // wire seq of the last report sent

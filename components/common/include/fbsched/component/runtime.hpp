@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "fbsched/component/args.hpp"
 #include "fbsched/config/scenario.hpp"
@@ -58,6 +59,70 @@ class StatusReporter {
   std::mutex mutex_;
   std::condition_variable wake_;
   bool done_ = false;
+  std::thread thread_;
+};
+
+/// Writes samples from its own thread, so a slow reader (or a slow vendor
+/// pairing) never holds up the caller's loop. flush() waits until every
+/// queued sample has been written and returns the first error, if any.
+template <class T>
+class AsyncWriter {
+ public:
+  explicit AsyncWriter(transport::Writer<T> w) : writer_(std::move(w)), thread_([this] { loop(); }) {}
+  ~AsyncWriter() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  AsyncWriter(const AsyncWriter&) = delete;
+  AsyncWriter& operator=(const AsyncWriter&) = delete;
+
+  void push(T sample) {
+    {
+      const std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(sample));
+    }
+    wake_.notify_all();
+  }
+  /// Waits for the queue to drain; then the writer's acknowledgments.
+  transport::Status flush(transport::Duration ack_timeout) {
+    std::unique_lock lock(mutex_);
+    idle_.wait(lock, [this] { return queue_.empty() && !busy_; });
+    if (!error_.ok()) return error_;
+    lock.unlock();
+    return writer_.wait_for_acknowledgments(ack_timeout);
+  }
+  [[nodiscard]] transport::Writer<T>& writer() noexcept { return writer_; }
+
+ private:
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      wake_.wait(lock, [this] { return done_ || !queue_.empty(); });
+      if (queue_.empty() && done_) return;
+      std::vector<T> batch;
+      batch.swap(queue_);
+      busy_ = true;
+      lock.unlock();
+      for (const auto& s : batch)
+        if (auto st = writer_.write(s); !st) {
+          const std::lock_guard l(mutex_);
+          if (error_.ok()) error_ = st;
+        }
+      lock.lock();
+      busy_ = false;
+      idle_.notify_all();
+    }
+  }
+  transport::Writer<T> writer_;
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::vector<T> queue_;
+  bool busy_ = false, done_ = false;
+  transport::Status error_;
   std::thread thread_;
 };
 

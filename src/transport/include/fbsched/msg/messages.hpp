@@ -16,6 +16,7 @@ inline constexpr std::size_t kMaxSignals = 4;  ///< plant outputs / actuator inp
 inline constexpr std::size_t kMaxName = 32;    ///< identifier length, bytes
 inline constexpr std::size_t kMaxText = 256;   ///< message length, bytes
 inline constexpr std::size_t kMaxJobEvents = 256;  ///< job-log entries per JobEventBatch
+inline constexpr std::size_t kMaxTrace = 256;      ///< grid points per PlantTrace
 
 /// Executor -> plant (lockstep): "give me loop `loop_id`'s output at `virtual_time`".
 struct PlantSampleRequest {
@@ -166,6 +167,16 @@ struct InvocationRecord {
   std::vector<double> periods;      ///< in force afterwards, s; at most kMaxTasks
   std::int64_t applied_ns = -1;     ///< when they took effect
   bool operator==(const InvocationRecord&) const = default;
+};
+
+/// Plant -> logger: one loop's output on the metrics grid, in blocks.
+struct PlantTrace {
+  std::uint32_t executor_id = 0;  ///< key
+  std::uint32_t loop_id = 0;      ///< key
+  std::uint64_t first = 0;        ///< grid index of outputs[0]
+  double grid_period = 0.0;       ///< s
+  std::vector<double> outputs;    ///< at most kMaxTrace
+  bool operator==(const PlantTrace&) const = default;
 };
 
 /// One entry of the virtual CPU's job log.

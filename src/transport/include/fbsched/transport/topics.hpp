@@ -11,7 +11,7 @@ namespace fbsched::transport {
 enum class TypeId {
   plant_sample_request, plant_output, actuator_command, utilisation_report, period_command,
   true_execution_times, job_statistics, component_status, heartbeat, time_control,
-  invocation_record, job_event_batch
+  invocation_record, job_event_batch, plant_trace
 };
 
 /// Maps a domain struct to its IDL type; specialised below for each message.
@@ -36,6 +36,7 @@ FBSCHED_TOPIC_TYPE(Heartbeat, heartbeat);
 FBSCHED_TOPIC_TYPE(TimeControl, time_control);
 FBSCHED_TOPIC_TYPE(InvocationRecord, invocation_record);
 FBSCHED_TOPIC_TYPE(JobEventBatch, job_event_batch);
+FBSCHED_TOPIC_TYPE(PlantTrace, plant_trace);
 #undef FBSCHED_TOPIC_TYPE
 
 template <class T>
@@ -54,7 +55,7 @@ inline constexpr std::string_view component_status = "fbsched/component_status";
 inline constexpr std::string_view heartbeat = "fbsched/heartbeat";
 inline constexpr std::string_view time_control = "fbsched/time_control";
 // The logger's inputs in lockstep: everything a run's traces are made of.
-inline constexpr std::string_view plant_trace = "fbsched/plant_trace";  ///< PlantOutput on the grid
+inline constexpr std::string_view plant_trace = "fbsched/plant_trace";  ///< PlantTrace blocks
 inline constexpr std::string_view invocation_record = "fbsched/invocation_record";
 inline constexpr std::string_view job_events = "fbsched/job_events";
 }  // namespace topics
