@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job: installs the dependencies, builds, runs the paper's case study
-# (open loop, ideal, and the fuzzy scheduler at r = 0.1), prints the results
-# table and writes the plots under results/case-study/.
+# The main job: installs the dependencies, builds, and runs the paper's case
+# study as a multi-process DDS deployment on this host (plant, executor,
+# scheduler and logger as separate processes, mixed Fast DDS / Cyclone DDS,
+# on loopback), once per policy: open loop, ideal, and the fuzzy scheduler at
+# r = 0.1. Prints each run's results table, a 10-seed sweep table (in
+# process), and writes the plots under results/case-study/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "$(id -u)" -eq 0 ]; then
@@ -11,14 +14,18 @@ else
 fi
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/.ccache}
 cmake --preset release >/dev/null
-cmake --build --preset release -j2 --target fbsched
-fbsched=build/release/bin/fbsched
+cmake --build --preset release -j2
+bin=build/release/bin
 out=results/case-study
 rm -rf "$out"
-scenario=deploy/scenarios/paper.yaml
-"$fbsched" simulate "$scenario" --policy open --out "$out/open" --quiet
-"$fbsched" simulate "$scenario" --policy ideal --out "$out/ideal" --quiet
-"$fbsched" simulate "$scenario" --policy ffs --noise 0.1 --out "$out/ffs-r0.1" --quiet
-"$fbsched" sweep "$scenario" --seeds 10 --out "$out/sweep.csv"
-/usr/bin/python3 tools/plot.py "$out/open" "$out/ideal" "$out/ffs-r0.1" --out "$out"
-echo "case-study.sh: traces, summaries and plots are in $out/"
+for run in "open 0" "ideal 0" "ffs 0.1"; do
+  set -- $run
+  echo
+  echo "=== distributed run: policy $1, r = $2 (deploy/paper-mixed.yaml) ==="
+  "$bin/fbsched-launch" deploy/paper-mixed.yaml --set policy="$1" --set noise="$2" --out "$out/$1" --quiet
+done
+echo
+echo "=== sweep: policies x r x 10 seeds, in process ==="
+"$bin/fbsched" sweep deploy/scenarios/paper.yaml --seeds 10 --out "$out/sweep.csv"
+/usr/bin/python3 tools/plot.py "$out/open" "$out/ideal" "$out/ffs" --out "$out"
+echo "case-study.sh: traces, summaries, logs and plots are in $out/"
