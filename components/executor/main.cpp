@@ -10,10 +10,7 @@ constexpr const char* kUsage = R"(usage: fbsched-executor --scenario FILE [--pol
 
 int body(const std::vector<std::string>& argv) {
   using namespace fbsched::component;
-  auto names = kRunOptionNames;
-  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
-  for (const char* n : {"--executor-id", "--scheduler-timeout", "--plant-timeout", "--peer-timeout", "--speed"})
-    names.push_back(n);
+  const auto names = component_options({"--executor-id", "--scheduler-timeout", "--plant-timeout", "--peer-timeout", "--speed"});
   const Args a(argv, names, {"--no-logger"});
   if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   ExecutorOptions o;

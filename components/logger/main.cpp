@@ -9,9 +9,7 @@ constexpr const char* kUsage = R"(usage: fbsched-logger --scenario FILE --out DI
 
 int body(const std::vector<std::string>& argv) {
   using namespace fbsched::component;
-  auto names = kRunOptionNames;
-  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
-  for (const char* n : {"--out", "--executor-id", "--drain-timeout", "--start-timeout"}) names.push_back(n);
+  const auto names = component_options({"--out", "--executor-id", "--drain-timeout", "--start-timeout"});
   const Args a(argv, names, {});
   if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   LoggerOptions o;

@@ -9,9 +9,7 @@ constexpr const char* kUsage = R"(usage: fbsched-plant --scenario FILE [--policy
 
 int body(const std::vector<std::string>& argv) {
   using namespace fbsched::component;
-  auto names = kRunOptionNames;
-  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
-  names.push_back("--start-timeout");
+  const auto names = component_options({"--start-timeout"});
   const Args a(argv, names, {"--keep-running", "--no-logger"});
   if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   PlantOptions o;

@@ -9,9 +9,7 @@ constexpr const char* kUsage = R"(usage: fbsched-scheduler --scenario FILE [--po
 
 int body(const std::vector<std::string>& argv) {
   using namespace fbsched::component;
-  auto names = kRunOptionNames;
-  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
-  names.push_back("--max-decisions");
+  const auto names = component_options({"--max-decisions"});
   const Args a(argv, names, {});
   if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   SchedulerOptions o;

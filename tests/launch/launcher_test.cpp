@@ -49,7 +49,7 @@ TEST_F(LauncherTest, RunEndsWhenExitProcessesFinishAndServersGetSigterm) {
   EXPECT_NE(o.find("worker (pid " + std::to_string(worker[0]) + "): running t=0.500  half way"),
             std::string::npos)
       << o;
-  EXPECT_NE(o.find("fbsched simulate: scenario launch-test, policy ffs"), std::string::npos) << o;
+  EXPECT_NE(o.find("results: scenario launch-test, policy ffs"), std::string::npos) << o;
   EXPECT_EQ(l->err(), "");
   expect_gone({pids[0], worker[0]});
 }
@@ -58,7 +58,7 @@ TEST_F(LauncherTest, QuietPrintsOnlyTheResultsTable) {
   auto l = launch("normal.yaml", {"--quiet"});
   ASSERT_EQ(l->wait(), 0) << l->err();
   const std::string o = l->out();
-  EXPECT_EQ(o.rfind("fbsched simulate: scenario launch-test", 0), 0u) << o;
+  EXPECT_EQ(o.rfind("results: scenario launch-test", 0), 0u) << o;
   EXPECT_EQ(o.find("fbsched-launch"), std::string::npos) << o;
   EXPECT_EQ(l->err(), "");
 }
@@ -274,7 +274,7 @@ TEST_F(LauncherTest, DryRunPrintsCommandLinesAndStartsNothing) {
   const std::string child = (fs::path(FBSCHED_BIN_DIR) / "fbsched-test-child").string();
   EXPECT_NE(o.find(child + " pidfile " + (out() / "server.pid").string() +
                    " status ready 0 - wait --dds-vendor fastdds "
-                   "--domain 42 --id server\n"),
+                   "--dds-domain 42 --id server\n"),
             std::string::npos)
       << o;
   EXPECT_NE(o.find("'half way'"), std::string::npos) << o;

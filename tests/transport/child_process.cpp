@@ -127,6 +127,14 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
 
 std::optional<std::string> ChildProcess::wait_for_line(const std::string& prefix,
                                                        std::chrono::milliseconds timeout) {
+  // A line read while waiting for another one still counts: events can come
+  // before the line a test waited for first (e.g. incompatible QoS before OFFERING).
+  for (auto it = skipped_.begin(); it != skipped_.end(); ++it)
+    if (it->rfind(prefix, 0) == 0) {
+      std::string line = *it;
+      skipped_.erase(it);
+      return line;
+    }
   const auto end = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
@@ -134,6 +142,7 @@ std::optional<std::string> ChildProcess::wait_for_line(const std::string& prefix
     auto line = read_line(left);
     if (!line) return std::nullopt;
     if (line->rfind(prefix, 0) == 0) return line;
+    skipped_.push_back(std::move(*line));
   }
 }
 

@@ -43,6 +43,7 @@ class ChildProcess {
   bool reaped_ = false;
   int status_ = 0;
   std::string buffer_;
+  std::vector<std::string> skipped_;  // lines read by wait_for_line that did not match yet
   std::string transcript_;
 };
 

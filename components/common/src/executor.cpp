@@ -200,18 +200,7 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   // Leave only after the logger has its data (its status says stopped), so
   // no reliable sample is dropped with our writers.
   if (opt.require_logger) {
-    std::vector<transport::Sample<msg::ComponentStatus>> got;
-    const bool done = wait_until(
-        [&] {
-          got.clear();
-          peers.take(got);
-          for (const auto& s : got)
-            if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-                (s.data.state == msg::ComponentState::stopped || s.data.state == msg::ComponentState::failed))
-              return true;
-          return false;
-        },
-        std::chrono::duration<double>(opt.peer_timeout));
+    const bool done = wait_for_logger_done(peers, std::chrono::duration<double>(opt.peer_timeout));
     if (!done && !stop_requested()) std::fprintf(stderr, "fbsched-executor: warning: the logger did not confirm the end of the run\n");
   }
   status.set(msg::ComponentState::stopped, sc.duration, text);

@@ -170,18 +170,7 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
   // status proves it; waiting for acknowledgments instead could stall on a
   // logger that already left (until its participant lease expires).
   if (opt.require_logger && !stop_requested()) {
-    std::vector<transport::Sample<msg::ComponentStatus>> got;
-    const bool done = wait_until(
-        [&] {
-          got.clear();
-          peers.take(got);
-          for (const auto& s : got)
-            if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-                (s.data.state == msg::ComponentState::stopped || s.data.state == msg::ComponentState::failed))
-              return true;
-          return false;
-        },
-        std::chrono::seconds(15));
+    const bool done = wait_for_logger_done(peers, std::chrono::seconds(15));
     if (!done) std::fprintf(stderr, "fbsched-plant: warning: the logger did not confirm the end of the run\n");
   }
   status.set(msg::ComponentState::stopped, last_time);

@@ -130,6 +130,28 @@ transport::Participant make_participant(const Args& a, const std::string& name) 
   return transport::Participant(transport::participant_options(t, std::nullopt, name));
 }
 
+bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses, std::chrono::duration<double> timeout) {
+  std::vector<transport::Sample<msg::ComponentStatus>> got;
+  return wait_until(
+      [&] {
+        got.clear();
+        statuses.take(got);
+        for (const auto& s : got)
+          if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
+              (s.data.state == msg::ComponentState::stopped || s.data.state == msg::ComponentState::failed))
+            return true;
+        return false;
+      },
+      timeout);
+}
+
+std::vector<std::string> component_options(std::initializer_list<const char*> extra) {
+  auto names = kRunOptionNames;
+  names.insert(names.end(), kTransportOptionNames.begin(), kTransportOptionNames.end());
+  names.insert(names.end(), extra.begin(), extra.end());
+  return names;
+}
+
 int guarded_main(const char* program, const char* usage, int argc, char** argv,
                  int (*body)(const std::vector<std::string>& args)) {
   const std::vector<std::string> args(argv + 1, argv + argc);

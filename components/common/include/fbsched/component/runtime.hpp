@@ -159,6 +159,14 @@ bool wait_until(Pred pred, std::chrono::duration<double> timeout) {
   return true;
 }
 
+/// Waits until the logger reports `stopped` (or `failed`) on the status topic:
+/// proof that it has every trace sample, so our writers may go. Returns false
+/// on timeout or a stop request.
+bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses, std::chrono::duration<double> timeout);
+
+/// kRunOptionNames + kTransportOptionNames + `extra`: the options a component's main accepts.
+[[nodiscard]] std::vector<std::string> component_options(std::initializer_list<const char*> extra);
+
 /// Runs a component's main: parses, runs `body`, and maps exceptions to exit
 /// codes with a one-line message on stderr (2 usage, 1 failure).
 int guarded_main(const char* program, const char* usage, int argc, char** argv,
