@@ -8,7 +8,9 @@ add_library(fbsched_component
   src/executor.cpp
   src/plant.cpp
   src/scheduler.cpp
-  src/logger.cpp)
+  src/logger.cpp
+  src/realtime.cpp
+  src/trace_publisher.cpp)
 add_library(fbsched::component ALIAS fbsched_component)
 target_include_directories(fbsched_component PUBLIC include)
 target_link_libraries(fbsched_component

@@ -7,29 +7,9 @@
 
 #include "fbsched/component/dds_ports.hpp"
 #include "fbsched/component/policies.hpp"
+#include "fbsched/component/trace_publisher.hpp"
 
 namespace fbsched::component {
-namespace {
-
-constexpr std::size_t kJobBatch = 256;
-
-msg::JobStatistics window_message(std::uint32_t executor_id, std::uint64_t seq, const sim::Window& w,
-                                  const config::Scenario& sc, const kernel::Kernel& k) {
-  msg::JobStatistics m;
-  m.executor_id = executor_id;
-  m.seq = seq;
-  m.virtual_time = kernel::to_seconds(w.t1);
-  m.busy_fraction = w.busy_fraction;
-  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
-    const auto& st = k.stats(i);
-    m.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName), st.arrivals,
-                       st.completed, w.missed[i]});
-  }
-  return m;
-}
-
-}  // namespace
-
 int run_executor(const ExecutorOptions& opt, transport::Participant& participant, const std::string& id) {
   const config::Scenario sc = opt.run.load();
   const auto policy = policy_registry().create(sc.scheduler.policy);  // validates the name
@@ -47,10 +27,7 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   if (fs) scheduler = std::make_unique<DdsSchedulerPort>(participant, opt.executor_id, opt.scheduler_timeout, truth);
   // The logger's streams are written from their own threads: the lockstep
   // loop waits only for the plant and the scheduler.
-  AsyncWriter<msg::InvocationRecord> invocations(
-      participant.create_writer<msg::InvocationRecord>(transport::topics::invocation_record));
-  AsyncWriter<msg::JobStatistics> windows(participant.create_writer<msg::JobStatistics>(transport::topics::job_statistics));
-  AsyncWriter<msg::JobEventBatch> jobs(participant.create_writer<msg::JobEventBatch>(transport::topics::job_events));
+  TracePublisher traces(participant, opt.executor_id);
   auto time = participant.create_writer<msg::TimeControl>(transport::topics::time_control);
   auto peers = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
 
@@ -82,9 +59,7 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     need(wait_until([&] { return scheduler->connected(); }, secs),
          "scheduler (topics fbsched/utilisation_report, fbsched/period_command)");
   if (opt.require_logger)
-    need(wait_until([&] { return invocations.writer().matched_count() > 0 && jobs.writer().matched_count() > 0 &&
-                                 windows.writer().matched_count() > 0 && time.matched_count() > 0 &&
-                                 logger_listening(); },
+    need(wait_until([&] { return traces.connected() && time.matched_count() > 0 && logger_listening(); },
                     secs),
          "logger (topics fbsched/invocation_record, fbsched/job_statistics, fbsched/job_events)");
   need(plant.handshake(opt.peer_timeout), "answer from the plant to the start-up handshake");
@@ -99,22 +74,9 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   const auto write = [&](auto& writer, const auto& m, const char* what) {
     if (auto st = writer.write(m); !st) throw std::runtime_error(std::string("publishing ") + what + ": " + st.message());
   };
-  ex.on_invocation([&](const sim::Invocation& inv) {
-    msg::InvocationRecord m;
-    m.executor_id = opt.executor_id;
-    m.seq = inv.seq;
-    m.t_ns = inv.t;
-    m.measured_utilisation = inv.measured_utilisation;
-    m.actual_utilisation = inv.actual_utilisation;
-    m.outcome = static_cast<std::uint32_t>(inv.outcome);
-    m.periods = inv.periods;
-    m.applied_ns = inv.applied_at;
-    invocations.push(std::move(m));
+  traces.attach(ex, sc, [&](const sim::Invocation& inv) {
     if (inv.outcome != sim::Invocation::Outcome::Applied)
       status.set(msg::ComponentState::degraded, kernel::to_seconds(inv.t), "scheduler: no valid command, fallback");
-  });
-  ex.on_window([&](std::size_t k, const sim::Window& w) {
-    windows.push(window_message(opt.executor_id, k, w, sc, ex.kernel()));
   });
 
   msg::TimeControl tc;
@@ -152,39 +114,11 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   ex.finish();
   const double run_wall = static_cast<double>(wall_ns() - start_wall) * 1e-9;
 
-  // The job log, in batches; then the totals; then the end with the counts.
-  const auto& rec = ex.record();
-  msg::JobEventBatch batch;
-  batch.executor_id = opt.executor_id;
-  for (std::size_t i = 0; i < rec.jobs.size(); i += kJobBatch) {
-    batch.events.clear();
-    for (std::size_t k = i; k < std::min(rec.jobs.size(), i + kJobBatch); ++k) {
-      const auto& e = rec.jobs[k];
-      batch.events.push_back({e.t, e.task, e.job, static_cast<std::uint32_t>(e.kind)});
-    }
-    jobs.push(batch);
-    ++batch.seq;
-  }
-  msg::JobStatistics totals;
-  totals.executor_id = opt.executor_id;
-  totals.seq = rec.windows.size();  // one past the last window: the totals after the run
-  totals.virtual_time = sc.duration;
-  totals.busy_fraction = static_cast<double>(ex.kernel().busy()) / static_cast<double>(ex.end());
-  for (std::size_t i = 0; i < sc.tasks.size(); ++i)
-    totals.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName),
-                            rec.totals[i].arrivals, rec.totals[i].completed, rec.totals[i].deadline_misses});
-  windows.push(std::move(totals));
-  // Everything the logger counts must be out before the end announces the counts.
-  for (auto st : {invocations.flush(std::chrono::seconds(10)), windows.flush(std::chrono::seconds(10)),
-                  jobs.flush(std::chrono::seconds(10))})
-    if (!st) throw std::runtime_error("publishing the run's traces: " + st.message());
+  // The job log and the totals, then the end with the counts.
+  traces.finish(ex, sc, tc);
   tc.kind = msg::TimeControlKind::run_end;
   tc.seq = 1;
   tc.virtual_time = sc.duration;
-  tc.invocations = rec.invocations.size();
-  tc.job_events = rec.jobs.size();
-  tc.rejected_commands = rec.rejected;
-  tc.foreign_commands = rec.foreign;
   tc.wall_ns = wall_ns();
   write(time, tc, "run end");
 

@@ -178,3 +178,106 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
 }
 
 }  // namespace fbsched::component
+
+namespace fbsched::component {
+
+int run_realtime_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id) {
+  const config::Scenario sc = opt.run.load();
+  StatusReporter status(participant, id, msg::ComponentKind::plant);
+  auto actuations = participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
+  auto time = participant.create_reader<msg::TimeControl>(transport::topics::time_control);
+  auto outputs = participant.create_writer<msg::PlantOutput>(transport::topics::plant_output,
+                                                             participant.qos().profile(opt.qos));
+  auto trace = participant.create_writer<msg::PlantTrace>(transport::topics::plant_trace);
+  auto peers = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
+  status.set(msg::ComponentState::ready, 0.0, "real time, " + std::to_string(opt.rate) + " Hz, QoS " + opt.qos);
+
+  // One executor in real time: its run start fixes the shared clock.
+  std::optional<msg::TimeControl> start;
+  std::vector<transport::Sample<msg::TimeControl>> tbuf;
+  const std::int64_t t0 = wall_ns();
+  while (!start && !stop_requested()) {
+    (void)time.wait_for_data(std::chrono::milliseconds(20));
+    tbuf.clear();
+    time.take(tbuf);
+    for (const auto& s : tbuf)
+      if (s.info.valid_data && s.data.kind == msg::TimeControlKind::run_start) start = s.data;
+    if (static_cast<double>(wall_ns() - t0) * 1e-9 > opt.start_timeout)
+      throw std::runtime_error("no executor started a run within " + std::to_string(opt.start_timeout) + " s");
+  }
+  if (!start) return 130;
+  double speed = 1.0;
+  if (const auto at = start->message.find("speed="); at != std::string::npos)
+    speed = std::stod(start->message.substr(at + 6));
+  const std::uint32_t e = start->executor_id;
+  sim::PlantSim sim(sc);
+  std::vector<kernel::Time> now_at(sc.loops.size(), 0);
+  std::vector<std::size_t> published(sc.loops.size(), 0);
+  std::map<std::uint64_t, msg::ActuatorCommand> pending;
+  std::vector<std::uint64_t> applied(sc.loops.size(), 0);
+  std::vector<transport::Sample<msg::ActuatorCommand>> abuf;
+  msg::PlantTrace block;
+  const auto flush_grid = [&](bool all) {
+    for (std::size_t l = 0; l < sc.loops.size(); ++l) {
+      const auto& rec = sim.recorded(l);
+      while (published[l] < rec.size() && (all || rec.size() - published[l] >= msg::kMaxTrace)) {
+        const std::size_t n = std::min(msg::kMaxTrace, rec.size() - published[l]);
+        block.executor_id = e;
+        block.loop_id = static_cast<std::uint32_t>(l);
+        block.first = published[l];
+        block.grid_period = kernel::to_seconds(sim.grid_period());
+        block.outputs.assign(rec.begin() + static_cast<std::ptrdiff_t>(published[l]),
+                             rec.begin() + static_cast<std::ptrdiff_t>(published[l] + n));
+        (void)trace.write(block);
+        published[l] += n;
+      }
+    }
+  };
+  status.set(msg::ComponentState::running, 0.0);
+  const kernel::Time end = kernel::from_seconds(sc.duration);
+  bool ended = false;
+  for (std::int64_t k = 1; !stop_requested() && !ended; ++k) {
+    const std::int64_t due = start->wall_ns + static_cast<std::int64_t>(static_cast<double>(k) * 1e9 / opt.rate);
+    while (wall_ns() < due && !stop_requested()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    const kernel::Time v = std::min(end, static_cast<kernel::Time>(static_cast<double>(wall_ns() - start->wall_ns) * speed));
+    // Actuations take effect at their own virtual time, or now if that has passed.
+    abuf.clear();
+    actuations.take(abuf);
+    for (auto& s : abuf)
+      if (s.info.valid_data && s.data.executor_id == e && s.data.loop_id < sc.loops.size())
+        pending.emplace((static_cast<std::uint64_t>(s.data.loop_id) << 48) | s.data.seq, std::move(s.data));
+    for (auto it = pending.begin(); it != pending.end();) {
+      const auto l = it->second.loop_id;
+      const kernel::Time at = std::max(now_at[l], std::min(v, kernel::from_seconds(it->second.virtual_time)));
+      sim.actuate(l, at, it->second.u.empty() ? 0.0 : it->second.u[0]);
+      now_at[l] = at;
+      applied[l] = it->second.seq;
+      it = pending.erase(it);
+    }
+    for (std::size_t l = 0; l < sc.loops.size(); ++l) {
+      msg::PlantOutput m;
+      m.executor_id = e;
+      m.loop_id = static_cast<std::uint32_t>(l);
+      m.virtual_time = kernel::to_seconds(std::max(v, now_at[l]));
+      m.output = {sim.sample(l, std::max(v, now_at[l]))};
+      now_at[l] = std::max(v, now_at[l]);
+      m.wall_ns = wall_ns();
+      (void)outputs.write(m);
+    }
+    flush_grid(false);
+    status.progress(kernel::to_seconds(v));
+    tbuf.clear();
+    time.take(tbuf);
+    for (const auto& s : tbuf)
+      if (s.info.valid_data && (s.data.kind == msg::TimeControlKind::run_end || s.data.kind == msg::TimeControlKind::run_abort))
+        ended = true;
+  }
+  sim.finish(end);
+  flush_grid(true);
+  if (opt.require_logger && !stop_requested() && !wait_for_logger_done(peers, std::chrono::seconds(15)))
+    std::fprintf(stderr, "fbsched-plant: warning: the logger did not confirm the end of the run\n");
+  status.set(msg::ComponentState::stopped, sc.duration);
+  return 0;
+}
+
+}  // namespace fbsched::component

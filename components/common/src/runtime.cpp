@@ -105,6 +105,7 @@ config::Scenario RunOptions::load() const {
   if (policy) sc.scheduler.policy.name = *policy;
   if (noise) sc.utilisation_noise = *noise;
   if (seed) sc.seed = *seed;
+  if (duration) sc.duration = *duration;
   return sc;
 }
 
@@ -116,6 +117,7 @@ RunOptions run_options(const Args& a) {
   o.policy = a.get("--policy");
   o.noise = a.number("--noise", 0.0, 1.0);
   o.seed = a.uint("--seed");
+  o.duration = a.number("--duration", 1e-3, 1e6);
   return o;
 }
 

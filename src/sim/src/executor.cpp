@@ -91,8 +91,19 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
       inv.outcome = Invocation::Outcome::Rejected;
       count_rejected();
     }
+    if (settings_.realtime) {
+      // Nothing new is normal in real time: hold, unless the silence is long.
+      if (inv.outcome == Invocation::Outcome::Applied) {
+        without_command_ = 0;
+        last_applied_ = answer->seq + 1;
+      } else if (++without_command_ < settings_.fallback_after) {
+        inv.outcome = Invocation::Outcome::Held;
+      }
+    }
     if (inv.outcome == Invocation::Outcome::Applied) {
       pending_ = answer->periods;
+    } else if (inv.outcome == Invocation::Outcome::Held) {
+      pending_ = r.periods;
     } else {
       // Fallback: overloaded, stretch every control period to h_max; otherwise hold.
       pending_ = r.periods;
@@ -130,7 +141,13 @@ void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {
 }
 
 std::optional<std::string> Executor::validate(const Command& c, std::uint64_t seq) const {
-  if (c.seq != seq) return "sequence number " + std::to_string(c.seq) + " does not match report " + std::to_string(seq);
+  if (settings_.realtime) {
+    // The newest answer to any report up to this one, newer than the last applied.
+    if (c.seq > seq || c.seq + 1 <= last_applied_)
+      return "sequence number " + std::to_string(c.seq) + " is not newer than the last command applied";
+  } else if (c.seq != seq) {
+    return "sequence number " + std::to_string(c.seq) + " does not match report " + std::to_string(seq);
+  }
   if (c.periods.size() != control_.size())
     return "command has " + std::to_string(c.periods.size()) + " periods, expected " + std::to_string(control_.size());
   for (std::size_t k = 0; k < c.periods.size(); ++k) {
@@ -149,7 +166,10 @@ void Executor::run_until(Time t) {
   while (next_window_ < t) {
     const Time t0 = next_window_;
     const Time t1 = std::min(end_, t0 + window_);
-    if (t1 > t) break;  // only whole windows
+    if (t1 > t) {  // part of a window: it is recorded when it completes
+      kernel_.run_until(t);
+      return;
+    }
     kernel_.run_until(t1);
     Window w{t0, t1, static_cast<double>(kernel_.busy() - window_busy_) / static_cast<double>(t1 - t0), {}};
     for (std::size_t i = 0; i < sc_.tasks.size(); ++i) w.missed.push_back(kernel_.stats(i).deadline_misses);

@@ -175,6 +175,7 @@ const char* outcome(Invocation::Outcome o) {
     case Invocation::Outcome::Applied: return "applied";
     case Invocation::Outcome::NoAnswer: return "no_answer";
     case Invocation::Outcome::Rejected: return "rejected";
+    case Invocation::Outcome::Held: return "held";
   }
   return "?";
 }

@@ -15,8 +15,14 @@ struct PlantOptions {
   double start_timeout = 30.0;
   /// Hold the handshake until a logger subscribes to the grid trace.
   bool require_logger = true;
+  /// Real time (issue 6): integrate by the wall clock and publish every
+  /// loop's output `rate` times per wall second with QoS profile `qos`.
+  bool realtime = false;
+  double rate = 1000.0;
+  std::string qos = "sample_realtime";
 };
 
 int run_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id);
+int run_realtime_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id);
 
 }  // namespace fbsched::component

@@ -96,6 +96,7 @@ class AsyncWriter {
     return writer_.wait_for_acknowledgments(ack_timeout);
   }
   [[nodiscard]] transport::Writer<T>& writer() noexcept { return writer_; }
+  [[nodiscard]] std::int32_t matched_count() const noexcept { return writer_.matched_count(); }
 
  private:
   void loop() {
@@ -133,12 +134,13 @@ struct RunOptions {
   std::optional<std::string> policy;
   std::optional<double> noise;
   std::optional<std::uint64_t> seed;
+  std::optional<double> duration;
   /// Scenario with the overrides applied. Throws config::ConfigError.
   [[nodiscard]] config::Scenario load() const;
 };
 
-/// Options every component takes: `--scenario`, `--policy`, `--noise`, `--seed`.
-inline const std::vector<std::string> kRunOptionNames{"--scenario", "--policy", "--noise", "--seed"};
+/// Options every component takes: `--scenario`, `--policy`, `--noise`, `--seed`, `--duration`.
+inline const std::vector<std::string> kRunOptionNames{"--scenario", "--policy", "--noise", "--seed", "--duration"};
 /// The transport options fbsched-launch appends: `--dds-vendor`, `--dds-domain`, `--qos-file`, `--id`.
 inline const std::vector<std::string> kTransportOptionNames{"--dds-vendor", "--dds-domain", "--qos-file", "--id"};
 

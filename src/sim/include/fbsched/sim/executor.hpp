@@ -28,8 +28,9 @@ struct Invocation {
   /// Periods in force after the invocation: the command's, or the fallback's.
   std::vector<double> periods;
   /// What happened: the command was applied, or no valid answer came and the
-  /// fallback (docs/deploy.md) was applied instead.
-  enum class Outcome : std::uint8_t { Applied, NoAnswer, Rejected } outcome = Outcome::Applied;
+  /// fallback (docs/deploy.md) was applied instead. Held (real time only): no
+  /// new command since the last invocation, so the periods stay.
+  enum class Outcome : std::uint8_t { Applied, NoAnswer, Rejected, Held } outcome = Outcome::Applied;
   /// When the periods took effect (the FS job's completion); -1 if never.
   Time applied_at = -1;
 };
@@ -70,6 +71,12 @@ struct ExecutorSettings {
   bool fs_task = true;
   /// Keep the kernel's job log.
   bool log_jobs = true;
+  /// Real time: the scheduler port answers with the newest command received
+  /// so far (for an earlier report), applied at this FS job's completion; no
+  /// new command means the periods are held, and the fallback applies only
+  /// after `fallback_after` invocations in a row without one.
+  bool realtime = false;
+  std::uint32_t fallback_after = 5;
 };
 
 class Executor final : private kernel::Hooks {
@@ -81,7 +88,7 @@ class Executor final : private kernel::Hooks {
   /// Runs the whole scenario.
   void run();
 
-  /// Runs up to t (exclusive), recording whole windows; run() calls it to the end.
+  /// Runs up to t (exclusive), recording each window as it completes; run() calls it to the end.
   void run_until(Time t);
   /// Ends the run: counts overdue jobs, fills the totals, finishes the plant.
   void finish();
@@ -129,6 +136,8 @@ class Executor final : private kernel::Hooks {
   Time last_fs_ = 0;
   Time last_fs_busy_ = 0;
   std::uint64_t seq_ = 0;
+  std::uint64_t last_applied_ = 0;  // real time: seq + 1 of the last command applied
+  std::uint32_t without_command_ = 0;
   Time end_, window_;
   Time next_window_ = 0;
   Time window_busy_ = 0;
