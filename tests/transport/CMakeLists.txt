@@ -38,8 +38,8 @@ set_tests_properties(transport.config PROPERTIES
   ENVIRONMENT "FBSCHED_TEST_DOMAIN=68" TIMEOUT 120 LABELS "transport")
 
 # Every destination address of a cross-vendor contract run must be loopback.
-# The cases chosen carry discovery, 10,000 reliable samples and rejected
-# samples, but assert no latency: strace slows every system call, and the
+# The cases chosen carry discovery, keyed traffic, rejected samples and QoS
+# mismatches, but assert no latency: strace slows every system call, and the
 # timing claims are checked by the contract suites themselves.
 find_program(FBSCHED_STRACE strace)
 if(FBSCHED_STRACE)
@@ -48,7 +48,7 @@ if(FBSCHED_STRACE)
   add_test(NAME transport.loopback_only
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_loopback.sh ${FBSCHED_STRACE}
             $<TARGET_FILE:fbsched_transport_contract_test>
-            "--gtest_filter=*KeyedInstances*:*TenThousand*:*IdlBound*"
+            "--gtest_filter=*KeyedInstances*:*IdlBound*:*IncompatibleQos*"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(transport.loopback_only PROPERTIES
     ENVIRONMENT "FBSCHED_TEST_WRITER=${_w};FBSCHED_TEST_READER=${_r};FBSCHED_TEST_DOMAIN=69"

@@ -20,7 +20,8 @@ if [[ $status -ne 0 ]]; then
 fi
 
 # Destinations: the address inside sendto/sendmsg/sendmmsg/connect calls.
-dest_lines=$(grep -E '(^|[0-9] )(connect|sendto|sendmsg|sendmmsg)\(' "$log" || true)
+# strace pads the pid to five columns, so a short pid is followed by spaces.
+dest_lines=$(grep -E '(^|[0-9] +)(connect|sendto|sendmsg|sendmmsg)\(' "$log" || true)
 addrs=$(grep -oE 'inet_addr\("[^"]+"\)|inet_pton\(AF_INET6, "[^"]+"' <<<"$dest_lines" \
         | sed -E 's/.*"([^"]+)".*/\1/' | sort | uniq -c || true)
 echo "check_loopback: destination addresses (count address):"
