@@ -1,5 +1,5 @@
 # A fleet (issue 6): one scheduler steers 100 executors in real time, hosted
-# 25 per process, each with its own executor id, scenario (cycling over three
+# 50 per process, each with its own executor id, scenario (cycling over three
 # task sets) and seed; plants run inside the executors. Every report must get
 # its command before the next one (missed_decisions in fleet.csv).
 # Run: fbsched-launch deploy/fleet-100.yaml [--dds-vendor cyclonedds] [--set duration=10]
@@ -9,7 +9,7 @@ vars:
   noise: "0.1"
   duration: "10"
   scenarios: ${deployment_dir}/scenarios/paper.yaml,${deployment_dir}/scenarios/fleet-light.yaml,${deployment_dir}/scenarios/fleet-heavy.yaml
-vendor: fastdds
+vendor: cyclonedds   # Fast DDS misses a few decisions at this load: docs/realtime.md
 domain: 23
 scenario: scenarios/paper.yaml
 out: results/fleet-100
@@ -22,16 +22,10 @@ processes:
   - name: executors-a
     component: executor
     args: [--mode, realtime, --scenario, "${scenario}", --scenarios, "${scenarios}", --policy, "${policy}",
-           --noise, "${noise}", --duration, "${duration}", --executors, "25", --executor-id, "1", --out, "${out}/a"]
+           --noise, "${noise}", --duration, "${duration}", --executors, "50", --executor-id, "1", --step, "0.002",
+           --out, "${out}/a"]
   - name: executors-b
     component: executor
     args: [--mode, realtime, --scenario, "${scenario}", --scenarios, "${scenarios}", --policy, "${policy}",
-           --noise, "${noise}", --duration, "${duration}", --executors, "25", --executor-id, "26", --out, "${out}/b"]
-  - name: executors-c
-    component: executor
-    args: [--mode, realtime, --scenario, "${scenario}", --scenarios, "${scenarios}", --policy, "${policy}",
-           --noise, "${noise}", --duration, "${duration}", --executors, "25", --executor-id, "51", --out, "${out}/c"]
-  - name: executors-d
-    component: executor
-    args: [--mode, realtime, --scenario, "${scenario}", --scenarios, "${scenarios}", --policy, "${policy}",
-           --noise, "${noise}", --duration, "${duration}", --executors, "25", --executor-id, "76", --out, "${out}/d"]
+           --noise, "${noise}", --duration, "${duration}", --executors, "50", --executor-id, "51", --step, "0.002",
+           --out, "${out}/b"]

@@ -44,3 +44,19 @@ foreach(victim plant executor scheduler logger)
   set_tests_properties(dist.launcher_kill.${victim} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 120)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
+
+# ---- Real time and fleets (issue 6): timing-sensitive, so one at a time ----
+set(_domain 53)
+foreach(vendor fastdds cyclonedds)
+  add_test(NAME dist.realtime.${vendor} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/realtime.py ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${vendor})
+  math(EXPR _domain "${_domain} + 1")
+  add_test(NAME dist.fleet.${vendor} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/fleet.py ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${vendor})
+  math(EXPR _domain "${_domain} + 1")
+  set_tests_properties(dist.realtime.${vendor} dist.fleet.${vendor} PROPERTIES
+    ENVIRONMENT "${_env}" LABELS "distributed;realtime" TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()
+add_test(NAME dist.fleet100 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet100.sh ${_bin} ${PROJECT_SOURCE_DIR} 57)
+set_tests_properties(dist.fleet100 PROPERTIES
+  ENVIRONMENT "${_env}" LABELS "distributed;realtime" TIMEOUT 120 RUN_SERIAL TRUE)

@@ -91,6 +91,9 @@ class CommandDesk {
         ++foreign_;
         continue;
       }
+      // A command answering a report sent before this process started is
+      // a transient-local replay from an earlier run with the same id.
+      if (s.data.report_wall_ns < started_) continue;
       if (s.data.seq <= it->second.newest_seq) continue;  // older than what we have
       it->second.newest_seq = s.data.seq;
       if (s.data.report_wall_ns > 0) latencies_.push_back(static_cast<double>(now - s.data.report_wall_ns) * 1e-9);
@@ -103,6 +106,7 @@ class CommandDesk {
   std::vector<double> latencies_;
   std::uint64_t foreign_ = 0;
   std::atomic<bool> done_{false};
+  const std::int64_t started_ = wall_ns();
   transport::Reader<msg::PeriodCommand> reader_;
   std::thread thread_;
 };
@@ -190,6 +194,7 @@ class RealtimePlantPort final : public sim::PlantPort {
 
 struct Instance {
   std::uint32_t id = 0;
+  double offset = 0.0;  // wall seconds after the fleet's start at which its virtual time starts
   config::Scenario sc;
   bool fs = true;
   std::unique_ptr<sim::PlantSim> local_plant;
@@ -264,6 +269,9 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     settings.log_jobs = !opt.out.empty() && opt.executors <= 16;
     settings.realtime = true;
     in.ex = std::make_unique<sim::Executor>(in.sc, *plant, in.port.get(), settings);
+    // Golden-ratio spread: any number of ids covers the period evenly.
+    if (opt.stagger && opt.plant == "local")
+      in.offset = in.sc.scheduler.period / opt.speed * std::fmod(static_cast<double>(in.id - 1) * 0.6180339887, 1.0);
   }
 
   const auto secs = std::chrono::duration<double>(opt.peer_timeout);
@@ -310,8 +318,11 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
   }
   status.set(msg::ComponentState::running, 0.0, std::to_string(opt.executors) + " executors");
 
-  double horizon = 0.0;
-  for (const auto& in : fleet) horizon = std::max(horizon, in.sc.duration);
+  double horizon = 0.0, last_offset = 0.0;
+  for (const auto& in : fleet) {
+    horizon = std::max(horizon, in.sc.duration);
+    last_offset = std::max(last_offset, in.offset);
+  }
   std::vector<double> all_latencies, window_latencies;
   std::int64_t last_print = start;
   std::uint64_t decisions_before = 0;
@@ -321,8 +332,10 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     const std::int64_t due = start + static_cast<std::int64_t>(wall_s * 1e9);
     while (wall_ns() < due && !stop_requested()) std::this_thread::sleep_for(std::chrono::microseconds(100));
     if (stop_requested()) break;
-    const kernel::Time t = kernel::from_seconds(virtual_s);
-    for (auto& in : fleet) in.ex->run_until(t);
+    for (auto& in : fleet) {
+      const double v = std::clamp((wall_s - in.offset) * opt.speed, 0.0, in.sc.duration);
+      if (v > 0.0) in.ex->run_until(kernel::from_seconds(v));
+    }
     auto lat = desk.latencies();
     window_latencies.insert(window_latencies.end(), lat.begin(), lat.end());
     const std::int64_t now = wall_ns();
@@ -345,7 +358,7 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
       decisions_before = decisions;
       last_print = now;
     }
-    if (virtual_s >= horizon) break;
+    if ((wall_s - last_offset) * opt.speed >= horizon) break;
   }
   for (auto& in : fleet) in.ex->finish();
   if (time) {

@@ -12,6 +12,7 @@ namespace {
 struct PerExecutor {
   std::unique_ptr<sched::Policy> policy;
   std::uint64_t last_seq = 0;  // wire seq of the last report answered
+  std::int64_t last_wall = 0;  // its sender's clock
   std::map<std::uint64_t, msg::UtilisationReport> waiting;    // reports awaiting truth
   std::map<std::uint64_t, msg::TrueExecutionTimes> truth;     // truth awaiting reports
 };
@@ -66,6 +67,7 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
     c.policy = spec.name.substr(0, msg::kMaxName);
     if (auto st = commands.write(c); !st) throw std::runtime_error("period command: " + st.message());
     x.last_seq = r.seq;
+    x.last_wall = std::max(x.last_wall, r.wall_ns);
     ++decisions;
     last_time = r.virtual_time;
     status.progress(last_time, std::to_string(decisions) + " decisions");
@@ -101,12 +103,14 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
         continue;
       }
       auto& x = executor(s.data.executor_id);
-      if (s.data.seq == 1 && x.last_seq >= 1) {  // that executor started a new run
+      if (s.data.seq <= x.last_seq) {
+        // An older seq sent later is a new run of that executor (restarted);
+        // sent earlier, it is a replay (transient-local) or a duplicate.
+        if (s.data.wall_ns <= x.last_wall) continue;
         x.policy->reset();
-        x.last_seq = 0;
         x.waiting.clear();
       }
-      if (s.data.seq <= x.last_seq) continue;  // already answered (a transient-local replay)
+      x.last_wall = s.data.wall_ns;
       if (needs_truth) x.waiting[s.data.seq] = std::move(s.data);
       else answer(s.data.executor_id, x, s.data, nullptr);
     }

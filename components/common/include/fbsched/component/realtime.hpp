@@ -33,7 +33,10 @@ struct RealtimeOptions {
   /// Wait for a scheduler at start [s]; 0 starts without one (fallback until it comes).
   double peer_timeout = 15.0;
   /// Listen this long at start for live executors using our ids [s].
-  double collision_window = 0.4;
+  double collision_window = 1.5;
+  /// Spread the executors' FS phases over one T_FS (by executor id), so a
+  /// fleet's reports do not all reach the scheduler at the same instant.
+  bool stagger = true;
 };
 
 int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& participant, const std::string& id);
