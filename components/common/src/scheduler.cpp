@@ -11,15 +11,16 @@ namespace {
 
 struct PerExecutor {
   std::unique_ptr<sched::Policy> policy;
-  std::uint64_t last_seq = 0;  // wire seq of the last report answered
-  std::int64_t last_wall = 0;  // its sender's clock
-  std::map<std::uint64_t, msg::UtilisationReport> waiting;    // reports awaiting truth
-  std::map<std::uint64_t, msg::TrueExecutionTimes> truth;     // truth awaiting reports
+  std::uint64_t last_seq = 0;                               // wire seq of the last report answered
+  std::int64_t last_wall = 0;                               // its sender's clock
+  std::map<std::uint64_t, msg::UtilisationReport> waiting;  // reports awaiting truth
+  std::map<std::uint64_t, msg::TrueExecutionTimes> truth;   // truth awaiting reports
 };
 
 }  // namespace
 
-int run_scheduler(const SchedulerOptions& opt, transport::Participant& participant, const std::string& id) {
+int run_scheduler(const SchedulerOptions& opt, transport::Participant& participant,
+                  const std::string& id) {
   const config::Scenario sc = opt.run.load();
   const auto registry = policy_registry();
   const sched::PolicySpec spec = sc.scheduler.policy;
@@ -27,9 +28,12 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
   const bool needs_truth = probe->needs_truth();
 
   StatusReporter status(participant, id, msg::ComponentKind::scheduler);
-  auto reports = participant.create_reader<msg::UtilisationReport>(transport::topics::utilisation_report);
+  auto reports =
+      participant.create_reader<msg::UtilisationReport>(transport::topics::utilisation_report);
   std::optional<transport::Reader<msg::TrueExecutionTimes>> truths;
-  if (needs_truth) truths.emplace(participant.create_reader<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
+  if (needs_truth)
+    truths.emplace(participant.create_reader<msg::TrueExecutionTimes>(
+        transport::topics::true_execution_times));
   auto commands = participant.create_writer<msg::PeriodCommand>(transport::topics::period_command);
   status.set(msg::ComponentState::ready, 0.0, "policy " + spec.name);
 
@@ -65,7 +69,8 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
     c.report_wall_ns = r.wall_ns;
     c.wall_ns = wall_ns();
     c.policy = spec.name.substr(0, msg::kMaxName);
-    if (auto st = commands.write(c); !st) throw std::runtime_error("period command: " + st.message());
+    if (auto st = commands.write(c); !st)
+      throw std::runtime_error("period command: " + st.message());
     x.last_seq = r.seq;
     x.last_wall = std::max(x.last_wall, r.wall_ns);
     ++decisions;
@@ -99,7 +104,8 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
         c.report_wall_ns = s.data.wall_ns;
         c.wall_ns = wall_ns();
         c.policy = spec.name.substr(0, msg::kMaxName);
-        if (auto st = commands.write(c); !st) throw std::runtime_error("probe answer: " + st.message());
+        if (auto st = commands.write(c); !st)
+          throw std::runtime_error("probe answer: " + st.message());
         continue;
       }
       auto& x = executor(s.data.executor_id);
@@ -111,21 +117,25 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
         x.waiting.clear();
       }
       x.last_wall = s.data.wall_ns;
-      if (needs_truth) x.waiting[s.data.seq] = std::move(s.data);
-      else answer(s.data.executor_id, x, s.data, nullptr);
+      if (needs_truth)
+        x.waiting[s.data.seq] = std::move(s.data);
+      else
+        answer(s.data.executor_id, x, s.data, nullptr);
     }
     // The ideal policy answers a report once its true execution times are in.
-    for (auto& [e, x] : executors)
-      for (auto it = x.waiting.begin(); it != x.waiting.end();) {
-        const auto t = x.truth.find(it->first);
-        if (t == x.truth.end()) {
-          ++it;
-          continue;
+    // (Only then: walking every executor per loop costs 12 % of a core at 1000.)
+    if (needs_truth)
+      for (auto& [e, x] : executors)
+        for (auto it = x.waiting.begin(); it != x.waiting.end();) {
+          const auto t = x.truth.find(it->first);
+          if (t == x.truth.end()) {
+            ++it;
+            continue;
+          }
+          answer(e, x, it->second, &t->second);
+          x.truth.erase(x.truth.begin(), std::next(t));
+          it = x.waiting.erase(it);
         }
-        answer(e, x, it->second, &t->second);
-        x.truth.erase(x.truth.begin(), std::next(t));
-        it = x.waiting.erase(it);
-      }
   }
   status.set(msg::ComponentState::stopped, last_time, std::to_string(decisions) + " decisions");
   return 0;
