@@ -1,10 +1,12 @@
 #include "fbsched/component/scheduler.hpp"
 
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <stdexcept>
 
 #include "fbsched/component/policies.hpp"
+#include "fbsched/component/realtime.hpp"
 
 namespace fbsched::component {
 namespace {
@@ -46,6 +48,28 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
   std::vector<double> next;
   std::uint64_t decisions = 0;
   double last_time = 0.0;
+  // Fleet-wide status, once a second: executors heard from in the last
+  // second, decisions per second, and the scheduler's own share of the
+  // latency (report sent -> command sent).
+  std::int64_t window_start = wall_ns();
+  std::uint64_t window_decisions = 0;
+  std::vector<double> window_latency;
+  const auto report_status = [&] {
+    const std::int64_t now = wall_ns();
+    if (now - window_start < 1'000'000'000) return;
+    std::size_t alive = 0;
+    for (const auto& [e, x] : executors) alive += now - x.last_wall < 1'000'000'000 ? 1 : 0;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "%zu executors alive, %.0f decisions/s, report to command p50 %.0f us p99 %.0f us, %llu decisions",
+                  alive, static_cast<double>(window_decisions) / (static_cast<double>(now - window_start) * 1e-9),
+                  percentile(window_latency, 50) * 1e6, percentile(window_latency, 99) * 1e6,
+                  static_cast<unsigned long long>(decisions));
+    status.progress(last_time, text);
+    window_start = now;
+    window_decisions = 0;
+    window_latency.clear();
+  };
   const auto answer = [&](std::uint32_t e, PerExecutor& x, const msg::UtilisationReport& r,
                           const msg::TrueExecutionTimes* t) {
     sched::Observation obs;
@@ -74,14 +98,16 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
     x.last_seq = r.seq;
     x.last_wall = std::max(x.last_wall, r.wall_ns);
     ++decisions;
+    ++window_decisions;
+    if (r.wall_ns > 0) window_latency.push_back(static_cast<double>(c.wall_ns - r.wall_ns) * 1e-9);
     last_time = r.virtual_time;
-    status.progress(last_time, std::to_string(decisions) + " decisions");
   };
 
   std::vector<transport::Sample<msg::UtilisationReport>> rbuf;
   std::vector<transport::Sample<msg::TrueExecutionTimes>> tbuf;
   bool running = false;
   while (!stop_requested() && (opt.max_decisions == 0 || decisions < opt.max_decisions)) {
+    report_status();
     (void)reports.wait_for_data(std::chrono::milliseconds(20));
     if (truths) {
       tbuf.clear();

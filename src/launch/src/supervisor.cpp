@@ -207,7 +207,16 @@ class Console {
       }
       if (!moved) return;
       last_draw_ = now;
-      write_all(STDOUT_FILENO, "[" + fmt("%6.1f", wall) + "s] progress: " + s + "\n");
+      // Status text that changed (e.g. a fleet's aggregate) follows on its own lines.
+      std::string details;
+      if (last_msg_.size() < children.size()) last_msg_.resize(children.size());
+      for (std::size_t i = 0; i < children.size(); ++i) {
+        const Child& c = children[i];
+        if (c.message.empty() || c.message == last_msg_[i]) continue;
+        last_msg_[i] = c.message;
+        details += "[" + fmt("%6.1f", wall) + "s]   " + c.spec->name + ": " + c.message + "\n";
+      }
+      write_all(STDOUT_FILENO, "[" + fmt("%6.1f", wall) + "s] progress: " + s + "\n" + details);
     }
   }
 
@@ -231,6 +240,7 @@ class Console {
   std::size_t drawn_ = 0;
   Clock::time_point last_draw_{};
   std::vector<double> last_vt_;
+  std::vector<std::string> last_msg_;
 };
 
 // Blocks the signals the supervisor reads through a signalfd, and restores
