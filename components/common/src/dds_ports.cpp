@@ -138,6 +138,21 @@ bool DdsSchedulerPort::degraded_changed() {
   return changed;
 }
 
+msg::UtilisationReport report_message(std::uint32_t executor_id, const sim::Report& r) {
+  msg::UtilisationReport rep;
+  rep.executor_id = executor_id;
+  rep.seq = r.seq + 1;
+  rep.virtual_time = kernel::to_seconds(r.t);
+  rep.measured_utilisation = r.measured_utilisation;
+  rep.periods = r.periods;
+  rep.wall_ns = wall_ns();
+  return rep;
+}
+
+msg::TrueExecutionTimes truth_message(std::uint32_t executor_id, const sim::Report& r) {
+  return {executor_id, r.seq + 1, kernel::to_seconds(r.t), r.truth.control_exec, r.truth.others_utilisation};
+}
+
 bool DdsSchedulerPort::handshake(double timeout_s) {
   const auto until = steady_clock::now() + duration<double>(timeout_s);
   msg::UtilisationReport probe;
@@ -162,22 +177,11 @@ std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
   const std::uint64_t seq = r.seq + 1;
   last_seq_ = seq;
   if (truth_) {
-    msg::TrueExecutionTimes t;
-    t.executor_id = id_;
-    t.seq = seq;
-    t.virtual_time = kernel::to_seconds(r.t);
-    t.execution_times = r.truth.control_exec;
-    t.others_utilisation = r.truth.others_utilisation;
-    if (auto st = truth_->write(t); !st) throw std::runtime_error("true execution times: " + st.message());
+    if (auto st = truth_->write(truth_message(id_, r)); !st)
+      throw std::runtime_error("true execution times: " + st.message());
   }
-  msg::UtilisationReport rep;
-  rep.executor_id = id_;
-  rep.seq = seq;
-  rep.virtual_time = kernel::to_seconds(r.t);
-  rep.measured_utilisation = r.measured_utilisation;
-  rep.periods = r.periods;
-  rep.wall_ns = wall_ns();
-  if (auto st = reports_.write(rep); !st) throw std::runtime_error("utilisation report: " + st.message());
+  if (auto st = reports_.write(report_message(id_, r)); !st)
+    throw std::runtime_error("utilisation report: " + st.message());
   ++round_trips_;
 
   // A scheduler known to be gone costs only a short probe wait, in which a

@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "fbsched/component/dds_ports.hpp"
 #include "fbsched/component/policies.hpp"
 #include "fbsched/component/trace_publisher.hpp"
 #include "fbsched/sim/executor.hpp"
@@ -124,18 +125,8 @@ class RealtimeSchedulerPort final : public sim::SchedulerPort {
     // The previous report's answer should be here by now: else a decision was missed.
     if (seq > 1 && desk_.newest_seq(id_) < seq - 1) ++missed_;
     auto c = desk_.newest(id_, applied_);
-    if (truth_ != nullptr) {
-      msg::TrueExecutionTimes t{id_, seq, kernel::to_seconds(r.t), r.truth.control_exec, r.truth.others_utilisation};
-      (void)truth_->write(t);
-    }
-    msg::UtilisationReport rep;
-    rep.executor_id = id_;
-    rep.seq = seq;
-    rep.virtual_time = kernel::to_seconds(r.t);
-    rep.measured_utilisation = r.measured_utilisation;
-    rep.periods = r.periods;
-    rep.wall_ns = wall_ns();
-    if (auto st = reports_.write(rep); !st) ++write_errors_;
+    if (truth_ != nullptr) (void)truth_->write(truth_message(id_, r));
+    if (auto st = reports_.write(report_message(id_, r)); !st) ++write_errors_;
     ++reports_sent_;
     if (!c) return std::nullopt;
     applied_ = c->seq;

@@ -13,6 +13,11 @@
 
 namespace fbsched::component {
 
+/// The wire messages for an executor's report (wire seq = report seq + 1),
+/// stamped with the sender's clock now.
+[[nodiscard]] msg::UtilisationReport report_message(std::uint32_t executor_id, const sim::Report& r);
+[[nodiscard]] msg::TrueExecutionTimes truth_message(std::uint32_t executor_id, const sim::Report& r);
+
 /// Plant samples and actuations. A sample request names the last actuation
 /// sent on its loop, so the plant applies them in order although DDS does not
 /// order one topic against another.
