@@ -364,10 +364,11 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
       std::fprintf(stderr, "fbsched-executor: warning: the logger did not confirm the end of the run\n");
   }
 
-  std::uint64_t missed = 0, reports_sent = 0;
+  std::uint64_t missed = 0, reports_sent = 0, write_errors = 0;
   for (const auto& in : fleet) {
     missed += in.port->missed();
     reports_sent += in.port->reports();
+    write_errors += in.port->write_errors();
   }
   if (!opt.out.empty()) {
     std::filesystem::create_directories(opt.out);
@@ -402,12 +403,14 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     lat << "latency_s\n";
     for (double l : all_latencies) lat << l << "\n";
   }
-  char text[220];
+  char text[300];
   std::snprintf(text, sizeof text,
-                "done: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 %.0f us max %.0f us",
+                "done: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 %.0f us max %.0f us, "
+                "%llu report write errors, %llu commands for other executors",
                 opt.executors, static_cast<unsigned long long>(reports_sent), static_cast<unsigned long long>(missed),
                 percentile(all_latencies, 50) * 1e6, percentile(all_latencies, 99) * 1e6,
-                percentile(all_latencies, 100) * 1e6);
+                percentile(all_latencies, 100) * 1e6, static_cast<unsigned long long>(write_errors),
+                static_cast<unsigned long long>(desk.foreign()));
   status.set(msg::ComponentState::stopped, horizon, text);
   return stop_requested() ? 130 : 0;
 }

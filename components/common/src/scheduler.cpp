@@ -54,6 +54,7 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
   std::int64_t window_start = wall_ns();
   std::uint64_t window_decisions = 0;
   std::vector<double> window_latency;
+  std::string aggregate;
   const auto report_status = [&] {
     const std::int64_t now = wall_ns();
     if (now - window_start < 1'000'000'000) return;
@@ -65,7 +66,7 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
                   alive, static_cast<double>(window_decisions) / (static_cast<double>(now - window_start) * 1e-9),
                   percentile(window_latency, 50) * 1e6, percentile(window_latency, 99) * 1e6,
                   static_cast<unsigned long long>(decisions));
-    status.progress(last_time, text);
+    aggregate = text;
     window_start = now;
     window_decisions = 0;
     window_latency.clear();
@@ -101,6 +102,8 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
     ++window_decisions;
     if (r.wall_ns > 0) window_latency.push_back(static_cast<double>(c.wall_ns - r.wall_ns) * 1e-9);
     last_time = r.virtual_time;
+    // Progress (virtual time) at most every 100 ms; the aggregate changes once a second.
+    status.progress(last_time, aggregate.empty() ? std::to_string(decisions) + " decisions" : aggregate);
   };
 
   std::vector<transport::Sample<msg::UtilisationReport>> rbuf;
