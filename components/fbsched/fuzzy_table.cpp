@@ -5,5 +5,7 @@
 #include "fbsched/fuzzy/cli.hpp"
 
 namespace fbsched::cli {
-int fuzzy_table(const std::vector<std::string>& args) { return fuzzy::fuzzy_table_main(args, std::cout, std::cerr); }
+int fuzzy_table(const std::vector<std::string>& args) {
+  return fuzzy::fuzzy_table_main(args, std::cout, std::cerr);
+}
 }  // namespace fbsched::cli

@@ -1,4 +1,6 @@
 // fbsched: the command-line front end (simulate, sweep, fuzzy-table).
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -13,15 +15,13 @@
 #include <thread>
 #include <vector>
 
-#include <unistd.h>
-
-#include "fbsched/config/scenario.hpp"
-#include "fbsched/sched/policies.hpp"
-#include "fbsched/sim/simulate.hpp"
 #include "fbsched/component/args.hpp"
 #include "fbsched/component/policies.hpp"
-#include "fuzzy_table.hpp"
+#include "fbsched/config/scenario.hpp"
 #include "fbsched/report/table.hpp"
+#include "fbsched/sched/policies.hpp"
+#include "fbsched/sim/simulate.hpp"
+#include "fuzzy_table.hpp"
 
 namespace {
 
@@ -46,17 +46,22 @@ std::uint64_t parse_uint(const std::string& opt, const std::string& s) {
   return *a.uint(opt);
 }
 
-std::vector<std::string> split(const std::string& s) { return fbsched::component::split_list(s); }
+std::vector<std::string> split(const std::string& s) {
+  return fbsched::component::split_list(s);
+}
 
 // An unknown policy named in the scenario file is reported at its line.
-void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg, const char* cli_option) {
+void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg,
+                  const char* cli_option) {
   const std::string& name = sc.scheduler.policy.name;
   if (reg.contains(name)) return;
   std::string known;
   for (const auto& n : reg.names()) known += (known.empty() ? "" : ", ") + n;
   if (cli_option != nullptr)
-    throw UsageError(std::string(cli_option) + ": unknown policy '" + name + "' (known: " + known + ")");
-  throw fbsched::config::ConfigError(sc.source.string(), sc.scheduler.policy_line, 0, "scheduler.policy",
+    throw UsageError(std::string(cli_option) + ": unknown policy '" + name + "' (known: " + known +
+                     ")");
+  throw fbsched::config::ConfigError(sc.source.string(), sc.scheduler.policy_line, 0,
+                                     "scheduler.policy",
                                      "unknown policy '" + name + "' (known: " + known + ")");
 }
 
@@ -70,7 +75,8 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   if (auto r = a.get("--noise")) sc.utilisation_noise = parse_double("--noise", *r, 0.0, 1.0);
   if (auto s = a.get("--seed")) sc.seed = parse_uint("--seed", *s);
   const auto result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
-  const std::filesystem::path out = a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
+  const std::filesystem::path out =
+      a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
   fbsched::sim::write_outputs(result, out);
   if (!a.has("--quiet")) {
     fbsched::report::print_run(std::cout, result.summary);
@@ -99,8 +105,9 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   }
   int seeds = base.sweep.seeds;
   if (auto s = a.get("--seeds")) seeds = static_cast<int>(parse_double("--seeds", *s, 1, 100000));
-  const unsigned jobs = a.get("--jobs") ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
-                                        : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  const unsigned jobs = a.get("--jobs")
+                            ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
+                            : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
 
   // Open loop and ideal do not read Û, so the noise level changes nothing: run them once.
   struct Cell {
@@ -153,7 +160,8 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   std::vector<fbsched::report::SweepRow> rows;
   for (std::size_t c = 0; c < cells.size(); ++c) {
     fbsched::report::SweepRow row{cells[c].policy, cells[c].noise, {}};
-    for (int s = 0; s < seeds; ++s) row.runs.push_back(runs[c * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s)]);
+    for (int s = 0; s < seeds; ++s)
+      row.runs.push_back(runs[c * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s)]);
     rows.push_back(std::move(row));
   }
   fbsched::report::print_sweep(std::cout, base.name, seeds, rows);

@@ -2,14 +2,16 @@
 #include "fbsched/component/logger.hpp"
 
 namespace {
-constexpr const char* kUsage = R"(usage: fbsched-logger --scenario FILE --out DIR [--policy P] [--noise R] [--seed N]
+constexpr const char* kUsage =
+    R"(usage: fbsched-logger --scenario FILE --out DIR [--policy P] [--noise R] [--seed N]
                       [--executor-id N] [--drain-timeout S] [--start-timeout S]
                       [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
 )";
 
 int body(const std::vector<std::string>& argv) {
   using namespace fbsched::component;
-  const auto names = component_options({"--out", "--executor-id", "--drain-timeout", "--start-timeout"});
+  const auto names =
+      component_options({"--out", "--executor-id", "--drain-timeout", "--start-timeout"});
   const Args a(argv, names, {});
   if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   LoggerOptions o;
@@ -17,7 +19,8 @@ int body(const std::vector<std::string>& argv) {
   const auto out = a.get("--out");
   if (!out) throw UsageError("--out is required");
   o.out = *out;
-  o.executor_id = static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(o.executor_id));
+  o.executor_id =
+      static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(o.executor_id));
   o.drain_timeout = a.number("--drain-timeout", 0.001, 3600).value_or(o.drain_timeout);
   o.start_timeout = a.number("--start-timeout", 0.001, 86400).value_or(o.start_timeout);
   const std::string id = a.get("--id").value_or("logger");

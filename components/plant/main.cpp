@@ -2,7 +2,8 @@
 #include "fbsched/component/plant.hpp"
 
 namespace {
-constexpr const char* kUsage = R"(usage: fbsched-plant --scenario FILE [--policy P] [--noise R] [--seed N]
+constexpr const char* kUsage =
+    R"(usage: fbsched-plant --scenario FILE [--policy P] [--noise R] [--seed N]
                      [--keep-running] [--no-logger] [--start-timeout S]
                      [--mode lockstep|realtime] [--rate HZ] [--qos PROFILE]
                      [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
@@ -19,7 +20,8 @@ int body(const std::vector<std::string>& argv) {
   o.require_logger = !a.has("--no-logger");
   o.start_timeout = a.number("--start-timeout", 0.1, 86400).value_or(o.start_timeout);
   const std::string mode = a.get("--mode").value_or("lockstep");
-  if (mode != "lockstep" && mode != "realtime") throw UsageError("--mode must be 'lockstep' or 'realtime', got '" + mode + "'");
+  if (mode != "lockstep" && mode != "realtime")
+    throw UsageError("--mode must be 'lockstep' or 'realtime', got '" + mode + "'");
   o.realtime = mode == "realtime";
   o.rate = a.number("--rate", 1.0, 100000.0).value_or(o.rate);
   o.qos = a.get("--qos").value_or(o.qos);
@@ -29,4 +31,6 @@ int body(const std::vector<std::string>& argv) {
 }
 }  // namespace
 
-int main(int argc, char** argv) { return fbsched::component::guarded_main("fbsched-plant", kUsage, argc, argv, body); }
+int main(int argc, char** argv) {
+  return fbsched::component::guarded_main("fbsched-plant", kUsage, argc, argv, body);
+}

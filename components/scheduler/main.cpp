@@ -2,7 +2,8 @@
 #include "fbsched/component/scheduler.hpp"
 
 namespace {
-constexpr const char* kUsage = R"(usage: fbsched-scheduler --scenario FILE [--policy P] [--noise R] [--seed N]
+constexpr const char* kUsage =
+    R"(usage: fbsched-scheduler --scenario FILE [--policy P] [--noise R] [--seed N]
                          [--max-decisions N]
                          [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
 )";

@@ -12,7 +12,8 @@
 namespace {
 
 fbsched::config::Scenario paper(const std::string& policy) {
-  auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) / "deploy/scenarios/paper.yaml");
+  auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) /
+                                           "deploy/scenarios/paper.yaml");
   sc.scheduler.policy.name = policy;
   sc.utilisation_noise = 0.1;
   return sc;
@@ -38,7 +39,8 @@ BENCHMARK_CAPTURE(BM_CaseStudy, open, "open", false)->Unit(benchmark::kMilliseco
 // Kernel alone: hooks that only hand out execution times.
 struct Fixed final : fbsched::kernel::Hooks {
   std::uint64_t n = 0;
-  fbsched::kernel::Time on_arrival(std::size_t task, std::uint64_t, fbsched::kernel::Time) override {
+  fbsched::kernel::Time on_arrival(std::size_t task, std::uint64_t,
+                                   fbsched::kernel::Time) override {
     ++n;
     return 100'000 + static_cast<fbsched::kernel::Time>(task % 3) * 10'000;
   }
@@ -63,7 +65,8 @@ void BM_KernelEvents(benchmark::State& state) {
     benchmark::DoNotOptimize(k.busy());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(events));
-  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+  state.counters["events_per_s"] =
+      benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_KernelEvents)->Arg(4)->Arg(16)->Unit(benchmark::kMillisecond);
 

@@ -10,6 +10,8 @@ shift
 log=$(mktemp "${TMPDIR:-/tmp}/fbsched-loopback.XXXXXX")
 trap 'rm -f "$log"' EXIT
 
+# LeakSanitizer cannot run under ptrace; only matters in the asan preset.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 set +e
 "$strace_bin" -f -qq -e trace=network -o "$log" "$@"
 status=$?

@@ -38,7 +38,8 @@ std::string with(const std::string& from, const std::string& to) {
 }
 
 // Expects a ConfigError whose message names the file, the line and the key.
-void expect_error(const std::string& yaml, int line, const std::string& key, const std::string& text) {
+void expect_error(const std::string& yaml, int line, const std::string& key,
+                  const std::string& text) {
   try {
     (void)parse_scenario(yaml, "scenario.yaml");
     FAIL() << "no error for key " << key;
@@ -64,7 +65,8 @@ TEST(Scenario, ValidMinimalScenarioParses) {
 }
 
 TEST(Scenario, PaperScenarioHoldsTheCaseStudy) {
-  const auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) / "deploy/scenarios/paper.yaml");
+  const auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) /
+                                                 "deploy/scenarios/paper.yaml");
   ASSERT_EQ(sc.tasks.size(), 3u);
   EXPECT_DOUBLE_EQ(sc.tasks[0].period, 0.003);
   EXPECT_DOUBLE_EQ(sc.tasks[1].period, 0.004);

@@ -1,10 +1,10 @@
+#include "fbsched/kernel/kernel.hpp"
+
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <map>
 #include <vector>
-
-#include "fbsched/kernel/kernel.hpp"
 
 using namespace fbsched::kernel;
 using K = EventKind;
@@ -36,8 +36,8 @@ TEST(Kernel, HigherPriorityArrivalPreemptsAndLowerResumes) {
   k.set_logging(true);
   k.run_until(10);
   const std::vector<JobEvent> expected{
-      {0, 1, 0, K::Arrival}, {0, 1, 0, K::Release}, {0, 1, 0, K::Start},  {3, 0, 0, K::Arrival},
-      {3, 0, 0, K::Release}, {3, 1, 0, K::Preempt}, {3, 0, 0, K::Start},  {5, 0, 0, K::Finish},
+      {0, 1, 0, K::Arrival}, {0, 1, 0, K::Release}, {0, 1, 0, K::Start}, {3, 0, 0, K::Arrival},
+      {3, 0, 0, K::Release}, {3, 1, 0, K::Preempt}, {3, 0, 0, K::Start}, {5, 0, 0, K::Finish},
       {5, 1, 0, K::Resume},  {7, 1, 0, K::Finish}};
   EXPECT_EQ(k.log(), expected);
   EXPECT_EQ(k.busy(), 7);
@@ -51,9 +51,10 @@ TEST(Kernel, OverrunQueuesNextInvocationKeepingItsArrivalAndDeadline) {
   k.set_logging(true);
   k.run_until(9);
   const std::vector<JobEvent> expected{
-      {0, 0, 0, K::Arrival}, {0, 0, 0, K::Release}, {0, 0, 0, K::Start},   {4, 0, 1, K::Arrival},
-      {6, 0, 0, K::Finish},  {6, 0, 0, K::DeadlineMiss}, {6, 0, 1, K::Release}, {6, 0, 1, K::Start},
-      {7, 0, 1, K::Finish},  {8, 0, 2, K::Arrival}, {8, 0, 2, K::Release}, {8, 0, 2, K::Start}};
+      {0, 0, 0, K::Arrival}, {0, 0, 0, K::Release}, {0, 0, 0, K::Start},
+      {4, 0, 1, K::Arrival}, {6, 0, 0, K::Finish},  {6, 0, 0, K::DeadlineMiss},
+      {6, 0, 1, K::Release}, {6, 0, 1, K::Start},   {7, 0, 1, K::Finish},
+      {8, 0, 2, K::Arrival}, {8, 0, 2, K::Release}, {8, 0, 2, K::Start}};
   EXPECT_EQ(k.log(), expected);
   ASSERT_EQ(s.finished.size(), 2u);
   EXPECT_EQ(s.finished[1].arrival, 4);

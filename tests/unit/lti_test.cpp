@@ -1,8 +1,8 @@
+#include "fbsched/core/lti.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "fbsched/core/lti.hpp"
 
 using fbsched::core::LtiPlant;
 using fbsched::core::StateSpace;
@@ -16,12 +16,17 @@ struct Analytic {
 Analytic analytic(double p0, double v0, double u, double t) {
   const double e = std::exp(-2.0 * t);
   const double one_minus = -std::expm1(-2.0 * t);
-  return {p0 + v0 * one_minus / 2.0 + 1000.0 * u * (t - one_minus / 2.0), v0 * e + 1000.0 * u * one_minus};
+  return {p0 + v0 * one_minus / 2.0 + 1000.0 * u * (t - one_minus / 2.0),
+          v0 * e + 1000.0 * u * one_minus};
 }
 
-StateSpace paper_plant() { return fbsched::core::from_transfer_function({1000.0}, {0.5, 1.0, 0.0}); }
+StateSpace paper_plant() {
+  return fbsched::core::from_transfer_function({1000.0}, {0.5, 1.0, 0.0});
+}
 
-double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::max(std::abs(b), 1e-300);
+}
 
 }  // namespace
 
@@ -36,7 +41,8 @@ TEST(Lti, TransferFunctionGivesControllableCanonicalForm) {
 }
 
 TEST(Lti, ImproperTransferFunctionIsRejected) {
-  EXPECT_THROW((void)fbsched::core::from_transfer_function({1, 0, 0}, {1, 1}), fbsched::core::ModelError);
+  EXPECT_THROW((void)fbsched::core::from_transfer_function({1, 0, 0}, {1, 1}),
+               fbsched::core::ModelError);
   EXPECT_THROW((void)fbsched::core::from_transfer_function({1}, {0, 0}), fbsched::core::ModelError);
 }
 

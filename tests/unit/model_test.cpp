@@ -64,8 +64,8 @@ TEST(ExecTime, NoiseHasTheConfiguredVarianceAndIsReproducible) {
   }
   EXPECT_TRUE(differs);
   const double mean = sum / n, var = sum2 / n - mean * mean;
-  EXPECT_NEAR(mean, 0.0, 0.001);      // 4.5 sigma of the sample mean
-  EXPECT_NEAR(var, 0.01, 0.0002);     // sd of the sample variance is ~3e-5
+  EXPECT_NEAR(mean, 0.0, 0.001);   // 4.5 sigma of the sample mean
+  EXPECT_NEAR(var, 0.01, 0.0002);  // sd of the sample variance is ~3e-5
 }
 
 TEST(Rng, StreamsAreIndependentAndUniformIsInOpenInterval) {

@@ -1,13 +1,14 @@
+#include "fbsched/sched/policies.hpp"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "fbsched/config/scenario.hpp"
-#include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 
 using namespace fbsched::sched;
@@ -32,7 +33,8 @@ constexpr std::array<std::array<int, 13>, 13> kPaperTable2{{
 }};
 
 std::filesystem::path temp_file(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("fbsched-test-" + std::to_string(::getpid()) + "-" + name);
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("fbsched-test-" + std::to_string(::getpid()) + "-" + name);
   std::ofstream(p) << text;
   return p;
 }
@@ -44,7 +46,8 @@ TEST(FuzzyTable, ShippedTable2EqualsThePaperInAll169Cells) {
   int checked = 0;
   for (int e = -6; e <= 6; ++e)
     for (int ec = -6; ec <= 6; ++ec) {
-      EXPECT_EQ(t.at(e, ec), kPaperTable2[static_cast<std::size_t>(e + 6)][static_cast<std::size_t>(ec + 6)])
+      EXPECT_EQ(t.at(e, ec),
+                kPaperTable2[static_cast<std::size_t>(e + 6)][static_cast<std::size_t>(ec + 6)])
           << "e=" << e << " ec=" << ec;
       ++checked;
     }
@@ -53,7 +56,8 @@ TEST(FuzzyTable, ShippedTable2EqualsThePaperInAll169Cells) {
 
 TEST(FuzzyTable, SaveThenLoadRoundTrips) {
   const LookupTable t = LookupTable::paper();
-  const auto p = std::filesystem::temp_directory_path() / ("fbsched-roundtrip-table-" + std::to_string(::getpid()) + ".txt");
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("fbsched-roundtrip-table-" + std::to_string(::getpid()) + ".txt");
   t.save(p, "round trip");
   EXPECT_EQ(LookupTable::load(p), t);
   std::filesystem::remove(p);
@@ -65,16 +69,19 @@ TEST(FuzzyTable, WrongShapeOrValuesAreRejectedWithTheLine) {
     (void)LookupTable::load(short_row);
     FAIL() << "expected TableError";
   } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find(short_row.string() + ":2:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(short_row.string() + ":2:"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("3 columns"), std::string::npos) << e.what();
   }
   std::string twelve;
   for (int r = 0; r < 12; ++r) twelve += "0 0 0 0 0 0 0 0 0 0 0 0 0\n";
   EXPECT_THROW((void)LookupTable::load(temp_file("rows.txt", twelve)), TableError);
-  EXPECT_THROW((void)LookupTable::load(temp_file("range.txt", "9" + twelve.substr(1) + twelve.substr(0, 26))),
+  EXPECT_THROW((void)LookupTable::load(
+                   temp_file("range.txt", "9" + twelve.substr(1) + twelve.substr(0, 26))),
                TableError);
-  EXPECT_THROW((void)LookupTable::load(temp_file("word.txt", "x" + twelve.substr(1) + twelve.substr(0, 26))),
-               TableError);
+  EXPECT_THROW(
+      (void)LookupTable::load(temp_file("word.txt", "x" + twelve.substr(1) + twelve.substr(0, 26))),
+      TableError);
   EXPECT_THROW((void)LookupTable::load("/nonexistent/table.txt"), TableError);
 }
 
@@ -160,7 +167,8 @@ TEST(PolicyRegistry, UnknownPolicyNamesTheKnownOnes) {
 // Ideal scheduling with exact knowledge: after one invocation the measured
 // utilisation is U_R, to rounding, for as long as the execution times hold.
 TEST(IdealPolicy, ReachesUrAfterOneInvocationWithoutNoise) {
-  auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) / "deploy/scenarios/paper.yaml");
+  auto sc = fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) /
+                                           "deploy/scenarios/paper.yaml");
   sc.scheduler.policy.name = "ideal";
   sc.utilisation_noise = 0.0;
   for (auto& t : sc.tasks) {

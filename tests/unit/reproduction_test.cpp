@@ -1,10 +1,10 @@
 // The paper's claims (§5), on the shipped paper scenario with fixed seeds.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/sched/policies.hpp"
@@ -15,7 +15,8 @@ using fbsched::sim::Summary;
 namespace {
 
 fbsched::config::Scenario paper() {
-  return fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) / "deploy/scenarios/paper.yaml");
+  return fbsched::config::load_scenario(std::filesystem::path(FBSCHED_SOURCE_DIR) /
+                                        "deploy/scenarios/paper.yaml");
 }
 
 Summary run(const std::string& policy, double r, std::uint64_t seed) {
@@ -26,7 +27,9 @@ Summary run(const std::string& policy, double r, std::uint64_t seed) {
   return fbsched::sim::simulate(sc, fbsched::sched::PolicyRegistry::builtin(), {false}).summary;
 }
 
-double late_error(const Summary& s) { return (s.error_per_second[2] + s.error_per_second[3]) / 2.0; }
+double late_error(const Summary& s) {
+  return (s.error_per_second[2] + s.error_per_second[3]) / 2.0;
+}
 
 constexpr std::uint64_t kSeeds = 5;
 
@@ -71,7 +74,8 @@ TEST(Reproduction, IdealHoldsActualUtilisationAtUrFromOneToFourSeconds) {
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     const Summary s = run("ideal", 0.0, seed);
     for (std::size_t sec = 1; sec < 4; ++sec)
-      EXPECT_NEAR(s.actual_utilisation_per_second[sec], 0.85, 0.03) << "seed " << seed << " second " << sec;
+      EXPECT_NEAR(s.actual_utilisation_per_second[sec], 0.85, 0.03)
+          << "seed " << seed << " second " << sec;
   }
 }
 
@@ -79,7 +83,8 @@ TEST(Reproduction, SameSeedGivesBitIdenticalOutputs) {
   auto sc = paper();
   sc.utilisation_noise = 0.1;
   const auto reg = fbsched::sched::PolicyRegistry::builtin();
-  const auto dir = std::filesystem::temp_directory_path() / ("fbsched-repro-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("fbsched-repro-" + std::to_string(::getpid()));
   const auto read = [](const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
     std::stringstream ss;
@@ -90,7 +95,8 @@ TEST(Reproduction, SameSeedGivesBitIdenticalOutputs) {
   fbsched::sim::write_outputs(fbsched::sim::simulate(sc, reg), dir / "b");
   sc.seed += 1;
   fbsched::sim::write_outputs(fbsched::sim::simulate(sc, reg), dir / "c");
-  for (const char* f : {"trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv", "jobs.csv", "summary.json"}) {
+  for (const char* f : {"trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv",
+                        "jobs.csv", "summary.json"}) {
     const std::string a = read(dir / "a" / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, read(dir / "b" / f)) << f;

@@ -45,7 +45,8 @@ double parse_number(const std::string& what, const std::string& text, double lo,
   if (ec != std::errc{} || p != text.data() + text.size() || !std::isfinite(v))
     throw UsageError(what + ": '" + text + "' is not a number");
   if (v < lo || v > hi)
-    throw UsageError(what + ": " + text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw UsageError(what + ": " + text + " is outside [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
   return v;
 }
 

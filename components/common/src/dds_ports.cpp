@@ -33,7 +33,8 @@ DdsPlantPort::DdsPlantPort(transport::Participant& p, std::uint32_t executor_id,
       outputs_(p.create_reader<msg::PlantOutput>(transport::topics::plant_output)) {}
 
 bool DdsPlantPort::connected() const {
-  return requests_.matched_count() > 0 && actuations_.matched_count() > 0 && outputs_.matched_count() > 0;
+  return requests_.matched_count() > 0 && actuations_.matched_count() > 0 &&
+         outputs_.matched_count() > 0;
 }
 
 bool DdsPlantPort::handshake(double timeout_s) {
@@ -68,7 +69,8 @@ double DdsPlantPort::sample(std::size_t loop, sim::Time t) {
   req.seq = ++request_seq_[loop];
   req.virtual_time = kernel::to_seconds(t);
   req.actuation_seq = actuation_seq_[loop];
-  if (auto st = requests_.write(req); !st) throw std::runtime_error("plant request: " + st.message());
+  if (auto st = requests_.write(req); !st)
+    throw std::runtime_error("plant request: " + st.message());
   ++round_trips_;
   const auto until = steady_clock::now() + duration<double>(timeout_s_);
   while (true) {
@@ -82,9 +84,11 @@ double DdsPlantPort::sample(std::size_t loop, sim::Time t) {
       }
     const auto left = until - steady_clock::now();
     if (left <= nanoseconds(0) || stop_requested())
-      throw std::runtime_error("the plant did not answer sample " + std::to_string(req.seq) + " of loop " +
-                               std::to_string(loop) + " within " + std::to_string(timeout_s_) + " s");
-    (void)outputs_.wait_for_data(std::min<nanoseconds>(duration_cast<nanoseconds>(left), milliseconds(50)));
+      throw std::runtime_error("the plant did not answer sample " + std::to_string(req.seq) +
+                               " of loop " + std::to_string(loop) + " within " +
+                               std::to_string(timeout_s_) + " s");
+    (void)outputs_.wait_for_data(
+        std::min<nanoseconds>(duration_cast<nanoseconds>(left), milliseconds(50)));
   }
 }
 
@@ -103,8 +107,8 @@ void DdsPlantPort::actuate(std::size_t loop, sim::Time t, double u) {
   if (auto st = actuations_.write(a); !st) throw std::runtime_error("actuation: " + st.message());
 }
 
-DdsSchedulerPort::DdsSchedulerPort(transport::Participant& p, std::uint32_t executor_id, double timeout_s,
-                                   bool send_truth)
+DdsSchedulerPort::DdsSchedulerPort(transport::Participant& p, std::uint32_t executor_id,
+                                   double timeout_s, bool send_truth)
     : id_(executor_id),
       timeout_s_(timeout_s),
       send_truth_(send_truth),
@@ -112,16 +116,17 @@ DdsSchedulerPort::DdsSchedulerPort(transport::Participant& p, std::uint32_t exec
       commands_(p.create_reader<msg::PeriodCommand>(
           transport::topics::period_command, command_reader_qos(p),
           {.on_event = [this](const transport::StatusEvent& e) {
-             // Middleware hints only: a valid answer always proves a scheduler is there.
-             if (e.kind == transport::EventKind::liveliness_changed)
-               lost_ = e.alive_count == 0;
-             else if (e.kind == transport::EventKind::unmatched && e.current_count == 0)
-               lost_ = true;
-             else if (e.kind == transport::EventKind::matched)
-               lost_ = false;
-           }})) {
+            // Middleware hints only: a valid answer always proves a scheduler is there.
+            if (e.kind == transport::EventKind::liveliness_changed)
+              lost_ = e.alive_count == 0;
+            else if (e.kind == transport::EventKind::unmatched && e.current_count == 0)
+              lost_ = true;
+            else if (e.kind == transport::EventKind::matched)
+              lost_ = false;
+          }})) {
   if (send_truth_)
-    truth_.emplace(p.create_writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
+    truth_.emplace(
+        p.create_writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
 }
 
 bool DdsSchedulerPort::connected() const {
@@ -129,7 +134,9 @@ bool DdsSchedulerPort::connected() const {
          (!truth_ || truth_->matched_count() > 0);
 }
 
-bool DdsSchedulerPort::alive() const { return commands_.matched_count() > 0 && !lost_; }
+bool DdsSchedulerPort::alive() const {
+  return commands_.matched_count() > 0 && !lost_;
+}
 
 bool DdsSchedulerPort::degraded_changed() {
   const bool a = alive();
@@ -150,7 +157,8 @@ msg::UtilisationReport report_message(std::uint32_t executor_id, const sim::Repo
 }
 
 msg::TrueExecutionTimes truth_message(std::uint32_t executor_id, const sim::Report& r) {
-  return {executor_id, r.seq + 1, kernel::to_seconds(r.t), r.truth.control_exec, r.truth.others_utilisation};
+  return {executor_id, r.seq + 1, kernel::to_seconds(r.t), r.truth.control_exec,
+          r.truth.others_utilisation};
 }
 
 bool DdsSchedulerPort::handshake(double timeout_s) {
@@ -202,7 +210,8 @@ std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
       if (c.executor_id != id_) {
         // Addressed to another executor: never applied, counted and logged.
         if (executor_) executor_->count_foreign();
-        std::fprintf(stderr, "fbsched-executor: ignored a command for executor %u (this is executor %u)\n",
+        std::fprintf(stderr,
+                     "fbsched-executor: ignored a command for executor %u (this is executor %u)\n",
                      c.executor_id, id_);
         continue;
       }
@@ -224,7 +233,8 @@ std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
     const auto left = until - steady_clock::now();
     if (left <= nanoseconds(0) || stop_requested()) return std::nullopt;
     if (!alive() && waiting) return std::nullopt;  // lost while we waited
-    (void)commands_.wait_for_data(std::min<nanoseconds>(duration_cast<nanoseconds>(left), milliseconds(20)));
+    (void)commands_.wait_for_data(
+        std::min<nanoseconds>(duration_cast<nanoseconds>(left), milliseconds(20)));
   }
 }
 

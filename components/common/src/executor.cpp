@@ -10,21 +10,24 @@
 #include "fbsched/component/trace_publisher.hpp"
 
 namespace fbsched::component {
-int run_executor(const ExecutorOptions& opt, transport::Participant& participant, const std::string& id) {
+int run_executor(const ExecutorOptions& opt, transport::Participant& participant,
+                 const std::string& id) {
   const config::Scenario sc = opt.run.load();
   const auto policy = policy_registry().create(sc.scheduler.policy);  // validates the name
   const bool fs = policy->invoked();
   const bool truth = policy->needs_truth();
   if (sc.tasks.size() > msg::kMaxTasks)
-    throw std::runtime_error("scenario has " + std::to_string(sc.tasks.size()) + " tasks; the wire limit is " +
-                             std::to_string(msg::kMaxTasks));
+    throw std::runtime_error("scenario has " + std::to_string(sc.tasks.size()) +
+                             " tasks; the wire limit is " + std::to_string(msg::kMaxTasks));
 
   StatusReporter status(participant, id, msg::ComponentKind::executor);
   status.set(msg::ComponentState::starting, 0.0, "executor " + std::to_string(opt.executor_id));
 
   DdsPlantPort plant(participant, opt.executor_id, opt.plant_timeout);
   std::unique_ptr<DdsSchedulerPort> scheduler;
-  if (fs) scheduler = std::make_unique<DdsSchedulerPort>(participant, opt.executor_id, opt.scheduler_timeout, truth);
+  if (fs)
+    scheduler = std::make_unique<DdsSchedulerPort>(participant, opt.executor_id,
+                                                   opt.scheduler_timeout, truth);
   // The logger's streams are written from their own threads: the lockstep
   // loop waits only for the plant and the scheduler.
   TracePublisher traces(participant, opt.executor_id);
@@ -35,9 +38,9 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   const auto need = [&](bool ok, const std::string& what) {
     if (!ok) {
       status.set(msg::ComponentState::failed, 0.0, "no " + what);
-      throw std::runtime_error("no " + what + " appeared within " + std::to_string(opt.peer_timeout) +
-                               " s (domain " + std::to_string(participant.domain_id()) + ", vendor " +
-                               participant.vendor() + ")");
+      throw std::runtime_error(
+          "no " + what + " appeared within " + std::to_string(opt.peer_timeout) + " s (domain " +
+          std::to_string(participant.domain_id()) + ", vendor " + participant.vendor() + ")");
     }
   };
   const auto secs = std::chrono::duration<double>(opt.peer_timeout);
@@ -50,33 +53,37 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     peers.take(seen);
     for (const auto& s : seen)
       if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-          (s.data.state == msg::ComponentState::ready || s.data.state == msg::ComponentState::running))
+          (s.data.state == msg::ComponentState::ready ||
+           s.data.state == msg::ComponentState::running))
         logger_ready = true;
     return logger_ready;
   };
-  need(wait_until([&] { return plant.connected(); }, secs), "plant (topics fbsched/plant_sample_request, fbsched/plant_output)");
+  need(wait_until([&] { return plant.connected(); }, secs),
+       "plant (topics fbsched/plant_sample_request, fbsched/plant_output)");
   if (scheduler)
     need(wait_until([&] { return scheduler->connected(); }, secs),
          "scheduler (topics fbsched/utilisation_report, fbsched/period_command)");
   if (opt.require_logger)
-    need(wait_until([&] { return traces.connected() && time.matched_count() > 0 && logger_listening(); },
-                    secs),
+    need(wait_until(
+             [&] { return traces.connected() && time.matched_count() > 0 && logger_listening(); },
+             secs),
          "logger (topics fbsched/invocation_record, fbsched/job_statistics, fbsched/job_events)");
   need(plant.handshake(opt.peer_timeout), "answer from the plant to the start-up handshake");
-  if (scheduler) need(scheduler->handshake(opt.peer_timeout), "answer from the scheduler to the start-up handshake");
-  // The logger's streams are volatile too: give its readers time to finish
-  // discovering our writers before the first sample (docs/transport.md).
-  if (opt.require_logger) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  if (scheduler)
+    need(scheduler->handshake(opt.peer_timeout),
+         "answer from the scheduler to the start-up handshake");
   if (stop_requested()) return 130;
 
   sim::Executor ex(sc, plant, scheduler.get(), {fs, true});
   if (scheduler) scheduler->attach(ex);
   const auto write = [&](auto& writer, const auto& m, const char* what) {
-    if (auto st = writer.write(m); !st) throw std::runtime_error(std::string("publishing ") + what + ": " + st.message());
+    if (auto st = writer.write(m); !st)
+      throw std::runtime_error(std::string("publishing ") + what + ": " + st.message());
   };
   traces.attach(ex, sc, [&](const sim::Invocation& inv) {
     if (inv.outcome != sim::Invocation::Outcome::Applied)
-      status.set(msg::ComponentState::degraded, kernel::to_seconds(inv.t), "scheduler: no valid command, fallback");
+      status.set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
+                 "scheduler: no valid command, fallback");
   });
 
   msg::TimeControl tc;
@@ -102,7 +109,8 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
     }
     if (opt.speed > 0.0) {
       const auto due = start_wall + static_cast<std::int64_t>(static_cast<double>(t) / opt.speed);
-      while (wall_ns() < due && !stop_requested()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      while (wall_ns() < due && !stop_requested())
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     ex.run_until(t);
     if (scheduler && scheduler->degraded_changed()) {
@@ -124,18 +132,21 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
 
   const double wall = static_cast<double>(wall_ns() - start_wall) * 1e-9;
   char text[200];
-  std::snprintf(text, sizeof text,
-                "done: %.3f s virtual in %.3f s wall (%.3f s with the traces sent), %llu plant round trips, "
-                "%llu scheduler round trips",
-                sc.duration, run_wall, wall, static_cast<unsigned long long>(plant.round_trips()),
-                static_cast<unsigned long long>(scheduler ? scheduler->round_trips() : 0));
+  std::snprintf(
+      text, sizeof text,
+      "done: %.3f s virtual in %.3f s wall (%.3f s with the traces sent), %llu plant round trips, "
+      "%llu scheduler round trips",
+      sc.duration, run_wall, wall, static_cast<unsigned long long>(plant.round_trips()),
+      static_cast<unsigned long long>(scheduler ? scheduler->round_trips() : 0));
   status.set(msg::ComponentState::stopping, sc.duration, text);
 
   // Leave only after the logger has its data (its status says stopped), so
   // no reliable sample is dropped with our writers.
   if (opt.require_logger) {
     const bool done = wait_for_logger_done(peers, std::chrono::duration<double>(opt.peer_timeout));
-    if (!done && !stop_requested()) std::fprintf(stderr, "fbsched-executor: warning: the logger did not confirm the end of the run\n");
+    if (!done && !stop_requested())
+      std::fprintf(stderr,
+                   "fbsched-executor: warning: the logger did not confirm the end of the run\n");
   }
   status.set(msg::ComponentState::stopped, sc.duration, text);
   return 0;

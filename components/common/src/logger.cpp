@@ -20,7 +20,8 @@ std::string csv_text(std::string s) {
 
 }  // namespace
 
-int run_logger(const LoggerOptions& opt, transport::Participant& participant, const std::string& id) {
+int run_logger(const LoggerOptions& opt, transport::Participant& participant,
+               const std::string& id) {
   const config::Scenario sc = opt.run.load();
   const bool fs = policy_registry().create(sc.scheduler.policy)->invoked();
   StatusReporter status(participant, id, msg::ComponentKind::logger);
@@ -36,16 +37,20 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     events.push_back(head + csv_text(component) + "," + csv_text(what));
   };
   auto grid = participant.create_reader<msg::PlantTrace>(transport::topics::plant_trace);
-  auto invocations = participant.create_reader<msg::InvocationRecord>(transport::topics::invocation_record);
+  auto invocations =
+      participant.create_reader<msg::InvocationRecord>(transport::topics::invocation_record);
   auto windows = participant.create_reader<msg::JobStatistics>(transport::topics::job_statistics);
   auto jobs = participant.create_reader<msg::JobEventBatch>(transport::topics::job_events);
   auto time = participant.create_reader<msg::TimeControl>(transport::topics::time_control);
-  auto statuses = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
+  auto statuses =
+      participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
   auto heartbeats = participant.create_reader<msg::Heartbeat>(
       transport::topics::heartbeat, {.on_event = [&](const transport::StatusEvent& e) {
         if (e.kind == transport::EventKind::liveliness_changed)
-          event("heartbeat", "liveliness changed: " + std::to_string(e.alive_count) + " alive, " +
-                                 std::to_string(e.not_alive_count) + " not alive", -1.0);
+          event("heartbeat",
+                "liveliness changed: " + std::to_string(e.alive_count) + " alive, " +
+                    std::to_string(e.not_alive_count) + " not alive",
+                -1.0);
         else if (e.kind == transport::EventKind::deadline_missed)
           event("heartbeat", "a component missed its heartbeat deadline", -1.0);
       }});
@@ -86,24 +91,27 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     if (!run_end) return false;
     for (std::size_t n : grid_got)
       if (n < grid_n) return false;
-    return inv.size() >= run_end->invocations && job_events >= run_end->job_events && win_msgs.size() > windows_n;
+    return inv.size() >= run_end->invocations && job_events >= run_end->job_events &&
+           win_msgs.size() > windows_n;
   };
   std::int64_t end_seen = 0;
   const auto missing = [&] {
     std::string m;
     for (std::size_t l = 0; l < sc.loops.size(); ++l)
-      m += " grid[" + std::to_string(l) + "] " + std::to_string(grid_got[l]) + "/" + std::to_string(grid_n);
+      m += " grid[" + std::to_string(l) + "] " + std::to_string(grid_got[l]) + "/" +
+           std::to_string(grid_n);
     std::uint64_t first_missing = 0;
     while (inv.count(first_missing)) ++first_missing;
-    return m + ", invocations " + std::to_string(inv.size()) + "/" + std::to_string(run_end ? run_end->invocations : 0) +
-           " (first missing " + std::to_string(first_missing) + "), job events " + std::to_string(job_events) + "/" +
-           std::to_string(run_end ? run_end->job_events : 0) + ", windows " + std::to_string(win_msgs.size()) + "/" +
-           std::to_string(windows_n + 1);
+    return m + ", invocations " + std::to_string(inv.size()) + "/" +
+           std::to_string(run_end ? run_end->invocations : 0) + " (first missing " +
+           std::to_string(first_missing) + "), job events " + std::to_string(job_events) + "/" +
+           std::to_string(run_end ? run_end->job_events : 0) + ", windows " +
+           std::to_string(win_msgs.size()) + "/" + std::to_string(windows_n + 1);
   };
   while (!stop_requested()) {
     // Ready means: every trace reader has matched its writer (docs/deploy.md).
-    if (!listening && grid.matched_count() > 0 && invocations.matched_count() > 0 && windows.matched_count() > 0 &&
-        jobs.matched_count() > 0 && time.matched_count() > 0) {
+    if (!listening && grid.matched_count() > 0 && invocations.matched_count() > 0 &&
+        windows.matched_count() > 0 && jobs.matched_count() > 0 && time.matched_count() > 0) {
       listening = true;
       status.set(msg::ComponentState::ready, 0.0, "listening");
     }
@@ -111,7 +119,9 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     gbuf.clear();
     grid.take(gbuf);
     for (const auto& s : gbuf) {
-      if (!s.info.valid_data || s.data.executor_id != opt.executor_id || s.data.loop_id >= sc.loops.size()) continue;
+      if (!s.info.valid_data || s.data.executor_id != opt.executor_id ||
+          s.data.loop_id >= sc.loops.size())
+        continue;
       for (std::size_t i = 0; i < s.data.outputs.size(); ++i)
         if (s.data.first + i < grid_n) {
           outputs[s.data.loop_id][s.data.first + i] = s.data.outputs[i];
@@ -138,11 +148,13 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     wbuf.clear();
     windows.take(wbuf);
     for (auto& s : wbuf)
-      if (s.info.valid_data && s.data.executor_id == opt.executor_id) win_msgs[s.data.seq] = std::move(s.data);
+      if (s.info.valid_data && s.data.executor_id == opt.executor_id)
+        win_msgs[s.data.seq] = std::move(s.data);
     jbuf.clear();
     jobs.take(jbuf);
     for (auto& s : jbuf)
-      if (s.info.valid_data && s.data.executor_id == opt.executor_id && !batches.count(s.data.seq)) {
+      if (s.info.valid_data && s.data.executor_id == opt.executor_id &&
+          !batches.count(s.data.seq)) {
         job_events += s.data.events.size();
         batches[s.data.seq] = std::move(s.data.events);
       }
@@ -157,7 +169,8 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
         run_end = s.data;
         end_seen = wall_ns();
       } else if (s.data.kind == msg::TimeControlKind::run_abort) {
-        status.set(msg::ComponentState::failed, s.data.virtual_time, "run aborted: " + s.data.message);
+        status.set(msg::ComponentState::failed, s.data.virtual_time,
+                   "run aborted: " + s.data.message);
         throw std::runtime_error("the executor aborted the run: " + s.data.message);
       }
     }
@@ -165,8 +178,10 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     statuses.take(sbuf);
     for (const auto& s : sbuf)
       if (s.info.valid_data && s.data.component_id != id)
-        event(s.data.component_id, std::string(to_string(s.data.state)) + (s.data.message.empty() ? "" : ": ") +
-                                       s.data.message, s.data.virtual_time);
+        event(s.data.component_id,
+              std::string(to_string(s.data.state)) + (s.data.message.empty() ? "" : ": ") +
+                  s.data.message,
+              s.data.virtual_time);
     hbuf.clear();
     heartbeats.take(hbuf);
     const std::int64_t now = wall_ns();
@@ -210,7 +225,8 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant, co
     rec.windows.push_back(std::move(w));
   }
   for (const auto& [k, b] : batches)
-    for (const auto& e : b) rec.jobs.push_back({e.t_ns, e.task, e.job, static_cast<kernel::EventKind>(e.kind)});
+    for (const auto& e : b)
+      rec.jobs.push_back({e.t_ns, e.task, e.job, static_cast<kernel::EventKind>(e.kind)});
   // Commands refused while waiting (stale, duplicate, invalid) are only in the executor's count.
   rec.rejected = run_end->rejected_commands;
   rec.foreign = run_end->foreign_commands;

@@ -14,12 +14,12 @@ namespace {
 // One executor's plants, with the requests and actuations not yet applied.
 struct Instance {
   std::unique_ptr<sim::PlantSim> sim;
-  std::vector<std::deque<msg::PlantSampleRequest>> requests;  // per loop, in seq order
+  std::vector<std::deque<msg::PlantSampleRequest>> requests;              // per loop, in seq order
   std::vector<std::map<std::uint64_t, msg::ActuatorCommand>> actuations;  // per loop, by seq
-  std::vector<std::uint64_t> applied;    // last actuation seq applied, per loop
-  std::vector<std::size_t> published;    // grid points published, per loop
-  bool actuation_probe = false;          // the executor's seq-0 actuation arrived
-  bool request_probe = false;            // ... and its seq-0 request, still to answer
+  std::vector<std::uint64_t> applied;  // last actuation seq applied, per loop
+  std::vector<std::size_t> published;  // grid points published, per loop
+  bool actuation_probe = false;        // the executor's seq-0 actuation arrived
+  bool request_probe = false;          // ... and its seq-0 request, still to answer
   bool ended = false;
 };
 
@@ -28,8 +28,10 @@ struct Instance {
 int run_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id) {
   const config::Scenario sc = opt.run.load();
   StatusReporter status(participant, id, msg::ComponentKind::plant);
-  auto requests = participant.create_reader<msg::PlantSampleRequest>(transport::topics::plant_sample_request);
-  auto actuations = participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
+  auto requests =
+      participant.create_reader<msg::PlantSampleRequest>(transport::topics::plant_sample_request);
+  auto actuations =
+      participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
   auto time = participant.create_reader<msg::TimeControl>(transport::topics::time_control);
   auto outputs = participant.create_writer<msg::PlantOutput>(transport::topics::plant_output);
   auto trace = participant.create_writer<msg::PlantTrace>(transport::topics::plant_trace);
@@ -56,7 +58,8 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
   const auto publish_grid = [&](std::uint32_t e, Instance& in, bool all) {
     for (std::size_t l = 0; l < sc.loops.size(); ++l) {
       const auto& rec = in.sim->recorded(l);
-      while (in.published[l] < rec.size() && (all || rec.size() - in.published[l] >= msg::kMaxTrace)) {
+      while (in.published[l] < rec.size() &&
+             (all || rec.size() - in.published[l] >= msg::kMaxTrace)) {
         const std::size_t n = std::min(msg::kMaxTrace, rec.size() - in.published[l]);
         block.executor_id = e;
         block.loop_id = static_cast<std::uint32_t>(l);
@@ -64,7 +67,8 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
         block.grid_period = kernel::to_seconds(in.sim->grid_period());
         block.outputs.assign(rec.begin() + static_cast<std::ptrdiff_t>(in.published[l]),
                              rec.begin() + static_cast<std::ptrdiff_t>(in.published[l] + n));
-        if (auto st = trace.write(block); !st) throw std::runtime_error("plant trace: " + st.message());
+        if (auto st = trace.write(block); !st)
+          throw std::runtime_error("plant trace: " + st.message());
         in.published[l] += n;
       }
     }
@@ -75,7 +79,8 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
     while (in.applied[l] < upto) {
       const auto it = pending.find(in.applied[l] + 1);
       if (it == pending.end()) return false;
-      in.sim->actuate(l, kernel::from_seconds(it->second.virtual_time), it->second.u.empty() ? 0.0 : it->second.u[0]);
+      in.sim->actuate(l, kernel::from_seconds(it->second.virtual_time),
+                      it->second.u.empty() ? 0.0 : it->second.u[0]);
       in.applied[l] = it->first;
       pending.erase(it);
     }
@@ -97,7 +102,9 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
       if (s.data.seq == 0)
         instance(s.data.executor_id).actuation_probe = true;
       else
-        instance(s.data.executor_id).actuations[s.data.loop_id].emplace(s.data.seq, std::move(s.data));
+        instance(s.data.executor_id)
+            .actuations[s.data.loop_id]
+            .emplace(s.data.seq, std::move(s.data));
     }
     req_buf.clear();
     requests.take(req_buf);
@@ -115,14 +122,17 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
       if (s.data.kind == msg::TimeControlKind::run_start) {
         instance(s.data.executor_id);
         any_run = true;
-      } else if (s.data.kind == msg::TimeControlKind::run_end || s.data.kind == msg::TimeControlKind::run_abort) {
+      } else if (s.data.kind == msg::TimeControlKind::run_end ||
+                 s.data.kind == msg::TimeControlKind::run_abort) {
         auto& in = instance(s.data.executor_id);
         // Every actuation is in by now (the executor sent them before the end).
         for (std::size_t l = 0; l < sc.loops.size(); ++l) {
-          const auto last = in.actuations[l].empty() ? in.applied[l] : in.actuations[l].rbegin()->first;
+          const auto last =
+              in.actuations[l].empty() ? in.applied[l] : in.actuations[l].rbegin()->first;
           (void)apply_until(in, l, last);
         }
-        if (s.data.kind == msg::TimeControlKind::run_end) in.sim->finish(kernel::from_seconds(s.data.virtual_time));
+        if (s.data.kind == msg::TimeControlKind::run_end)
+          in.sim->finish(kernel::from_seconds(s.data.virtual_time));
         publish_grid(s.data.executor_id, in, true);
         in.ended = true;
         any_run = true;
@@ -131,7 +141,8 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
     for (auto& [e, in] : instances) {
       // Answer the handshake once both topics have carried a probe, and once
       // the logger listens to the grid trace (it must see every point).
-      if (in.request_probe && in.actuation_probe && (!opt.require_logger || trace.matched_count() > 0)) {
+      if (in.request_probe && in.actuation_probe &&
+          (!opt.require_logger || trace.matched_count() > 0)) {
         msg::PlantOutput m;
         m.executor_id = e;
         m.wall_ns = wall_ns();
@@ -164,14 +175,17 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
       if (all) break;
     }
     if (!any_run && static_cast<double>(wall_ns() - started) * 1e-9 > opt.start_timeout)
-      throw std::runtime_error("no executor started a run within " + std::to_string(opt.start_timeout) + " s");
+      throw std::runtime_error("no executor started a run within " +
+                               std::to_string(opt.start_timeout) + " s");
   }
   // The trace must reach the logger before our writer goes. Its `stopped`
   // status proves it; waiting for acknowledgments instead could stall on a
   // logger that already left (until its participant lease expires).
   if (opt.require_logger && !stop_requested()) {
     const bool done = wait_for_logger_done(peers, std::chrono::seconds(15));
-    if (!done) std::fprintf(stderr, "fbsched-plant: warning: the logger did not confirm the end of the run\n");
+    if (!done)
+      std::fprintf(stderr,
+                   "fbsched-plant: warning: the logger did not confirm the end of the run\n");
   }
   status.set(msg::ComponentState::stopped, last_time);
   return 0;
@@ -181,16 +195,19 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
 
 namespace fbsched::component {
 
-int run_realtime_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id) {
+int run_realtime_plant(const PlantOptions& opt, transport::Participant& participant,
+                       const std::string& id) {
   const config::Scenario sc = opt.run.load();
   StatusReporter status(participant, id, msg::ComponentKind::plant);
-  auto actuations = participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
+  auto actuations =
+      participant.create_reader<msg::ActuatorCommand>(transport::topics::actuator_command);
   auto time = participant.create_reader<msg::TimeControl>(transport::topics::time_control);
   auto outputs = participant.create_writer<msg::PlantOutput>(transport::topics::plant_output,
                                                              participant.qos().profile(opt.qos));
   auto trace = participant.create_writer<msg::PlantTrace>(transport::topics::plant_trace);
   auto peers = participant.create_reader<msg::ComponentStatus>(transport::topics::component_status);
-  status.set(msg::ComponentState::ready, 0.0, "real time, " + std::to_string(opt.rate) + " Hz, QoS " + opt.qos);
+  status.set(msg::ComponentState::ready, 0.0,
+             "real time, " + std::to_string(opt.rate) + " Hz, QoS " + opt.qos);
 
   // One executor in real time: its run start fixes the shared clock.
   std::optional<msg::TimeControl> start;
@@ -203,7 +220,8 @@ int run_realtime_plant(const PlantOptions& opt, transport::Participant& particip
     for (const auto& s : tbuf)
       if (s.info.valid_data && s.data.kind == msg::TimeControlKind::run_start) start = s.data;
     if (static_cast<double>(wall_ns() - t0) * 1e-9 > opt.start_timeout)
-      throw std::runtime_error("no executor started a run within " + std::to_string(opt.start_timeout) + " s");
+      throw std::runtime_error("no executor started a run within " +
+                               std::to_string(opt.start_timeout) + " s");
   }
   if (!start) return 130;
   double speed = 1.0;
@@ -237,18 +255,23 @@ int run_realtime_plant(const PlantOptions& opt, transport::Participant& particip
   const kernel::Time end = kernel::from_seconds(sc.duration);
   bool ended = false;
   for (std::int64_t k = 1; !stop_requested() && !ended; ++k) {
-    const std::int64_t due = start->wall_ns + static_cast<std::int64_t>(static_cast<double>(k) * 1e9 / opt.rate);
-    while (wall_ns() < due && !stop_requested()) std::this_thread::sleep_for(std::chrono::microseconds(100));
-    const kernel::Time v = std::min(end, static_cast<kernel::Time>(static_cast<double>(wall_ns() - start->wall_ns) * speed));
+    const std::int64_t due =
+        start->wall_ns + static_cast<std::int64_t>(static_cast<double>(k) * 1e9 / opt.rate);
+    while (wall_ns() < due && !stop_requested())
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    const kernel::Time v = std::min(
+        end, static_cast<kernel::Time>(static_cast<double>(wall_ns() - start->wall_ns) * speed));
     // Actuations take effect at their own virtual time, or now if that has passed.
     abuf.clear();
     actuations.take(abuf);
     for (auto& s : abuf)
       if (s.info.valid_data && s.data.executor_id == e && s.data.loop_id < sc.loops.size())
-        pending.emplace((static_cast<std::uint64_t>(s.data.loop_id) << 48) | s.data.seq, std::move(s.data));
+        pending.emplace((static_cast<std::uint64_t>(s.data.loop_id) << 48) | s.data.seq,
+                        std::move(s.data));
     for (auto it = pending.begin(); it != pending.end();) {
       const auto l = it->second.loop_id;
-      const kernel::Time at = std::max(now_at[l], std::min(v, kernel::from_seconds(it->second.virtual_time)));
+      const kernel::Time at =
+          std::max(now_at[l], std::min(v, kernel::from_seconds(it->second.virtual_time)));
       sim.actuate(l, at, it->second.u.empty() ? 0.0 : it->second.u[0]);
       now_at[l] = at;
       applied[l] = it->second.seq;
@@ -269,12 +292,14 @@ int run_realtime_plant(const PlantOptions& opt, transport::Participant& particip
     tbuf.clear();
     time.take(tbuf);
     for (const auto& s : tbuf)
-      if (s.info.valid_data && (s.data.kind == msg::TimeControlKind::run_end || s.data.kind == msg::TimeControlKind::run_abort))
+      if (s.info.valid_data && (s.data.kind == msg::TimeControlKind::run_end ||
+                                s.data.kind == msg::TimeControlKind::run_abort))
         ended = true;
   }
   sim.finish(end);
   flush_grid(true);
-  if (opt.require_logger && !stop_requested() && !wait_for_logger_done(peers, std::chrono::seconds(15)))
+  if (opt.require_logger && !stop_requested() &&
+      !wait_for_logger_done(peers, std::chrono::seconds(15)))
     std::fprintf(stderr, "fbsched-plant: warning: the logger did not confirm the end of the run\n");
   status.set(msg::ComponentState::stopped, sc.duration);
   return 0;

@@ -97,7 +97,8 @@ class CommandDesk {
       if (s.data.report_wall_ns < started_) continue;
       if (s.data.seq <= it->second.newest_seq) continue;  // older than what we have
       it->second.newest_seq = s.data.seq;
-      if (s.data.report_wall_ns > 0) latencies_.push_back(static_cast<double>(now - s.data.report_wall_ns) * 1e-9);
+      if (s.data.report_wall_ns > 0)
+        latencies_.push_back(static_cast<double>(now - s.data.report_wall_ns) * 1e-9);
       it->second.command = std::move(s.data);
     }
   }
@@ -147,9 +148,11 @@ class RealtimeSchedulerPort final : public sim::SchedulerPort {
 // The plant over DDS in real time: samples are the newest output received.
 class RealtimePlantPort final : public sim::PlantPort {
  public:
-  RealtimePlantPort(transport::Participant& p, std::uint32_t id, std::size_t loops, const std::string& qos)
+  RealtimePlantPort(transport::Participant& p, std::uint32_t id, std::size_t loops,
+                    const std::string& qos)
       : id_(id),
-        outputs_(p.create_reader<msg::PlantOutput>(transport::topics::plant_output, p.qos().profile(qos))),
+        outputs_(p.create_reader<msg::PlantOutput>(transport::topics::plant_output,
+                                                   p.qos().profile(qos))),
         actuations_(p.create_writer<msg::ActuatorCommand>(transport::topics::actuator_command)),
         last_(loops, 0.0),
         seq_(loops, 0) {}
@@ -157,7 +160,8 @@ class RealtimePlantPort final : public sim::PlantPort {
     buf_.clear();
     outputs_.take(buf_);
     for (const auto& s : buf_)
-      if (s.info.valid_data && s.data.executor_id == id_ && s.data.loop_id < last_.size() && !s.data.output.empty())
+      if (s.info.valid_data && s.data.executor_id == id_ && s.data.loop_id < last_.size() &&
+          !s.data.output.empty())
         last_[s.data.loop_id] = s.data.output[0];
     return last_.at(loop);
   }
@@ -172,7 +176,9 @@ class RealtimePlantPort final : public sim::PlantPort {
     (void)actuations_.write(a);
   }
   void finish(sim::Time) override {}
-  [[nodiscard]] bool connected() const { return outputs_.matched_count() > 0 && actuations_.matched_count() > 0; }
+  [[nodiscard]] bool connected() const {
+    return outputs_.matched_count() > 0 && actuations_.matched_count() > 0;
+  }
 
  private:
   std::uint32_t id_;
@@ -196,19 +202,24 @@ struct Instance {
 
 }  // namespace
 
-int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& participant, const std::string& id) {
+int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& participant,
+                          const std::string& id) {
   if (opt.executors == 0) throw UsageError("--executors must be at least 1");
-  if (opt.plant != "local" && opt.plant != "dds") throw UsageError("--plant must be 'local' or 'dds'");
-  if (opt.plant == "dds" && opt.executors != 1) throw UsageError("--plant dds supports one executor per process");
+  if (opt.plant != "local" && opt.plant != "dds")
+    throw UsageError("--plant must be 'local' or 'dds'");
+  if (opt.plant == "dds" && opt.executors != 1)
+    throw UsageError("--plant dds supports one executor per process");
   const auto registry = policy_registry();
   StatusReporter status(participant, id, msg::ComponentKind::executor);
   status.set(msg::ComponentState::starting, 0.0, std::to_string(opt.executors) + " executors");
 
   // Refuse ids that a live executor already uses: it reports every T_FS, so
   // two different reports for one id within the window mean a live one.
-  auto reports = participant.create_writer<msg::UtilisationReport>(transport::topics::utilisation_report);
+  auto reports =
+      participant.create_writer<msg::UtilisationReport>(transport::topics::utilisation_report);
   {
-    auto probe = participant.create_reader<msg::UtilisationReport>(transport::topics::utilisation_report);
+    auto probe =
+        participant.create_reader<msg::UtilisationReport>(transport::topics::utilisation_report);
     std::map<std::uint32_t, std::set<std::uint64_t>> seen;
     std::vector<transport::Sample<msg::UtilisationReport>> buf;
     const auto until = wall_ns() + static_cast<std::int64_t>(opt.collision_window * 1e9);
@@ -226,8 +237,9 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
       if (seqs.size() >= 2) taken += (taken.empty() ? "" : ", ") + std::to_string(e);
     if (!taken.empty()) {
       status.set(msg::ComponentState::failed, 0.0, "executor id collision: " + taken);
-      throw std::runtime_error("executor id " + taken + " is already used by a live executor on domain " +
-                               std::to_string(participant.domain_id()) + " (choose other ids with --executor-id)");
+      throw std::runtime_error(
+          "executor id " + taken + " is already used by a live executor on domain " +
+          std::to_string(participant.domain_id()) + " (choose other ids with --executor-id)");
     }
   }
 
@@ -244,15 +256,18 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     const auto policy = registry.create(in.sc.scheduler.policy);
     in.fs = policy->invoked();
     if (policy->needs_truth() && !truth)
-      truth.emplace(participant.create_writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
+      truth.emplace(participant.create_writer<msg::TrueExecutionTimes>(
+          transport::topics::true_execution_times));
     desk.add(in.id);
-    in.port = std::make_unique<RealtimeSchedulerPort>(in.id, reports, policy->needs_truth() ? &*truth : nullptr, desk);
+    in.port = std::make_unique<RealtimeSchedulerPort>(
+        in.id, reports, policy->needs_truth() ? &*truth : nullptr, desk);
     sim::PlantPort* plant = nullptr;
     if (opt.plant == "local") {
       in.local_plant = std::make_unique<sim::PlantSim>(in.sc);
       plant = in.local_plant.get();
     } else {
-      in.dds_plant = std::make_unique<RealtimePlantPort>(participant, in.id, in.sc.loops.size(), opt.plant_qos);
+      in.dds_plant = std::make_unique<RealtimePlantPort>(participant, in.id, in.sc.loops.size(),
+                                                         opt.plant_qos);
       plant = in.dds_plant.get();
     }
     sim::ExecutorSettings settings;
@@ -262,13 +277,15 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     in.ex = std::make_unique<sim::Executor>(in.sc, *plant, in.port.get(), settings);
     // Golden-ratio spread: any number of ids covers the period evenly.
     if (opt.stagger && opt.plant == "local")
-      in.offset = in.sc.scheduler.period / opt.speed * std::fmod(static_cast<double>(in.id - 1) * 0.6180339887, 1.0);
+      in.offset = in.sc.scheduler.period / opt.speed *
+                  std::fmod(static_cast<double>(in.id - 1) * 0.6180339887, 1.0);
   }
 
   const auto secs = std::chrono::duration<double>(opt.peer_timeout);
   if (opt.peer_timeout > 0 && fleet.front().fs &&
       !wait_until([&] { return reports.matched_count() > 0 && desk.connected(); }, secs))
-    throw std::runtime_error("no scheduler appeared within " + std::to_string(opt.peer_timeout) + " s");
+    throw std::runtime_error("no scheduler appeared within " + std::to_string(opt.peer_timeout) +
+                             " s");
   // With a DDS plant the run is recorded by a logger, as in lockstep.
   std::optional<transport::Writer<msg::TimeControl>> time;
   std::unique_ptr<TracePublisher> traces;
@@ -277,9 +294,13 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     time.emplace(participant.create_writer<msg::TimeControl>(transport::topics::time_control));
     traces = std::make_unique<TracePublisher>(participant, fleet.front().id);
     traces->attach(*fleet.front().ex, fleet.front().sc);
-    peers.emplace(participant.create_reader<msg::ComponentStatus>(transport::topics::component_status));
-    if (!wait_until([&] { return fleet.front().dds_plant->connected() && time->matched_count() > 0; }, secs))
-      throw std::runtime_error("no real-time plant appeared within " + std::to_string(opt.peer_timeout) + " s");
+    peers.emplace(
+        participant.create_reader<msg::ComponentStatus>(transport::topics::component_status));
+    if (!wait_until(
+            [&] { return fleet.front().dds_plant->connected() && time->matched_count() > 0; },
+            secs))
+      throw std::runtime_error("no real-time plant appeared within " +
+                               std::to_string(opt.peer_timeout) + " s");
     bool ready = false;
     std::vector<transport::Sample<msg::ComponentStatus>> got;
     if (!wait_until(
@@ -293,7 +314,8 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
               return ready && traces->connected();
             },
             secs))
-      throw std::runtime_error("no logger appeared within " + std::to_string(opt.peer_timeout) + " s");
+      throw std::runtime_error("no logger appeared within " + std::to_string(opt.peer_timeout) +
+                               " s");
   }
   if (stop_requested()) return 130;
 
@@ -321,7 +343,8 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     const double wall_s = static_cast<double>(step) * opt.step;
     const double virtual_s = std::min(horizon, wall_s * opt.speed);
     const std::int64_t due = start + static_cast<std::int64_t>(wall_s * 1e9);
-    while (wall_ns() < due && !stop_requested()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    while (wall_ns() < due && !stop_requested())
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
     if (stop_requested()) break;
     for (auto& in : fleet) {
       const double v = std::clamp((wall_s - in.offset) * opt.speed, 0.0, in.sc.duration);
@@ -338,11 +361,14 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
       }
       char text[200];
       std::snprintf(text, sizeof text,
-                    "%u executors, %.0f decisions/s, latency p50 %.0f us p99 %.0f us max %.0f us, missed %llu",
+                    "%u executors, %.0f decisions/s, latency p50 %.0f us p99 %.0f us max %.0f us, "
+                    "missed %llu",
                     opt.executors,
-                    static_cast<double>(decisions - decisions_before) / (static_cast<double>(now - last_print) * 1e-9),
+                    static_cast<double>(decisions - decisions_before) /
+                        (static_cast<double>(now - last_print) * 1e-9),
                     percentile(window_latencies, 50) * 1e6, percentile(window_latencies, 99) * 1e6,
-                    percentile(window_latencies, 100) * 1e6, static_cast<unsigned long long>(missed));
+                    percentile(window_latencies, 100) * 1e6,
+                    static_cast<unsigned long long>(missed));
       status.progress(virtual_s, text);
       all_latencies.insert(all_latencies.end(), window_latencies.begin(), window_latencies.end());
       window_latencies.clear();
@@ -361,7 +387,8 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     tc.wall_ns = wall_ns();
     (void)time->write(tc);
     if (!stop_requested() && !wait_for_logger_done(*peers, std::chrono::seconds(15)))
-      std::fprintf(stderr, "fbsched-executor: warning: the logger did not confirm the end of the run\n");
+      std::fprintf(stderr,
+                   "fbsched-executor: warning: the logger did not confirm the end of the run\n");
   }
 
   std::uint64_t missed = 0, reports_sent = 0, write_errors = 0;
@@ -373,29 +400,36 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
   if (!opt.out.empty()) {
     std::filesystem::create_directories(opt.out);
     std::ofstream csv(opt.out / "fleet.csv");
-    csv << "executor_id,scenario,seed,mean_error,reports,missed_decisions,applied,held,fallback,deadline_misses\n";
+    csv << "executor_id,scenario,seed,mean_error,reports,missed_decisions,applied,held,fallback,"
+           "deadline_misses\n";
     for (const auto& in : fleet) {
       std::uint64_t applied = 0, held = 0, fallback = 0, dmiss = 0;
       for (const auto& inv : in.ex->record().invocations) {
-        if (inv.outcome == sim::Invocation::Outcome::Applied) ++applied;
-        else if (inv.outcome == sim::Invocation::Outcome::Held) ++held;
-        else ++fallback;
+        if (inv.outcome == sim::Invocation::Outcome::Applied)
+          ++applied;
+        else if (inv.outcome == sim::Invocation::Outcome::Held)
+          ++held;
+        else
+          ++fallback;
       }
       for (const auto& t : in.ex->record().totals) dmiss += t.deadline_misses;
       double mean_error = std::numeric_limits<double>::quiet_NaN();
       if (in.local_plant) {
         std::vector<std::vector<double>> grid;
-        for (std::size_t l = 0; l < in.local_plant->loops(); ++l) grid.push_back(in.local_plant->recorded(l));
-        const auto result = sim::collect(in.sc, in.fs, in.ex->record(), grid, in.local_plant->grid_period());
+        for (std::size_t l = 0; l < in.local_plant->loops(); ++l)
+          grid.push_back(in.local_plant->recorded(l));
+        const auto result =
+            sim::collect(in.sc, in.fs, in.ex->record(), grid, in.local_plant->grid_period());
         sim::write_outputs(result, opt.out / ("executor-" + std::to_string(in.id)));
         mean_error = result.summary.mean_error;
       }
       char row[256];
-      std::snprintf(row, sizeof row, "%u,%s,%llu,%.10g,%llu,%llu,%llu,%llu,%llu,%llu\n", in.id, in.sc.name.c_str(),
-                    static_cast<unsigned long long>(in.sc.seed), mean_error,
+      std::snprintf(row, sizeof row, "%u,%s,%llu,%.10g,%llu,%llu,%llu,%llu,%llu,%llu\n", in.id,
+                    in.sc.name.c_str(), static_cast<unsigned long long>(in.sc.seed), mean_error,
                     static_cast<unsigned long long>(in.port->reports()),
-                    static_cast<unsigned long long>(in.port->missed()), static_cast<unsigned long long>(applied),
-                    static_cast<unsigned long long>(held), static_cast<unsigned long long>(fallback),
+                    static_cast<unsigned long long>(in.port->missed()),
+                    static_cast<unsigned long long>(applied), static_cast<unsigned long long>(held),
+                    static_cast<unsigned long long>(fallback),
                     static_cast<unsigned long long>(dmiss));
       csv << row;
     }
@@ -405,11 +439,13 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
   }
   char text[300];
   std::snprintf(text, sizeof text,
-                "done: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 %.0f us max %.0f us, "
+                "done: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 "
+                "%.0f us max %.0f us, "
                 "%llu report write errors, %llu commands for other executors",
-                opt.executors, static_cast<unsigned long long>(reports_sent), static_cast<unsigned long long>(missed),
-                percentile(all_latencies, 50) * 1e6, percentile(all_latencies, 99) * 1e6,
-                percentile(all_latencies, 100) * 1e6, static_cast<unsigned long long>(write_errors),
+                opt.executors, static_cast<unsigned long long>(reports_sent),
+                static_cast<unsigned long long>(missed), percentile(all_latencies, 50) * 1e6,
+                percentile(all_latencies, 99) * 1e6, percentile(all_latencies, 100) * 1e6,
+                static_cast<unsigned long long>(write_errors),
                 static_cast<unsigned long long>(desk.foreign()));
   status.set(msg::ComponentState::stopped, horizon, text);
   return stop_requested() ? 130 : 0;

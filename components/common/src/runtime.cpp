@@ -8,7 +8,9 @@
 namespace fbsched::component {
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 }  // namespace
 
 void install_stop_handlers() {
@@ -20,8 +22,12 @@ void install_stop_handlers() {
   // A launcher that goes away closes our stdout: do not die of SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
 }
-bool stop_requested() noexcept { return g_stop.load(); }
-void request_stop() noexcept { g_stop.store(true); }
+bool stop_requested() noexcept {
+  return g_stop.load();
+}
+void request_stop() noexcept {
+  g_stop.store(true);
+}
 
 std::int64_t wall_ns() noexcept {
   timespec ts{};
@@ -31,13 +37,20 @@ std::int64_t wall_ns() noexcept {
 
 const char* to_string(msg::ComponentState s) noexcept {
   switch (s) {
-    case msg::ComponentState::starting: return "starting";
-    case msg::ComponentState::ready: return "ready";
-    case msg::ComponentState::running: return "running";
-    case msg::ComponentState::degraded: return "degraded";
-    case msg::ComponentState::stopping: return "stopping";
-    case msg::ComponentState::stopped: return "stopped";
-    case msg::ComponentState::failed: return "failed";
+    case msg::ComponentState::starting:
+      return "starting";
+    case msg::ComponentState::ready:
+      return "ready";
+    case msg::ComponentState::running:
+      return "running";
+    case msg::ComponentState::degraded:
+      return "degraded";
+    case msg::ComponentState::stopping:
+      return "stopping";
+    case msg::ComponentState::stopped:
+      return "stopped";
+    case msg::ComponentState::failed:
+      return "failed";
   }
   return "?";
 }
@@ -132,7 +145,8 @@ transport::Participant make_participant(const Args& a, const std::string& name) 
   return transport::Participant(transport::participant_options(t, std::nullopt, name));
 }
 
-bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses, std::chrono::duration<double> timeout) {
+bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses,
+                          std::chrono::duration<double> timeout) {
   std::vector<transport::Sample<msg::ComponentStatus>> got;
   return wait_until(
       [&] {
@@ -140,7 +154,8 @@ bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses, std
         statuses.take(got);
         for (const auto& s : got)
           if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-              (s.data.state == msg::ComponentState::stopped || s.data.state == msg::ComponentState::failed))
+              (s.data.state == msg::ComponentState::stopped ||
+               s.data.state == msg::ComponentState::failed))
             return true;
         return false;
       },

@@ -61,11 +61,14 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
     std::size_t alive = 0;
     for (const auto& [e, x] : executors) alive += now - x.last_wall < 1'000'000'000 ? 1 : 0;
     char text[200];
-    std::snprintf(text, sizeof text,
-                  "%zu executors alive, %.0f decisions/s, report to command p50 %.0f us p99 %.0f us, %llu decisions",
-                  alive, static_cast<double>(window_decisions) / (static_cast<double>(now - window_start) * 1e-9),
-                  percentile(window_latency, 50) * 1e6, percentile(window_latency, 99) * 1e6,
-                  static_cast<unsigned long long>(decisions));
+    std::snprintf(
+        text, sizeof text,
+        "%zu executors alive, %.0f decisions/s, report to command p50 %.0f us p99 %.0f us, %llu "
+        "decisions",
+        alive,
+        static_cast<double>(window_decisions) / (static_cast<double>(now - window_start) * 1e-9),
+        percentile(window_latency, 50) * 1e6, percentile(window_latency, 99) * 1e6,
+        static_cast<unsigned long long>(decisions));
     aggregate = text;
     window_start = now;
     window_decisions = 0;
@@ -103,7 +106,8 @@ int run_scheduler(const SchedulerOptions& opt, transport::Participant& participa
     if (r.wall_ns > 0) window_latency.push_back(static_cast<double>(c.wall_ns - r.wall_ns) * 1e-9);
     last_time = r.virtual_time;
     // Progress (virtual time) at most every 100 ms; the aggregate changes once a second.
-    status.progress(last_time, aggregate.empty() ? std::to_string(decisions) + " decisions" : aggregate);
+    status.progress(last_time,
+                    aggregate.empty() ? std::to_string(decisions) + " decisions" : aggregate);
   };
 
   std::vector<transport::Sample<msg::UtilisationReport>> rbuf;

@@ -7,8 +7,9 @@ namespace {
 
 constexpr std::size_t kJobBatch = msg::kMaxJobEvents;
 
-msg::JobStatistics window_message(std::uint32_t executor_id, std::uint64_t seq, const sim::Window& w,
-                                  const config::Scenario& sc, const kernel::Kernel& k) {
+msg::JobStatistics window_message(std::uint32_t executor_id, std::uint64_t seq,
+                                  const sim::Window& w, const config::Scenario& sc,
+                                  const kernel::Kernel& k) {
   msg::JobStatistics m;
   m.executor_id = executor_id;
   m.seq = seq;
@@ -16,8 +17,8 @@ msg::JobStatistics window_message(std::uint32_t executor_id, std::uint64_t seq, 
   m.busy_fraction = w.busy_fraction;
   for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
     const auto& st = k.stats(i);
-    m.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName), st.arrivals,
-                       st.completed, w.missed[i]});
+    m.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName),
+                       st.arrivals, st.completed, w.missed[i]});
   }
   return m;
 }
@@ -31,7 +32,8 @@ TracePublisher::TracePublisher(transport::Participant& p, std::uint32_t executor
       jobs_(p.create_writer<msg::JobEventBatch>(transport::topics::job_events)) {}
 
 bool TracePublisher::connected() const {
-  return invocations_.matched_count() > 0 && windows_.matched_count() > 0 && jobs_.matched_count() > 0;
+  return invocations_.matched_count() > 0 && windows_.matched_count() > 0 &&
+         jobs_.matched_count() > 0;
 }
 
 void TracePublisher::attach(sim::Executor& ex, const config::Scenario& sc,
@@ -54,7 +56,8 @@ void TracePublisher::attach(sim::Executor& ex, const config::Scenario& sc,
   });
 }
 
-void TracePublisher::finish(const sim::Executor& ex, const config::Scenario& sc, msg::TimeControl& end) {
+void TracePublisher::finish(const sim::Executor& ex, const config::Scenario& sc,
+                            msg::TimeControl& end) {
   const auto& rec = ex.record();
   msg::JobEventBatch batch;
   batch.executor_id = id_;
@@ -73,12 +76,13 @@ void TracePublisher::finish(const sim::Executor& ex, const config::Scenario& sc,
   totals.virtual_time = sc.duration;
   totals.busy_fraction = static_cast<double>(ex.kernel().busy()) / static_cast<double>(ex.end());
   for (std::size_t i = 0; i < sc.tasks.size(); ++i)
-    totals.tasks.push_back({static_cast<std::uint32_t>(i), sc.tasks[i].name.substr(0, msg::kMaxName),
-                            rec.totals[i].arrivals, rec.totals[i].completed, rec.totals[i].deadline_misses});
+    totals.tasks.push_back({static_cast<std::uint32_t>(i),
+                            sc.tasks[i].name.substr(0, msg::kMaxName), rec.totals[i].arrivals,
+                            rec.totals[i].completed, rec.totals[i].deadline_misses});
   windows_.push(std::move(totals));
   // Everything the logger counts must be out before the end announces the counts.
-  for (auto st : {invocations_.flush(std::chrono::seconds(10)), windows_.flush(std::chrono::seconds(10)),
-                  jobs_.flush(std::chrono::seconds(10))})
+  for (auto st : {invocations_.flush(std::chrono::seconds(10)),
+                  windows_.flush(std::chrono::seconds(10)), jobs_.flush(std::chrono::seconds(10))})
     if (!st) throw std::runtime_error("publishing the run's traces: " + st.message());
   end.invocations = rec.invocations.size();
   end.job_events = rec.jobs.size();

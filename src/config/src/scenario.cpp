@@ -30,9 +30,11 @@ struct At {
 
 class Parser {
  public:
-  Parser(std::string file, std::filesystem::path base) : file_(std::move(file)), base_(std::move(base)) {}
+  Parser(std::string file, std::filesystem::path base)
+      : file_(std::move(file)), base_(std::move(base)) {}
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& msg) const {
     const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
     const bool known = m.line >= 0 && !(m.line == -1);
     throw ConfigError(file_, known ? m.line + 1 : 0, known ? m.column + 1 : 0, key, msg);
@@ -89,7 +91,8 @@ class Parser {
     return check(a, number(a), ok, rule);
   }
 
-  double check(const At& a, double v, const std::function<bool(double)>& ok, const char* rule) const {
+  double check(const At& a, double v, const std::function<bool(double)>& ok,
+               const char* rule) const {
     if (ok && !ok(v)) {
       std::ostringstream os;
       os << rule << ", got " << v;
@@ -163,7 +166,8 @@ class Parser {
     if (!a.node.IsSequence() || a.node.size() == 0) fail(a.node, a.key, "expected a list of rows");
     std::vector<std::vector<double>> rows;
     for (std::size_t i = 0; i < a.node.size(); ++i) rows.push_back(numbers(item(a, i)));
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows[0].size()));
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                      static_cast<Eigen::Index>(rows[0].size()));
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (rows[i].size() != rows[0].size()) fail(a.node[i], a.key, "rows have different lengths");
       for (std::size_t j = 0; j < rows[i].size(); ++j)
@@ -175,10 +179,13 @@ class Parser {
   core::PidParams pid(const At& a, core::PidParams p) const {
     expect_map(a, {"K", "Ti", "Td", "beta", "N", "derivative"});
     p.K = number(a, "K", p.K);
-    p.Ti = number(a, "Ti", p.Ti, [](double v) { return v >= 0.0; }, "must be >= 0 (0 disables)");
-    p.Td = number(a, "Td", p.Td, [](double v) { return v >= 0.0; }, "must be >= 0 (0 disables)");
+    p.Ti = number(
+        a, "Ti", p.Ti, [](double v) { return v >= 0.0; }, "must be >= 0 (0 disables)");
+    p.Td = number(
+        a, "Td", p.Td, [](double v) { return v >= 0.0; }, "must be >= 0 (0 disables)");
     p.beta = number(a, "beta", p.beta);
-    p.N = number(a, "N", p.N, [](double v) { return v > 0.0; }, "must be > 0");
+    p.N = number(
+        a, "N", p.N, [](double v) { return v > 0.0; }, "must be > 0");
     const At d = child(a, "derivative");
     if (d.node.IsDefined()) {
       const std::string s = text(d);
@@ -199,13 +206,15 @@ class Parser {
     const std::vector<double> m = numbers(mean);
     std::vector<double> t = times.node.IsDefined() ? numbers(times) : std::vector<double>{0.0};
     if (t.size() != m.size())
-      fail(a.node, a.key, "times and mean must have the same length (" + std::to_string(t.size()) +
-                              " vs " + std::to_string(m.size()) + ")");
+      fail(a.node, a.key,
+           "times and mean must have the same length (" + std::to_string(t.size()) + " vs " +
+               std::to_string(m.size()) + ")");
     if (t.empty() || t[0] != 0.0) fail(times.node, times.key, "must start at 0");
     core::ExecProfile p;
     p.noise_variance = variance;
     for (std::size_t i = 0; i < t.size(); ++i) {
-      if (i > 0 && !(t[i] > t[i - 1])) fail(times.node[i], times.key, "times must increase strictly");
+      if (i > 0 && !(t[i] > t[i - 1]))
+        fail(times.node[i], times.key, "times must increase strictly");
       if (!(m[i] >= 0.0)) fail(mean.node[i], mean.key, "execution times must be >= 0");
       p.segments.push_back({t[i], m[i]});
     }
@@ -226,37 +235,47 @@ class Parser {
         s.cy = v[1];
       }
       constexpr double deg = std::numbers::pi / 180.0;
-      s.radius = number(arc, "radius", s.radius, [](double v) { return v > 0.0; }, "must be > 0");
+      s.radius = number(
+          arc, "radius", s.radius, [](double v) { return v > 0.0; }, "must be > 0");
       s.start_angle = number(arc, "start_angle", 180.0) * deg;
       s.end_angle = number(arc, "end_angle", 0.0) * deg;
       s.t0 = number(arc, "start_time", 0.0);
-      s.duration = number(arc, "duration", s.duration, [](double v) { return v > 0.0; }, "must be > 0");
-      if (dims != 2) fail(arc.node, arc.key, "an arc has 2 coordinates but there are " + std::to_string(dims) + " loops");
+      s.duration = number(
+          arc, "duration", s.duration, [](double v) { return v > 0.0; }, "must be > 0");
+      if (dims != 2)
+        fail(arc.node, arc.key,
+             "an arc has 2 coordinates but there are " + std::to_string(dims) + " loops");
       return s;
     }
     if (const At w = child(a, "waypoints"); w.node.IsDefined()) {
-      if (!w.node.IsSequence() || w.node.size() == 0) fail(w.node, w.key, "expected a list of {t, p}");
+      if (!w.node.IsSequence() || w.node.size() == 0)
+        fail(w.node, w.key, "expected a list of {t, p}");
       std::vector<core::Waypoint> pts;
       for (std::size_t i = 0; i < w.node.size(); ++i) {
         const At it = item(w, i);
         expect_map(it, {"t", "p"});
         core::Waypoint p{required_number(it, "t"), numbers(child(it, "p"))};
         if (p.p.size() != dims)
-          fail(it.node, it.key, "point has " + std::to_string(p.p.size()) + " coordinates, expected " + std::to_string(dims));
-        if (!pts.empty() && !(p.t > pts.back().t)) fail(it.node, it.key + ".t", "times must increase strictly");
+          fail(it.node, it.key,
+               "point has " + std::to_string(p.p.size()) + " coordinates, expected " +
+                   std::to_string(dims));
+        if (!pts.empty() && !(p.t > pts.back().t))
+          fail(it.node, it.key + ".t", "times must increase strictly");
         pts.push_back(std::move(p));
       }
       return pts;
     }
     const At s = child(a, "sine");
     if (!s.node.IsSequence() || s.node.size() != dims)
-      fail(s.node, s.key, "expected a list with one {offset, amplitude, frequency, phase} per loop");
+      fail(s.node, s.key,
+           "expected a list with one {offset, amplitude, frequency, phase} per loop");
     std::vector<core::SineAxis> axes;
     for (std::size_t i = 0; i < s.node.size(); ++i) {
       const At it = item(s, i);
       expect_map(it, {"offset", "amplitude", "frequency", "phase"});
       axes.push_back({number(it, "offset", 0.0), number(it, "amplitude", 0.0),
-                      number(it, "frequency", 0.0, [](double v) { return v >= 0.0; }, "must be >= 0"),
+                      number(
+                          it, "frequency", 0.0, [](double v) { return v >= 0.0; }, "must be >= 0"),
                       number(it, "phase", 0.0)});
     }
     return axes;
@@ -269,8 +288,9 @@ class Parser {
                      "metrics", "plant", "loops", "pid", "target", "tasks", "scheduler", "sweep"});
     Scenario sc;
     sc.name = text(top, "name", sc.name);
-    sc.duration = number(top, "duration", sc.duration, [](double v) { return v > 0.0 && v <= 1e6; },
-                         "must be in (0, 1e6] seconds");
+    sc.duration = number(
+        top, "duration", sc.duration, [](double v) { return v > 0.0 && v <= 1e6; },
+        "must be in (0, 1e6] seconds");
     if (const At s = child(top, "seed"); s.node.IsDefined()) {
       const auto v = integer(s);
       if (v < 0) fail(s.node, s.key, "must be >= 0");
@@ -282,35 +302,45 @@ class Parser {
     else if (sched == "edf")
       sc.scheduling = kernel::Scheduling::Edf;
     else
-      fail(root["scheduling"], "scheduling", "must be 'fixed-priority' or 'edf', got '" + sched + "'");
-    sc.utilisation_noise = number(top, "noise", 0.0, [](double v) { return v >= 0.0 && v <= 1.0; },
-                                  "utilisation noise r must be in [0, 1]");
-    const double variance = number(top, "exec_noise_variance", 0.01,
-                                   [](double v) { return v >= 0.0 && v < 1.0; }, "must be in [0, 1)");
+      fail(root["scheduling"], "scheduling",
+           "must be 'fixed-priority' or 'edf', got '" + sched + "'");
+    sc.utilisation_noise = number(
+        top, "noise", 0.0, [](double v) { return v >= 0.0 && v <= 1.0; },
+        "utilisation noise r must be in [0, 1]");
+    const double variance = number(
+        top, "exec_noise_variance", 0.01, [](double v) { return v >= 0.0 && v < 1.0; },
+        "must be in [0, 1)");
 
     if (const At m = child(top, "metrics"); m.node.IsDefined()) {
       expect_map(m, {"sample_period", "window"});
-      sc.sample_period = number(m, "sample_period", sc.sample_period, [](double v) { return v > 0.0; }, "must be > 0");
-      sc.window = number(m, "window", sc.window, [](double v) {
-        const double k = std::round(1.0 / v);
-        return v > 0.0 && v <= 1.0 && std::abs(k * v - 1.0) < 1e-9;
-      }, "must divide 1 s");
+      sc.sample_period = number(
+          m, "sample_period", sc.sample_period, [](double v) { return v > 0.0; }, "must be > 0");
+      sc.window = number(
+          m, "window", sc.window,
+          [](double v) {
+            const double k = std::round(1.0 / v);
+            return v > 0.0 && v <= 1.0 && std::abs(k * v - 1.0) < 1e-9;
+          },
+          "must divide 1 s");
     }
-    if (sc.sample_period > sc.duration) fail(root["metrics"], "metrics.sample_period", "exceeds the duration");
+    if (sc.sample_period > sc.duration)
+      fail(root["metrics"], "metrics.sample_period", "exceeds the duration");
 
     // Plant: a default model, then one entry per loop that may override it.
     std::optional<core::StateSpace> default_plant;
     if (const At p = child(top, "plant"); p.node.IsDefined()) default_plant = plant(p);
     const At loops = child(top, "loops");
     if (!loops.node.IsDefined()) fail(root, "loops", "required key is missing");
-    if (!loops.node.IsSequence() || loops.node.size() == 0) fail(loops.node, loops.key, "expected a non-empty list");
+    if (!loops.node.IsSequence() || loops.node.size() == 0)
+      fail(loops.node, loops.key, "expected a non-empty list");
     std::set<std::string> loop_names;
     for (std::size_t i = 0; i < loops.node.size(); ++i) {
       const At l = item(loops, i);
       expect_map(l, {"name", "transfer_function", "state_space", "initial_state"});
       LoopSpec ls;
       ls.name = text(l, "name", "loop" + std::to_string(i));
-      if (!loop_names.insert(ls.name).second) fail(l.node, l.key + ".name", "duplicate loop name '" + ls.name + "'");
+      if (!loop_names.insert(ls.name).second)
+        fail(l.node, l.key + ".name", "duplicate loop name '" + ls.name + "'");
       if (l.node["transfer_function"] || l.node["state_space"]) {
         YAML::Node m;
         if (l.node["transfer_function"]) m["transfer_function"] = l.node["transfer_function"];
@@ -319,7 +349,8 @@ class Parser {
       } else if (default_plant) {
         ls.plant = *default_plant;
       } else {
-        fail(l.node, l.key, "no plant: give transfer_function/state_space here or a top-level plant");
+        fail(l.node, l.key,
+             "no plant: give transfer_function/state_space here or a top-level plant");
       }
       if (const At x0 = child(l, "initial_state"); x0.node.IsDefined()) {
         ls.initial_state = numbers(x0);
@@ -334,7 +365,8 @@ class Parser {
 
     const At tasks = child(top, "tasks");
     if (!tasks.node.IsDefined()) fail(root, "tasks", "required key is missing");
-    if (!tasks.node.IsSequence() || tasks.node.size() == 0) fail(tasks.node, tasks.key, "expected a non-empty list");
+    if (!tasks.node.IsSequence() || tasks.node.size() == 0)
+      fail(tasks.node, tasks.key, "expected a non-empty list");
     std::set<std::string> task_names;
     std::vector<bool> loop_used(sc.loops.size(), false);
     for (std::size_t i = 0; i < tasks.node.size(); ++i) {
@@ -342,16 +374,19 @@ class Parser {
       expect_map(t, {"name", "kind", "loop", "period", "h_max", "priority", "exec_time", "pid"});
       TaskSpec ts;
       ts.name = text(t, "name", "task" + std::to_string(i + 1));
-      if (!task_names.insert(ts.name).second) fail(t.node, t.key + ".name", "duplicate task name '" + ts.name + "'");
+      if (!task_names.insert(ts.name).second)
+        fail(t.node, t.key + ".name", "duplicate task name '" + ts.name + "'");
       const std::string kind = text(t, "kind", "other");
       if (kind == "control")
         ts.kind = TaskKind::Control;
       else if (kind != "other")
         fail(t.node["kind"], t.key + ".kind", "must be 'control' or 'other', got '" + kind + "'");
-      ts.period = required_number(t, "period", [](double v) { return v > 0.0 && v <= 1e3; },
-                                  "period must be > 0 (and at most 1000 s)");
+      ts.period = required_number(
+          t, "period", [](double v) { return v > 0.0 && v <= 1e3; },
+          "period must be > 0 (and at most 1000 s)");
       const auto prio = child(t, "priority");
-      ts.priority = prio.node.IsDefined() ? static_cast<int>(integer(prio)) : static_cast<int>(i + 1);
+      ts.priority =
+          prio.node.IsDefined() ? static_cast<int>(integer(prio)) : static_cast<int>(i + 1);
       const At ex = child(t, "exec_time");
       if (!ex.node.IsDefined()) fail(t.node, ex.key, "required key is missing");
       ts.exec = exec(ex, variance);
@@ -366,8 +401,9 @@ class Parser {
         if (loop_used[idx]) fail(l.node, l.key, "loop '" + ln + "' already has a control task");
         loop_used[idx] = true;
         ts.loop = idx;
-        ts.h_max = number(t, "h_max", ts.period, [&](double v) { return v >= ts.period; },
-                          "h_max must be >= the nominal period");
+        ts.h_max = number(
+            t, "h_max", ts.period, [&](double v) { return v >= ts.period; },
+            "h_max must be >= the nominal period");
         ts.pid = default_pid;
         if (const At p = child(t, "pid"); p.node.IsDefined()) ts.pid = pid(p, default_pid);
       } else {
@@ -377,7 +413,8 @@ class Parser {
       sc.tasks.push_back(std::move(ts));
     }
     for (std::size_t k = 0; k < sc.loops.size(); ++k)
-      if (!loop_used[k]) fail(loops.node[k], loops.key + "[" + std::to_string(k) + "]", "loop has no control task");
+      if (!loop_used[k])
+        fail(loops.node[k], loops.key + "[" + std::to_string(k) + "]", "loop has no control task");
 
     const At target_node = child(top, "target");
     if (!target_node.node.IsDefined()) fail(root, "target", "required key is missing");
@@ -385,17 +422,22 @@ class Parser {
 
     const At s = child(top, "scheduler");
     if (s.node.IsDefined()) {
-      expect_map(s, {"policy", "u_ref", "period", "exec_time", "priority", "table", "design", "gains"});
+      expect_map(
+          s, {"policy", "u_ref", "period", "exec_time", "priority", "table", "design", "gains"});
       auto& p = sc.scheduler.policy;
       p.name = text(s, "policy", p.name);
       if (s.node["policy"]) sc.scheduler.policy_line = s.node["policy"].Mark().line + 1;
-      p.u_ref = number(s, "u_ref", p.u_ref, [](double v) { return v > 0.0 && v <= 1.0; },
-                       "U_R must lie in (0, 1]");
-      sc.scheduler.period = number(s, "period", sc.scheduler.period, [](double v) { return v > 0.0; }, "must be > 0");
-      sc.scheduler.exec_time = number(s, "exec_time", sc.scheduler.exec_time,
-                                      [&](double v) { return v >= 0.0 && v < sc.scheduler.period; },
-                                      "must be >= 0 and below the scheduler period");
-      if (const At pr = child(s, "priority"); pr.node.IsDefined()) sc.scheduler.priority = static_cast<int>(integer(pr));
+      p.u_ref = number(
+          s, "u_ref", p.u_ref, [](double v) { return v > 0.0 && v <= 1.0; },
+          "U_R must lie in (0, 1]");
+      sc.scheduler.period = number(
+          s, "period", sc.scheduler.period, [](double v) { return v > 0.0; }, "must be > 0");
+      sc.scheduler.exec_time = number(
+          s, "exec_time", sc.scheduler.exec_time,
+          [&](double v) { return v >= 0.0 && v < sc.scheduler.period; },
+          "must be >= 0 and below the scheduler period");
+      if (const At pr = child(s, "priority"); pr.node.IsDefined())
+        sc.scheduler.priority = static_cast<int>(integer(pr));
       const std::string table = text(s, "table", "paper");
       p.table = table == "paper" ? table : path(table).string();
       const std::string design = text(s, "design", "");
@@ -415,12 +457,14 @@ class Parser {
       if (const At ps = child(sw, "policies"); ps.node.IsDefined()) {
         if (!ps.node.IsSequence()) fail(ps.node, ps.key, "expected a list of policy names");
         sc.sweep.policies.clear();
-        for (std::size_t i = 0; i < ps.node.size(); ++i) sc.sweep.policies.push_back(text(item(ps, i)));
+        for (std::size_t i = 0; i < ps.node.size(); ++i)
+          sc.sweep.policies.push_back(text(item(ps, i)));
       }
       if (const At n = child(sw, "noise"); n.node.IsDefined()) {
         sc.sweep.noise = numbers(n);
         for (std::size_t i = 0; i < sc.sweep.noise.size(); ++i)
-          if (!(sc.sweep.noise[i] >= 0.0 && sc.sweep.noise[i] <= 1.0)) fail(n.node[i], n.key, "noise r must be in [0, 1]");
+          if (!(sc.sweep.noise[i] >= 0.0 && sc.sweep.noise[i] <= 1.0))
+            fail(n.node[i], n.key, "noise r must be in [0, 1]");
       }
       if (const At n = child(sw, "seeds"); n.node.IsDefined()) {
         const auto v = integer(n);
@@ -478,7 +522,9 @@ Scenario parse_scenario(const std::string& yaml, const std::string& name,
 
 Scenario load_scenario(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw ConfigError(file.string(), 0, 0, "", "cannot open scenario file (no such file or unreadable)");
+  if (!in)
+    throw ConfigError(file.string(), 0, 0, "",
+                      "cannot open scenario file (no such file or unreadable)");
   std::stringstream ss;
   ss << in.rdbuf();
   Scenario sc = parse_scenario(ss.str(), file.string(), file.parent_path());

@@ -111,7 +111,8 @@ void LtiPlant::advance(double dt) noexcept {
     for (Eigen::Index i = 0; i < z_.size(); ++i) {
       const std::complex<double> ldt = lambda_(i) * dt;
       // Real modes (the common case) avoid the much slower complex exp.
-      const std::complex<double> e = ldt.imag() == 0.0 ? std::complex<double>(std::exp(ldt.real())) : std::exp(ldt);
+      const std::complex<double> e =
+          ldt.imag() == 0.0 ? std::complex<double>(std::exp(ldt.real())) : std::exp(ldt);
       z_(i) = e * z_(i) + phi1(ldt) * dt * bu_(i);
     }
     return;
@@ -144,7 +145,9 @@ Eigen::VectorXd LtiPlant::state() const {
   return x_;
 }
 
-Eigen::VectorXd LtiPlant::output() const { return ss_.C * state() + ss_.D * u_; }
+Eigen::VectorXd LtiPlant::output() const {
+  return ss_.C * state() + ss_.D * u_;
+}
 
 double LtiPlant::output0() const {
   // The hot path: no temporaries.

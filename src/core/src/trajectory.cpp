@@ -53,8 +53,9 @@ class Sines final : public Trajectory {
   std::size_t dimension() const noexcept override { return a_.size(); }
   void at(double t, double* out) const noexcept override {
     for (std::size_t i = 0; i < a_.size(); ++i)
-      out[i] = a_[i].offset +
-               a_[i].amplitude * std::sin(2.0 * std::numbers::pi * a_[i].frequency * t + a_[i].phase);
+      out[i] =
+          a_[i].offset +
+          a_[i].amplitude * std::sin(2.0 * std::numbers::pi * a_[i].frequency * t + a_[i].phase);
   }
 
  private:
@@ -63,7 +64,9 @@ class Sines final : public Trajectory {
 
 }  // namespace
 
-std::unique_ptr<Trajectory> make_arc(const ArcSpec& s) { return std::make_unique<Arc>(s); }
+std::unique_ptr<Trajectory> make_arc(const ArcSpec& s) {
+  return std::make_unique<Arc>(s);
+}
 
 std::unique_ptr<Trajectory> make_waypoints(std::vector<Waypoint> w) {
   if (w.empty()) throw std::invalid_argument("waypoints: need at least one point");

@@ -6,17 +6,26 @@
 
 namespace fbsched::kernel {
 
-Time from_seconds(double s) noexcept { return static_cast<Time>(std::llround(s * 1e9)); }
+Time from_seconds(double s) noexcept {
+  return static_cast<Time>(std::llround(s * 1e9));
+}
 
 const char* to_string(EventKind k) noexcept {
   switch (k) {
-    case EventKind::Arrival: return "arrival";
-    case EventKind::Release: return "release";
-    case EventKind::Start: return "start";
-    case EventKind::Preempt: return "preempt";
-    case EventKind::Resume: return "resume";
-    case EventKind::Finish: return "finish";
-    case EventKind::DeadlineMiss: return "deadline_miss";
+    case EventKind::Arrival:
+      return "arrival";
+    case EventKind::Release:
+      return "release";
+    case EventKind::Start:
+      return "start";
+    case EventKind::Preempt:
+      return "preempt";
+    case EventKind::Resume:
+      return "resume";
+    case EventKind::Finish:
+      return "finish";
+    case EventKind::DeadlineMiss:
+      return "deadline_miss";
   }
   return "?";
 }
@@ -25,8 +34,10 @@ Kernel::Kernel(std::vector<TaskParams> tasks, Scheduling scheduling, Hooks& hook
     : scheduling_(scheduling), hooks_(hooks) {
   if (tasks.empty()) throw std::invalid_argument("kernel: no tasks");
   for (auto& p : tasks) {
-    if (p.period <= 0) throw std::invalid_argument("kernel: task '" + p.name + "' period must be > 0");
-    if (p.offset < 0) throw std::invalid_argument("kernel: task '" + p.name + "' offset must be >= 0");
+    if (p.period <= 0)
+      throw std::invalid_argument("kernel: task '" + p.name + "' period must be > 0");
+    if (p.offset < 0)
+      throw std::invalid_argument("kernel: task '" + p.name + "' offset must be >= 0");
     Task t;
     t.next_arrival = p.offset;
     t.params = std::move(p);
@@ -90,7 +101,8 @@ void Kernel::dispatch() {
   for (std::size_t i = 0; i < tasks_.size(); ++i)
     if (!tasks_[i].jobs.empty() && (best == kIdle || before(i, best))) best = i;
   if (best == running_) return;
-  if (running_ != kIdle) record(now_, running_, tasks_[running_].jobs.front().index, EventKind::Preempt);
+  if (running_ != kIdle)
+    record(now_, running_, tasks_[running_].jobs.front().index, EventKind::Preempt);
   running_ = best;
   if (best == kIdle) return;
   Job& job = tasks_[best].jobs.front();

@@ -39,13 +39,15 @@ sim::Summary read_summary(const std::filesystem::path& file) {
       task.jobs = t["jobs"].as<std::uint64_t>();
       task.completed = t["completed"].as<std::uint64_t>();
       task.deadline_misses = t["deadline_misses"].as<std::uint64_t>();
-      for (const auto& m : t["misses_per_second"]) task.misses_per_second.push_back(m.as<std::uint64_t>());
+      for (const auto& m : t["misses_per_second"])
+        task.misses_per_second.push_back(m.as<std::uint64_t>());
       s.tasks.push_back(std::move(task));
     }
     s.invocations = j["scheduler"]["invocations"].as<std::uint64_t>();
     s.rejected_commands = j["scheduler"]["rejected_commands"].as<std::uint64_t>();
     s.unanswered_reports = j["scheduler"]["unanswered_reports"].as<std::uint64_t>();
-    if (j["scheduler"]["foreign_commands"]) s.foreign_commands = j["scheduler"]["foreign_commands"].as<std::uint64_t>();
+    if (j["scheduler"]["foreign_commands"])
+      s.foreign_commands = j["scheduler"]["foreign_commands"].as<std::uint64_t>();
     return s;
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(file.string() + ": not a valid fbsched summary: " + e.what());

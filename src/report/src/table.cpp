@@ -34,10 +34,10 @@ Stat stat(const std::vector<sim::Summary>& runs, F f) {
 }  // namespace
 
 void print_run(std::ostream& os, const sim::Summary& s) {
-  os << "results: scenario " << s.scenario << ", policy " << s.policy << ", r = " << fmt("%g", s.noise)
-     << ", seed " << s.seed << "\n";
-  os << "  mean tracking error   " << fmt("%.4f", s.mean_error * 1e3) << " mm   (max " << fmt("%.3f", s.max_error * 1e3)
-     << " mm)\n";
+  os << "results: scenario " << s.scenario << ", policy " << s.policy
+     << ", r = " << fmt("%g", s.noise) << ", seed " << s.seed << "\n";
+  os << "  mean tracking error   " << fmt("%.4f", s.mean_error * 1e3) << " mm   (max "
+     << fmt("%.3f", s.max_error * 1e3) << " mm)\n";
   os << "  error per second      ";
   for (std::size_t i = 0; i < s.error_per_second.size(); ++i)
     os << i << "-" << i + 1 << "s: " << fmt("%.4f", s.error_per_second[i] * 1e3) << "  ";
@@ -47,12 +47,15 @@ void print_run(std::ostream& os, const sim::Summary& s) {
   for (double u : s.measured_utilisation_per_second) os << fmt("%.3f", u) << "  ";
   os << "\n  deadline misses       ";
   for (const auto& t : s.tasks) os << t.name << " " << t.deadline_misses << "/" << t.jobs << "  ";
-  os << "\n  FS invocations        " << s.invocations << " (rejected commands " << s.rejected_commands
-     << ", unanswered " << s.unanswered_reports << ", for other executors " << s.foreign_commands << ")\n";
+  os << "\n  FS invocations        " << s.invocations << " (rejected commands "
+     << s.rejected_commands << ", unanswered " << s.unanswered_reports << ", for other executors "
+     << s.foreign_commands << ")\n";
 }
 
-void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const std::vector<SweepRow>& rows) {
-  os << "fbsched sweep: scenario " << scenario << ", " << seeds << " seeds per cell (mean ± sd over seeds)\n\n";
+void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
+                 const std::vector<SweepRow>& rows) {
+  os << "fbsched sweep: scenario " << scenario << ", " << seeds
+     << " seeds per cell (mean ± sd over seeds)\n\n";
   std::size_t seconds = 0, ntasks = 0;
   for (const auto& r : rows)
     if (!r.runs.empty()) {
@@ -65,7 +68,8 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const
   os << std::string(ntasks * 8 > 15 ? ntasks * 8 - 15 : 0, ' ') << "  actual U per second\n";
   os << "                                       ";
   for (std::size_t i = 0; i < seconds; ++i) {
-    std::snprintf(line, sizeof line, "%-9s", (std::to_string(i) + "-" + std::to_string(i + 1) + "s").c_str());
+    std::snprintf(line, sizeof line, "%-9s",
+                  (std::to_string(i) + "-" + std::to_string(i + 1) + "s").c_str());
     os << line;
   }
   os << "  ";
@@ -76,27 +80,33 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const
     }
   os << "  ";
   for (std::size_t i = 0; i < seconds; ++i) {
-    std::snprintf(line, sizeof line, "%-7s", (std::to_string(i) + "-" + std::to_string(i + 1)).c_str());
+    std::snprintf(line, sizeof line, "%-7s",
+                  (std::to_string(i) + "-" + std::to_string(i + 1)).c_str());
     os << line;
   }
   os << "\n";
   for (const auto& r : rows) {
     const Stat e = stat(r.runs, [](const sim::Summary& s) { return s.mean_error * 1e3; });
     std::snprintf(line, sizeof line, "%-10s  %-4s  %8.4f ± %-8.4f  ", r.policy.c_str(),
-                  r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise).c_str(), e.mean, e.sd);
+                  r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise).c_str(),
+                  e.mean, e.sd);
     os << line;
     for (std::size_t i = 0; i < seconds; ++i) {
-      const Stat es = stat(r.runs, [i](const sim::Summary& s) { return s.error_per_second[i] * 1e3; });
+      const Stat es =
+          stat(r.runs, [i](const sim::Summary& s) { return s.error_per_second[i] * 1e3; });
       os << fmt("%-9.3f", es.mean);
     }
     os << "  ";
     for (std::size_t t = 0; t < ntasks; ++t) {
-      const Stat m = stat(r.runs, [t](const sim::Summary& s) { return static_cast<double>(s.tasks[t].deadline_misses); });
+      const Stat m = stat(r.runs, [t](const sim::Summary& s) {
+        return static_cast<double>(s.tasks[t].deadline_misses);
+      });
       os << fmt("%-8.1f", m.mean);
     }
     os << "  ";
     for (std::size_t i = 0; i < seconds; ++i) {
-      const Stat u = stat(r.runs, [i](const sim::Summary& s) { return s.actual_utilisation_per_second[i]; });
+      const Stat u =
+          stat(r.runs, [i](const sim::Summary& s) { return s.actual_utilisation_per_second[i]; });
       os << fmt("%-7.3f", u.mean);
     }
     os << "\n";
@@ -111,14 +121,15 @@ void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepR
   const auto* first = rows.empty() || rows[0].runs.empty() ? nullptr : &rows[0].runs[0];
   if (first) {
     for (std::size_t i = 0; i < first->error_per_second.size(); ++i) out << ",error_s" << i;
-    for (std::size_t i = 0; i < first->actual_utilisation_per_second.size(); ++i) out << ",u_actual_s" << i;
+    for (std::size_t i = 0; i < first->actual_utilisation_per_second.size(); ++i)
+      out << ",u_actual_s" << i;
     for (const auto& t : first->tasks) out << ",misses_" << t.name;
   }
   out << "\n";
   for (const auto& r : rows)
     for (const auto& s : r.runs) {
-      out << r.policy << "," << fmt("%g", r.noise) << "," << s.seed << "," << fmt("%.10g", s.mean_error) << ","
-          << fmt("%.10g", s.max_error);
+      out << r.policy << "," << fmt("%g", r.noise) << "," << s.seed << ","
+          << fmt("%.10g", s.mean_error) << "," << fmt("%.10g", s.max_error);
       for (double v : s.error_per_second) out << "," << fmt("%.10g", v);
       for (double v : s.actual_utilisation_per_second) out << "," << fmt("%.10g", v);
       for (const auto& t : s.tasks) out << "," << t.deadline_misses;

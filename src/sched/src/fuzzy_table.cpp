@@ -82,8 +82,7 @@ void LookupTable::save(const std::filesystem::path& file, const std::string& com
 }
 
 std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("FBSCHED_DATA_DIR"); env != nullptr && *env != '\0')
-    return env;
+  if (const char* env = std::getenv("FBSCHED_DATA_DIR"); env != nullptr && *env != '\0') return env;
   return FBSCHED_SOURCE_DATA_DIR;
 }
 

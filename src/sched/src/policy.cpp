@@ -51,9 +51,8 @@ PolicyRegistry PolicyRegistry::builtin() {
   PolicyRegistry r;
   r.add("open", [](const PolicySpec&) { return std::make_unique<OpenLoopPolicy>(); });
   r.add("ideal", [](const PolicySpec& s) { return std::make_unique<IdealPolicy>(s); });
-  r.add("ffs", [](const PolicySpec& s) {
-    return std::make_unique<FuzzyTablePolicy>(s, load_table(s));
-  });
+  r.add("ffs",
+        [](const PolicySpec& s) { return std::make_unique<FuzzyTablePolicy>(s, load_table(s)); });
   return r;
 }
 

@@ -13,8 +13,10 @@ constexpr std::uint64_t kNoiseStream = 1000;
 
 std::vector<kernel::TaskParams> Executor::task_params(const config::Scenario& sc, bool fs) {
   std::vector<kernel::TaskParams> out;
-  for (const auto& t : sc.tasks) out.push_back({t.name, t.priority, kernel::from_seconds(t.period), 0});
-  if (fs) out.push_back({"FS", sc.scheduler.priority, kernel::from_seconds(sc.scheduler.period), 0});
+  for (const auto& t : sc.tasks)
+    out.push_back({t.name, t.priority, kernel::from_seconds(t.period), 0});
+  if (fs)
+    out.push_back({"FS", sc.scheduler.priority, kernel::from_seconds(sc.scheduler.period), 0});
   return out;
 }
 
@@ -82,9 +84,10 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
     inv.t = t;
     inv.measured_utilisation = r.measured_utilisation;
     const Time span = t - last_fs_;
-    inv.actual_utilisation = seq_ == 0 || span <= 0
-                                 ? std::numeric_limits<double>::quiet_NaN()
-                                 : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
+    inv.actual_utilisation =
+        seq_ == 0 || span <= 0
+            ? std::numeric_limits<double>::quiet_NaN()
+            : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
     if (!answer) {
       inv.outcome = Invocation::Outcome::NoAnswer;
     } else if (validate(*answer, seq_)) {
@@ -108,7 +111,8 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
       // Fallback: overloaded, stretch every control period to h_max; otherwise hold.
       pending_ = r.periods;
       if (r.measured_utilisation > sc_.scheduler.policy.u_ref)
-        for (std::size_t k = 0; k < control_.size(); ++k) pending_[k] = sc_.tasks[control_[k]].h_max;
+        for (std::size_t k = 0; k < control_.size(); ++k)
+          pending_[k] = sc_.tasks[control_[k]].h_max;
     }
     inv.periods = pending_;
     record_.invocations.push_back(std::move(inv));
@@ -144,12 +148,15 @@ std::optional<std::string> Executor::validate(const Command& c, std::uint64_t se
   if (settings_.realtime) {
     // The newest answer to any report up to this one, newer than the last applied.
     if (c.seq > seq || c.seq + 1 <= last_applied_)
-      return "sequence number " + std::to_string(c.seq) + " is not newer than the last command applied";
+      return "sequence number " + std::to_string(c.seq) +
+             " is not newer than the last command applied";
   } else if (c.seq != seq) {
-    return "sequence number " + std::to_string(c.seq) + " does not match report " + std::to_string(seq);
+    return "sequence number " + std::to_string(c.seq) + " does not match report " +
+           std::to_string(seq);
   }
   if (c.periods.size() != control_.size())
-    return "command has " + std::to_string(c.periods.size()) + " periods, expected " + std::to_string(control_.size());
+    return "command has " + std::to_string(c.periods.size()) + " periods, expected " +
+           std::to_string(control_.size());
   for (std::size_t k = 0; k < c.periods.size(); ++k) {
     const double h = c.periods[k];
     const double h_max = sc_.tasks[control_[k]].h_max;
@@ -171,8 +178,12 @@ void Executor::run_until(Time t) {
       return;
     }
     kernel_.run_until(t1);
-    Window w{t0, t1, static_cast<double>(kernel_.busy() - window_busy_) / static_cast<double>(t1 - t0), {}};
-    for (std::size_t i = 0; i < sc_.tasks.size(); ++i) w.missed.push_back(kernel_.stats(i).deadline_misses);
+    Window w{t0,
+             t1,
+             static_cast<double>(kernel_.busy() - window_busy_) / static_cast<double>(t1 - t0),
+             {}};
+    for (std::size_t i = 0; i < sc_.tasks.size(); ++i)
+      w.missed.push_back(kernel_.stats(i).deadline_misses);
     window_busy_ = kernel_.busy();
     next_window_ = t1;
     record_.windows.push_back(std::move(w));
@@ -193,6 +204,8 @@ void Executor::finish() {
   plant_.finish(end_);
 }
 
-void Executor::run() { finish(); }
+void Executor::run() {
+  finish();
+}
 
 }  // namespace fbsched::sim

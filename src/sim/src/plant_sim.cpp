@@ -11,15 +11,16 @@ PlantSim::PlantSim(const std::vector<config::LoopSpec>& loops, Time grid_period,
   for (const auto& spec : loops) {
     Loop l{core::LtiPlant(spec.plant), 0, 0, {}};
     if (!spec.initial_state.empty())
-      l.plant.set_state(Eigen::Map<const Eigen::VectorXd>(spec.initial_state.data(),
-                                                          static_cast<Eigen::Index>(spec.initial_state.size())));
+      l.plant.set_state(Eigen::Map<const Eigen::VectorXd>(
+          spec.initial_state.data(), static_cast<Eigen::Index>(spec.initial_state.size())));
     l.grid.reserve(grid_n_);
     loops_.push_back(std::move(l));
   }
 }
 
 PlantSim::PlantSim(const config::Scenario& sc)
-    : PlantSim(sc.loops, kernel::from_seconds(sc.sample_period), kernel::from_seconds(sc.duration)) {}
+    : PlantSim(sc.loops, kernel::from_seconds(sc.sample_period),
+               kernel::from_seconds(sc.duration)) {}
 
 void PlantSim::advance_to(Loop& l, Time t) {
   if (t < l.t) throw std::invalid_argument("plant: time moved backwards");

@@ -10,7 +10,8 @@
 
 namespace fbsched::sim {
 
-RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& policies, SimOptions opt) {
+RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& policies,
+                   SimOptions opt) {
   const auto policy = policies.create(sc.scheduler.policy);
   PlantSim plant(sc);
   LocalScheduler scheduler(*policy);
@@ -69,7 +70,8 @@ RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord
   s.noise = sc.utilisation_noise;
   s.seed = sc.seed;
   s.duration = sc.duration;
-  const auto seconds = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(sc.duration - 1e-12)));
+  const auto seconds =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(sc.duration - 1e-12)));
   std::vector<double> esum(seconds, 0.0), usum(seconds, 0.0), msum(seconds, 0.0);
   std::vector<double> ecount(seconds, 0.0), ucount(seconds, 0.0), mcount(seconds, 0.0);
   const auto second_of = [&](Time t) {
@@ -172,10 +174,14 @@ class Csv {
 
 const char* outcome(Invocation::Outcome o) {
   switch (o) {
-    case Invocation::Outcome::Applied: return "applied";
-    case Invocation::Outcome::NoAnswer: return "no_answer";
-    case Invocation::Outcome::Rejected: return "rejected";
-    case Invocation::Outcome::Held: return "held";
+    case Invocation::Outcome::Applied:
+      return "applied";
+    case Invocation::Outcome::NoAnswer:
+      return "no_answer";
+    case Invocation::Outcome::Rejected:
+      return "rejected";
+    case Invocation::Outcome::Held:
+      return "held";
   }
   return "?";
 }
@@ -200,13 +206,16 @@ std::string summary_json(const Summary& s) {
   o += "  \"tasks\": [";
   for (std::size_t i = 0; i < s.tasks.size(); ++i) {
     const auto& t = s.tasks[i];
-    o += std::string(i ? ",\n" : "\n") + "    {\"name\": " + json_str(t.name) + ", \"jobs\": " + std::to_string(t.jobs) +
-         ", \"completed\": " + std::to_string(t.completed) + ", \"deadline_misses\": " +
-         std::to_string(t.deadline_misses) + ", \"misses_per_second\": " + ints(t.misses_per_second) + "}";
+    o += std::string(i ? ",\n" : "\n") + "    {\"name\": " + json_str(t.name) +
+         ", \"jobs\": " + std::to_string(t.jobs) +
+         ", \"completed\": " + std::to_string(t.completed) +
+         ", \"deadline_misses\": " + std::to_string(t.deadline_misses) +
+         ", \"misses_per_second\": " + ints(t.misses_per_second) + "}";
   }
   o += "\n  ],\n";
-  o += "  \"scheduler\": {\"invocations\": " + std::to_string(s.invocations) + ", \"rejected_commands\": " +
-       std::to_string(s.rejected_commands) + ", \"unanswered_reports\": " + std::to_string(s.unanswered_reports) +
+  o += "  \"scheduler\": {\"invocations\": " + std::to_string(s.invocations) +
+       ", \"rejected_commands\": " + std::to_string(s.rejected_commands) +
+       ", \"unanswered_reports\": " + std::to_string(s.unanswered_reports) +
        ", \"foreign_commands\": " + std::to_string(s.foreign_commands) + "}\n}\n";
   return o;
 }
@@ -233,7 +242,8 @@ void write_outputs(const RunResult& r, const std::filesystem::path& dir) {
     c << h + "\n";
     for (const auto& inv : r.invocations) {
       std::string row = std::to_string(inv.seq) + "," + num(kernel::to_seconds(inv.t)) + "," +
-                        num(inv.measured_utilisation) + "," + num(inv.actual_utilisation) + "," + outcome(inv.outcome);
+                        num(inv.measured_utilisation) + "," + num(inv.actual_utilisation) + "," +
+                        outcome(inv.outcome);
       for (double p : inv.periods) row += "," + num(p);
       c << row + "\n";
     }
@@ -253,14 +263,15 @@ void write_outputs(const RunResult& r, const std::filesystem::path& dir) {
     Csv c(dir / "utilisation.csv");
     c << "t0,t1,u_actual\n";
     for (const auto& w : r.windows)
-      c << num(kernel::to_seconds(w.t0)) + "," + num(kernel::to_seconds(w.t1)) + "," + num(w.busy_fraction) + "\n";
+      c << num(kernel::to_seconds(w.t0)) + "," + num(kernel::to_seconds(w.t1)) + "," +
+               num(w.busy_fraction) + "\n";
   }
   {
     Csv c(dir / "jobs.csv");
     c << "t,task,job,event\n";
     for (const auto& e : r.jobs)
-      c << num(kernel::to_seconds(e.t)) + "," + r.task_names.at(e.task) + "," + std::to_string(e.job) + "," +
-               kernel::to_string(e.kind) + "\n";
+      c << num(kernel::to_seconds(e.t)) + "," + r.task_names.at(e.task) + "," +
+               std::to_string(e.job) + "," + kernel::to_string(e.kind) + "\n";
   }
   std::ofstream(dir / "summary.json") << summary_json(r.summary);
 }

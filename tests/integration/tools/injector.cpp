@@ -14,7 +14,8 @@
 #include "fbsched/component/runtime.hpp"
 
 namespace {
-constexpr const char* kUsage = R"(usage: fbsched-test-injector [--executor-id N] [--from SEQ] [--every K] [--count N] [--h-max S]
+constexpr const char* kUsage =
+    R"(usage: fbsched-test-injector [--executor-id N] [--from SEQ] [--every K] [--count N] [--h-max S]
                             [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
 )";
 
@@ -22,7 +23,8 @@ int body(const std::vector<std::string>& argv) {
   using namespace fbsched;
   using namespace fbsched::component;
   auto names = kTransportOptionNames;
-  for (const char* n : {"--executor-id", "--every", "--count", "--h-max", "--from"}) names.push_back(n);
+  for (const char* n : {"--executor-id", "--every", "--count", "--h-max", "--from"})
+    names.push_back(n);
   const Args a(argv, names, {});
   const auto id = static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(1));
   const auto every = a.uint("--every").value_or(10);
@@ -39,12 +41,13 @@ int body(const std::vector<std::string>& argv) {
   };
   auto reports = participant.create_reader<msg::UtilisationReport>(
       transport::topics::utilisation_report, deep(transport::topics::utilisation_report));
-  auto real = participant.create_reader<msg::PeriodCommand>(transport::topics::period_command,
-                                                             deep(transport::topics::period_command));
+  auto real = participant.create_reader<msg::PeriodCommand>(
+      transport::topics::period_command, deep(transport::topics::period_command));
   // A keep-last-1 writer would overwrite its own burst before sending it.
   auto qos = participant.qos().for_topic(transport::topics::period_command);
   qos.depth = 64;
-  auto commands = participant.create_writer<msg::PeriodCommand>(transport::topics::period_command, qos);
+  auto commands =
+      participant.create_writer<msg::PeriodCommand>(transport::topics::period_command, qos);
   status.set(msg::ComponentState::ready, 0.0);
 
   std::map<std::uint64_t, msg::PeriodCommand> seen;  // real commands by seq
@@ -65,13 +68,15 @@ int body(const std::vector<std::string>& argv) {
     reports.take(rbuf);
     for (const auto& s : rbuf) {
       const auto& r = s.data;
-      if (!s.info.valid_data || r.executor_id != id || targeted >= count || r.seq < std::max<std::uint64_t>(from, 3) || r.seq % every != 0) continue;
+      if (!s.info.valid_data || r.executor_id != id || targeted >= count ||
+          r.seq < std::max<std::uint64_t>(from, 3) || r.seq % every != 0)
+        continue;
       ++targeted;
       msg::PeriodCommand c;
       c.executor_id = id;
       c.seq = r.seq;
-      for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 0.0,
-                         -0.003, 10.0 * h_max}) {
+      for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::infinity(), 0.0, -0.003, 10.0 * h_max}) {
         c.periods.assign(r.periods.size(), 0.003);
         c.periods[0] = bad;
         send(c);

@@ -29,7 +29,8 @@ class Args {
   /// The option as a finite number in [lo, hi], if given.
   [[nodiscard]] std::optional<double> number(const std::string& key, double lo, double hi) const;
   /// The option as an unsigned integer, if given.
-  [[nodiscard]] std::optional<std::uint64_t> uint(const std::string& key, std::uint64_t max = UINT64_MAX) const;
+  [[nodiscard]] std::optional<std::uint64_t> uint(const std::string& key,
+                                                  std::uint64_t max = UINT64_MAX) const;
 
  private:
   std::vector<std::string> positional_;

@@ -15,8 +15,10 @@ namespace fbsched::component {
 
 /// The wire messages for an executor's report (wire seq = report seq + 1),
 /// stamped with the sender's clock now.
-[[nodiscard]] msg::UtilisationReport report_message(std::uint32_t executor_id, const sim::Report& r);
-[[nodiscard]] msg::TrueExecutionTimes truth_message(std::uint32_t executor_id, const sim::Report& r);
+[[nodiscard]] msg::UtilisationReport report_message(std::uint32_t executor_id,
+                                                    const sim::Report& r);
+[[nodiscard]] msg::TrueExecutionTimes truth_message(std::uint32_t executor_id,
+                                                    const sim::Report& r);
 
 /// Plant samples and actuations. A sample request names the last actuation
 /// sent on its loop, so the plant applies them in order although DDS does not
@@ -53,7 +55,8 @@ class DdsPlantPort final : public sim::PlantPort {
 /// (no matched command writer, or liveliness lost) until one is back.
 class DdsSchedulerPort final : public sim::SchedulerPort {
  public:
-  DdsSchedulerPort(transport::Participant& p, std::uint32_t executor_id, double timeout_s, bool send_truth);
+  DdsSchedulerPort(transport::Participant& p, std::uint32_t executor_id, double timeout_s,
+                   bool send_truth);
   /// The executor whose validate() and count_rejected() judge candidates.
   void attach(sim::Executor& ex) { executor_ = &ex; }
   std::optional<sim::Command> decide(const sim::Report& report) override;

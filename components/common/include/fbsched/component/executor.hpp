@@ -28,6 +28,7 @@ struct ExecutorOptions {
 };
 
 /// Runs one executor to the end of the scenario. Returns the exit code.
-int run_executor(const ExecutorOptions& opt, transport::Participant& participant, const std::string& id);
+int run_executor(const ExecutorOptions& opt, transport::Participant& participant,
+                 const std::string& id);
 
 }  // namespace fbsched::component

@@ -20,6 +20,7 @@ struct LoggerOptions {
   double start_timeout = 60.0;
 };
 
-int run_logger(const LoggerOptions& opt, transport::Participant& participant, const std::string& id);
+int run_logger(const LoggerOptions& opt, transport::Participant& participant,
+               const std::string& id);
 
 }  // namespace fbsched::component

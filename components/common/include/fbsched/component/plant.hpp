@@ -23,6 +23,7 @@ struct PlantOptions {
 };
 
 int run_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id);
-int run_realtime_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id);
+int run_realtime_plant(const PlantOptions& opt, transport::Participant& participant,
+                       const std::string& id);
 
 }  // namespace fbsched::component

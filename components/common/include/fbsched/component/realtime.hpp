@@ -39,7 +39,8 @@ struct RealtimeOptions {
   bool stagger = true;
 };
 
-int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& participant, const std::string& id);
+int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& participant,
+                          const std::string& id);
 
 /// Percentile (0..100) of a sample, by nearest rank; NaN if empty.
 [[nodiscard]] double percentile(std::vector<double> v, double p);

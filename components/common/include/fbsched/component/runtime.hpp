@@ -68,7 +68,8 @@ class StatusReporter {
 template <class T>
 class AsyncWriter {
  public:
-  explicit AsyncWriter(transport::Writer<T> w) : writer_(std::move(w)), thread_([this] { loop(); }) {}
+  explicit AsyncWriter(transport::Writer<T> w)
+      : writer_(std::move(w)), thread_([this] { loop(); }) {}
   ~AsyncWriter() {
     {
       const std::lock_guard lock(mutex_);
@@ -140,9 +141,12 @@ struct RunOptions {
 };
 
 /// Options every component takes: `--scenario`, `--policy`, `--noise`, `--seed`, `--duration`.
-inline const std::vector<std::string> kRunOptionNames{"--scenario", "--policy", "--noise", "--seed", "--duration"};
-/// The transport options fbsched-launch appends: `--dds-vendor`, `--dds-domain`, `--qos-file`, `--id`.
-inline const std::vector<std::string> kTransportOptionNames{"--dds-vendor", "--dds-domain", "--qos-file", "--id"};
+inline const std::vector<std::string> kRunOptionNames{"--scenario", "--policy", "--noise", "--seed",
+                                                      "--duration"};
+/// The transport options fbsched-launch appends: `--dds-vendor`, `--dds-domain`, `--qos-file`,
+/// `--id`.
+inline const std::vector<std::string> kTransportOptionNames{"--dds-vendor", "--dds-domain",
+                                                            "--qos-file", "--id"};
 
 [[nodiscard]] RunOptions run_options(const Args& a);
 
@@ -164,7 +168,8 @@ bool wait_until(Pred pred, std::chrono::duration<double> timeout) {
 /// Waits until the logger reports `stopped` (or `failed`) on the status topic:
 /// proof that it has every trace sample, so our writers may go. Returns false
 /// on timeout or a stop request.
-bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses, std::chrono::duration<double> timeout);
+bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses,
+                          std::chrono::duration<double> timeout);
 
 /// kRunOptionNames + kTransportOptionNames + `extra`: the options a component's main accepts.
 [[nodiscard]] std::vector<std::string> component_options(std::initializer_list<const char*> extra);

@@ -13,6 +13,7 @@ struct SchedulerOptions {
   std::uint64_t max_decisions = 0;
 };
 
-int run_scheduler(const SchedulerOptions& opt, transport::Participant& participant, const std::string& id);
+int run_scheduler(const SchedulerOptions& opt, transport::Participant& participant,
+                  const std::string& id);
 
 }  // namespace fbsched::component

@@ -68,7 +68,8 @@ struct SchedulerSpec {
   int policy_line = 0;
 };
 
-using TargetSpec = std::variant<core::ArcSpec, std::vector<core::Waypoint>, std::vector<core::SineAxis>>;
+using TargetSpec =
+    std::variant<core::ArcSpec, std::vector<core::Waypoint>, std::vector<core::SineAxis>>;
 
 struct SweepSpec {
   std::vector<std::string> policies{"open", "ideal", "ffs"};

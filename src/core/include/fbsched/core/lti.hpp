@@ -78,7 +78,7 @@ class LtiPlant {
   Eigen::VectorXd u_;
   bool modal_ = false;
   // Modal form.
-  CVec lambda_, z_, bu_;  // bu_ = V^-1 B u
+  CVec lambda_, z_, bu_;         // bu_ = V^-1 B u
   CMat V_, Vinv_, Vinv_B_, CV_;  // CV_ = C V, so outputs need no basis change
   // Fallback: physical state.
   Eigen::VectorXd x_;

@@ -18,9 +18,7 @@ class Rng {
   Rng(std::uint64_t seed, std::uint64_t stream) : engine_(mix(seed, stream)) {}
 
   /// Uniform on (0, 1): never exactly 0, so log() below is finite.
-  double uniform() noexcept {
-    return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
-  }
+  double uniform() noexcept { return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53; }
 
   /// Standard normal N(0, 1).
   double normal() noexcept {

@@ -22,7 +22,9 @@ inline constexpr Time kNever = std::numeric_limits<Time>::max();
 
 /// Seconds to kernel time, rounded to the nearest nanosecond.
 [[nodiscard]] Time from_seconds(double s) noexcept;
-[[nodiscard]] inline double to_seconds(Time t) noexcept { return static_cast<double>(t) * 1e-9; }
+[[nodiscard]] inline double to_seconds(Time t) noexcept {
+  return static_cast<double>(t) * 1e-9;
+}
 
 enum class Scheduling { FixedPriority, Edf };
 
@@ -36,7 +38,15 @@ struct TaskParams {
   Time offset = 0;
 };
 
-enum class EventKind : std::uint8_t { Arrival, Release, Start, Preempt, Resume, Finish, DeadlineMiss };
+enum class EventKind : std::uint8_t {
+  Arrival,
+  Release,
+  Start,
+  Preempt,
+  Resume,
+  Finish,
+  DeadlineMiss
+};
 [[nodiscard]] const char* to_string(EventKind k) noexcept;
 
 struct JobEvent {

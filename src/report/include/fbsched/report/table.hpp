@@ -16,7 +16,8 @@ struct SweepRow {
   double noise;
   std::vector<sim::Summary> runs;
 };
-void print_sweep(std::ostream& os, const std::string& scenario, int seeds, const std::vector<SweepRow>& rows);
+void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
+                 const std::vector<SweepRow>& rows);
 void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
 
 }  // namespace fbsched::report

@@ -46,7 +46,8 @@ class LookupTable {
 
   /// q for quantised inputs; arguments must lie in -6..6.
   [[nodiscard]] int at(int qe, int qec) const noexcept {
-    return grid_[static_cast<unsigned>(qe + kInputLevels)][static_cast<unsigned>(qec + kInputLevels)];
+    return grid_[static_cast<unsigned>(qe + kInputLevels)]
+                [static_cast<unsigned>(qec + kInputLevels)];
   }
   void set(int qe, int qec, int q) noexcept {
     grid_[static_cast<unsigned>(qe + kInputLevels)][static_cast<unsigned>(qec + kInputLevels)] =

@@ -30,7 +30,12 @@ struct Invocation {
   /// What happened: the command was applied, or no valid answer came and the
   /// fallback (docs/deploy.md) was applied instead. Held (real time only): no
   /// new command since the last invocation, so the periods stay.
-  enum class Outcome : std::uint8_t { Applied, NoAnswer, Rejected, Held } outcome = Outcome::Applied;
+  enum class Outcome : std::uint8_t {
+    Applied,
+    NoAnswer,
+    Rejected,
+    Held
+  } outcome = Outcome::Applied;
   /// When the periods took effect (the FS job's completion); -1 if never.
   Time applied_at = -1;
 };
@@ -123,11 +128,11 @@ class Executor final : private kernel::Hooks {
   std::unique_ptr<core::Trajectory> target_;
   kernel::Kernel kernel_;
   std::size_t fs_;
-  std::vector<std::size_t> control_;   // kernel index of each control task
-  std::vector<int> control_slot_;      // task -> control slot, or -1
-  std::vector<double> h_;              // current period of every scenario task [s]
-  std::vector<double> last_exec_;      // c of each task's latest arrival [s]
-  std::vector<double> u_;              // pending actuation per task
+  std::vector<std::size_t> control_;  // kernel index of each control task
+  std::vector<int> control_slot_;     // task -> control slot, or -1
+  std::vector<double> h_;             // current period of every scenario task [s]
+  std::vector<double> last_exec_;     // c of each task's latest arrival [s]
+  std::vector<double> u_;             // pending actuation per task
   std::vector<core::ExecTimeModel> exec_;
   std::vector<core::Pid> pid_;
   core::Rng noise_;

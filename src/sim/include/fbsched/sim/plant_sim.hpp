@@ -24,7 +24,9 @@ class PlantSim final : public PlantPort {
   [[nodiscard]] std::size_t grid_points() const noexcept { return grid_n_; }
   [[nodiscard]] Time grid_period() const noexcept { return grid_; }
   /// Recorded outputs of a loop at grid points 0..recorded-1.
-  [[nodiscard]] const std::vector<double>& recorded(std::size_t loop) const { return loops_.at(loop).grid; }
+  [[nodiscard]] const std::vector<double>& recorded(std::size_t loop) const {
+    return loops_.at(loop).grid;
+  }
 
  private:
   struct Loop {

@@ -28,7 +28,8 @@ struct Summary {
     std::vector<std::uint64_t> misses_per_second;
   };
   std::vector<Task> tasks;
-  std::uint64_t invocations = 0, rejected_commands = 0, unanswered_reports = 0, foreign_commands = 0;
+  std::uint64_t invocations = 0, rejected_commands = 0, unanswered_reports = 0,
+                foreign_commands = 0;
 };
 
 /// Everything one run produces: traces and summary.
@@ -62,8 +63,10 @@ struct SimOptions {
 /// record and the plant's grid outputs per loop. The in-process runner and
 /// the distributed logger both call this, so their outputs are the same bytes.
 /// `fs_task`: whether an FS task ran (it is then the last task in the job log).
-[[nodiscard]] RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord& record,
-                                const std::vector<std::vector<double>>& grid_outputs, Time grid_period);
+[[nodiscard]] RunResult collect(const config::Scenario& sc, bool fs_task,
+                                const ExecutorRecord& record,
+                                const std::vector<std::vector<double>>& grid_outputs,
+                                Time grid_period);
 
 /// Writes trajectory.csv, scheduler.csv, periods.csv, utilisation.csv,
 /// jobs.csv and summary.json into dir (created if needed).
