@@ -7,12 +7,7 @@
 # process), and writes the plots under results/case-study/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ "$(id -u)" -eq 0 ]; then
-  scripts/install-deps.sh
-else
-  echo "case-study.sh: not root, assuming the dependencies are installed (scripts/install-deps.sh)"
-fi
-export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/.ccache}
+source scripts/prelude.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j2
 bin=build/release/bin
