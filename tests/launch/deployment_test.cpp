@@ -36,7 +36,7 @@ TEST(Deployment, VariablesAreSubstituted) {
 name: demo
 domain: 17
 scenario: normal.yaml
-out: /tmp/fbsched-${name}-${domain}
+out: /runs/fbsched-${name}-${domain}
 summary: ${out}/summary.json
 processes:
   - name: s
@@ -45,19 +45,19 @@ processes:
     env: {A: "${out}"}
 )");
   EXPECT_EQ(d.scenario, kData / "normal.yaml");
-  EXPECT_EQ(d.out, fs::path("/tmp/fbsched-demo-17"));
-  EXPECT_EQ(d.summary, fs::path("/tmp/fbsched-demo-17/summary.json"));
+  EXPECT_EQ(d.out, fs::path("/runs/fbsched-demo-17"));
+  EXPECT_EQ(d.summary, fs::path("/runs/fbsched-demo-17/summary.json"));
   EXPECT_EQ(d.processes[0].args,
             (std::vector<std::string>{"--scenario", (kData / "normal.yaml").string(),
                                       kData.string(), "${literal}", "demox"}));
-  EXPECT_EQ(d.processes[0].env.at("A"), "/tmp/fbsched-demo-17");
+  EXPECT_EQ(d.processes[0].env.at("A"), "/runs/fbsched-demo-17");
 }
 
 TEST(Deployment, OverridesWinAndReachTheVariables) {
   Overrides o;
   o.domain = 5;
   o.vendor = "cyclonedds";
-  o.out = "/tmp/elsewhere";
+  o.out = "/runs/elsewhere";
   o.timeout = 9.0;
   const Deployment d = parse(R"(
 vendor: fastdds
@@ -69,10 +69,10 @@ processes:
 )",
                              o);
   EXPECT_EQ(d.domain, 5);
-  EXPECT_EQ(d.out, fs::path("/tmp/elsewhere"));
+  EXPECT_EQ(d.out, fs::path("/runs/elsewhere"));
   EXPECT_EQ(d.timeout, 9.0);
   EXPECT_EQ(d.processes[0].vendor, "cyclonedds");
-  EXPECT_EQ(d.processes[0].args, (std::vector<std::string>{"5", "/tmp/elsewhere"}));
+  EXPECT_EQ(d.processes[0].args, (std::vector<std::string>{"5", "/runs/elsewhere"}));
 }
 
 TEST(Deployment, ProcessVendorOverridesTheDefault) {
