@@ -181,9 +181,7 @@ bool DdsSchedulerPort::handshake(double timeout_s) {
 }
 
 std::optional<sim::Command> DdsSchedulerPort::decide(const sim::Report& r) {
-  // Wire sequence numbers start at 1; the executor counts from 0.
-  const std::uint64_t seq = r.seq + 1;
-  last_seq_ = seq;
+  // Wire sequence numbers start at 1 (report_message adds it); the executor counts from 0.
   if (truth_) {
     if (auto st = truth_->write(truth_message(id_, r)); !st)
       throw std::runtime_error("true execution times: " + st.message());

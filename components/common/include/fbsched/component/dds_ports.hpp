@@ -80,7 +80,6 @@ class DdsSchedulerPort final : public sim::SchedulerPort {
   std::atomic<bool> lost_{false};
   transport::Reader<msg::PeriodCommand> commands_;
   std::vector<transport::Sample<msg::PeriodCommand>> buf_;
-  std::uint64_t last_seq_ = 0;  // wire seq of the last report sent
   std::uint64_t round_trips_ = 0;
   bool was_alive_ = true;
 };
