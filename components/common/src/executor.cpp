@@ -47,15 +47,10 @@ int run_executor(const ExecutorOptions& opt, transport::Participant& participant
   // The logger says `ready` once its own readers have matched every trace
   // writer, so no trace sample can go to a half-discovered reader.
   bool logger_ready = false;
-  std::vector<transport::Sample<msg::ComponentStatus>> seen;
   const auto logger_listening = [&] {
-    seen.clear();
-    peers.take(seen);
-    for (const auto& s : seen)
-      if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-          (s.data.state == msg::ComponentState::ready ||
-           s.data.state == msg::ComponentState::running))
-        logger_ready = true;
+    logger_ready =
+        logger_in_state(peers, {msg::ComponentState::ready, msg::ComponentState::running}) ||
+        logger_ready;
     return logger_ready;
   };
   need(wait_until([&] { return plant.connected(); }, secs),

@@ -23,6 +23,29 @@ struct Instance {
   bool ended = false;
 };
 
+// Publishes a plant's recorded grid points from `published` on, in blocks of
+// up to kMaxTrace: full blocks only, or everything left when `all`.
+transport::Status publish_trace_blocks(transport::Writer<msg::PlantTrace>& trace,
+                                       std::uint32_t executor_id, const sim::PlantSim& sim,
+                                       std::vector<std::size_t>& published, bool all) {
+  msg::PlantTrace block;
+  block.executor_id = executor_id;
+  block.grid_period = kernel::to_seconds(sim.grid_period());
+  for (std::size_t l = 0; l < sim.loops(); ++l) {
+    const auto& rec = sim.recorded(l);
+    while (published[l] < rec.size() && (all || rec.size() - published[l] >= msg::kMaxTrace)) {
+      const std::size_t n = std::min(msg::kMaxTrace, rec.size() - published[l]);
+      block.loop_id = static_cast<std::uint32_t>(l);
+      block.first = published[l];
+      block.outputs.assign(rec.begin() + static_cast<std::ptrdiff_t>(published[l]),
+                           rec.begin() + static_cast<std::ptrdiff_t>(published[l] + n));
+      if (auto st = trace.write(block); !st) return st;
+      published[l] += n;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 int run_plant(const PlantOptions& opt, transport::Participant& participant, const std::string& id) {
@@ -53,25 +76,9 @@ int run_plant(const PlantOptions& opt, transport::Participant& participant, cons
   const auto write = [](auto& w, const auto& m) {
     if (auto st = w.write(m); !st) throw std::runtime_error("plant output: " + st.message());
   };
-  // Publishes recorded grid points in full blocks, and the rest when `all`.
-  msg::PlantTrace block;
   const auto publish_grid = [&](std::uint32_t e, Instance& in, bool all) {
-    for (std::size_t l = 0; l < sc.loops.size(); ++l) {
-      const auto& rec = in.sim->recorded(l);
-      while (in.published[l] < rec.size() &&
-             (all || rec.size() - in.published[l] >= msg::kMaxTrace)) {
-        const std::size_t n = std::min(msg::kMaxTrace, rec.size() - in.published[l]);
-        block.executor_id = e;
-        block.loop_id = static_cast<std::uint32_t>(l);
-        block.first = in.published[l];
-        block.grid_period = kernel::to_seconds(in.sim->grid_period());
-        block.outputs.assign(rec.begin() + static_cast<std::ptrdiff_t>(in.published[l]),
-                             rec.begin() + static_cast<std::ptrdiff_t>(in.published[l] + n));
-        if (auto st = trace.write(block); !st)
-          throw std::runtime_error("plant trace: " + st.message());
-        in.published[l] += n;
-      }
-    }
+    if (auto st = publish_trace_blocks(trace, e, *in.sim, in.published, all); !st)
+      throw std::runtime_error("plant trace: " + st.message());
   };
   // Applies actuations up to `upto` on loop l, in seq order; false if one is missing.
   const auto apply_until = [&](Instance& in, std::size_t l, std::uint64_t upto) {
@@ -234,22 +241,9 @@ int run_realtime_plant(const PlantOptions& opt, transport::Participant& particip
   std::map<std::uint64_t, msg::ActuatorCommand> pending;
   std::vector<std::uint64_t> applied(sc.loops.size(), 0);
   std::vector<transport::Sample<msg::ActuatorCommand>> abuf;
-  msg::PlantTrace block;
+  // The run goes on if a write fails; the block is tried again at the next step.
   const auto flush_grid = [&](bool all) {
-    for (std::size_t l = 0; l < sc.loops.size(); ++l) {
-      const auto& rec = sim.recorded(l);
-      while (published[l] < rec.size() && (all || rec.size() - published[l] >= msg::kMaxTrace)) {
-        const std::size_t n = std::min(msg::kMaxTrace, rec.size() - published[l]);
-        block.executor_id = e;
-        block.loop_id = static_cast<std::uint32_t>(l);
-        block.first = published[l];
-        block.grid_period = kernel::to_seconds(sim.grid_period());
-        block.outputs.assign(rec.begin() + static_cast<std::ptrdiff_t>(published[l]),
-                             rec.begin() + static_cast<std::ptrdiff_t>(published[l] + n));
-        (void)trace.write(block);
-        published[l] += n;
-      }
-    }
+    (void)publish_trace_blocks(trace, e, sim, published, all);
   };
   status.set(msg::ComponentState::running, 0.0);
   const kernel::Time end = kernel::from_seconds(sc.duration);

@@ -302,15 +302,9 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
       throw std::runtime_error("no real-time plant appeared within " +
                                std::to_string(opt.peer_timeout) + " s");
     bool ready = false;
-    std::vector<transport::Sample<msg::ComponentStatus>> got;
     if (!wait_until(
             [&] {
-              got.clear();
-              peers->take(got);
-              for (const auto& s : got)
-                if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-                    s.data.state == msg::ComponentState::ready)
-                  ready = true;
+              ready = logger_in_state(*peers, {msg::ComponentState::ready}) || ready;
               return ready && traces->connected();
             },
             secs))

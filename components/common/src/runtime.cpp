@@ -1,5 +1,6 @@
 #include "fbsched/component/runtime.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -145,19 +146,23 @@ transport::Participant make_participant(const Args& a, const std::string& name) 
   return transport::Participant(transport::participant_options(t, std::nullopt, name));
 }
 
+bool logger_in_state(transport::Reader<msg::ComponentStatus>& statuses,
+                     std::initializer_list<msg::ComponentState> states) {
+  std::vector<transport::Sample<msg::ComponentStatus>> got;
+  statuses.take(got);
+  for (const auto& s : got)
+    if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
+        std::find(states.begin(), states.end(), s.data.state) != states.end())
+      return true;
+  return false;
+}
+
 bool wait_for_logger_done(transport::Reader<msg::ComponentStatus>& statuses,
                           std::chrono::duration<double> timeout) {
-  std::vector<transport::Sample<msg::ComponentStatus>> got;
   return wait_until(
       [&] {
-        got.clear();
-        statuses.take(got);
-        for (const auto& s : got)
-          if (s.info.valid_data && s.data.kind == msg::ComponentKind::logger &&
-              (s.data.state == msg::ComponentState::stopped ||
-               s.data.state == msg::ComponentState::failed))
-            return true;
-        return false;
+        return logger_in_state(statuses,
+                               {msg::ComponentState::stopped, msg::ComponentState::failed});
       },
       timeout);
 }

@@ -165,6 +165,11 @@ bool wait_until(Pred pred, std::chrono::duration<double> timeout) {
   return true;
 }
 
+/// Takes the status samples waiting on `statuses`; true if one of them is a
+/// logger in one of `states`.
+bool logger_in_state(transport::Reader<msg::ComponentStatus>& statuses,
+                     std::initializer_list<msg::ComponentState> states);
+
 /// Waits until the logger reports `stopped` (or `failed`) on the status topic:
 /// proof that it has every trace sample, so our writers may go. Returns false
 /// on timeout or a stop request.
