@@ -277,6 +277,7 @@ int run_realtime_plant(const PlantOptions& opt, transport::Participant& particip
       m.loop_id = static_cast<std::uint32_t>(l);
       m.virtual_time = kernel::to_seconds(std::max(v, now_at[l]));
       m.output = {sim.sample(l, std::max(v, now_at[l]))};
+      m.state = sim.state(l);  // lets the executor predict to its sampling instant
       now_at[l] = std::max(v, now_at[l]);
       m.wall_ns = wall_ns();
       (void)outputs.write(m);

@@ -145,27 +145,44 @@ class RealtimeSchedulerPort final : public sim::SchedulerPort {
   std::uint64_t applied_ = 0, missed_ = 0, reports_sent_ = 0, write_errors_ = 0;
 };
 
-// The plant over DDS in real time: samples are the newest output received.
+// The plant over DDS in real time. A sample is the newest state received,
+// predicted forward to the sampling instant with the loop's model and the
+// input last sent: the newest output alone is 1-3 ms old, which in loops of
+// 1.4-7 ms periods cost accuracy and, under load, stability.
 class RealtimePlantPort final : public sim::PlantPort {
  public:
-  RealtimePlantPort(transport::Participant& p, std::uint32_t id, std::size_t loops,
-                    const std::string& qos)
+  RealtimePlantPort(transport::Participant& p, std::uint32_t id,
+                    const std::vector<config::LoopSpec>& loops, const std::string& qos)
       : id_(id),
         outputs_(p.create_reader<msg::PlantOutput>(transport::topics::plant_output,
                                                    p.qos().profile(qos))),
         actuations_(p.create_writer<msg::ActuatorCommand>(transport::topics::actuator_command)),
-        last_(loops, 0.0),
-        seq_(loops, 0) {}
-  double sample(std::size_t loop, sim::Time) override {
+        newest_(loops.size()),
+        u_(loops.size(), 0.0),
+        seq_(loops.size(), 0) {
+    for (const auto& l : loops) model_.emplace_back(l.plant);
+  }
+  double sample(std::size_t loop, sim::Time t) override {
     buf_.clear();
     outputs_.take(buf_);
-    for (const auto& s : buf_)
-      if (s.info.valid_data && s.data.executor_id == id_ && s.data.loop_id < last_.size() &&
-          !s.data.output.empty())
-        last_[s.data.loop_id] = s.data.output[0];
-    return last_.at(loop);
+    for (auto& s : buf_)
+      if (s.info.valid_data && s.data.executor_id == id_ && s.data.loop_id < newest_.size() &&
+          !s.data.output.empty() &&
+          (!newest_[s.data.loop_id] ||
+           s.data.virtual_time >= newest_[s.data.loop_id]->virtual_time))
+        newest_[s.data.loop_id] = std::move(s.data);
+    const auto& o = newest_.at(loop);
+    if (!o) return 0.0;
+    auto& m = model_[loop];
+    if (static_cast<Eigen::Index>(o->state.size()) != m.model().states()) return o->output[0];
+    m.set_state(Eigen::Map<const Eigen::VectorXd>(o->state.data(),
+                                                  static_cast<Eigen::Index>(o->state.size())));
+    m.set_input(u_[loop]);
+    m.advance(kernel::to_seconds(t) - o->virtual_time);  // no-op if the plant is ahead
+    return m.output0();
   }
   void actuate(std::size_t loop, sim::Time t, double u) override {
+    u_.at(loop) = u;
     msg::ActuatorCommand a;
     a.executor_id = id_;
     a.loop_id = static_cast<std::uint32_t>(loop);
@@ -184,7 +201,9 @@ class RealtimePlantPort final : public sim::PlantPort {
   std::uint32_t id_;
   transport::Reader<msg::PlantOutput> outputs_;
   transport::Writer<msg::ActuatorCommand> actuations_;
-  std::vector<double> last_;
+  std::vector<std::optional<msg::PlantOutput>> newest_;
+  std::vector<core::LtiPlant> model_;
+  std::vector<double> u_;
   std::vector<std::uint64_t> seq_;
   std::vector<transport::Sample<msg::PlantOutput>> buf_;
 };
@@ -266,8 +285,8 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
       in.local_plant = std::make_unique<sim::PlantSim>(in.sc);
       plant = in.local_plant.get();
     } else {
-      in.dds_plant = std::make_unique<RealtimePlantPort>(participant, in.id, in.sc.loops.size(),
-                                                         opt.plant_qos);
+      in.dds_plant =
+          std::make_unique<RealtimePlantPort>(participant, in.id, in.sc.loops, opt.plant_qos);
       plant = in.dds_plant.get();
     }
     sim::ExecutorSettings settings;

@@ -24,6 +24,11 @@ class PlantSim final : public PlantPort {
   [[nodiscard]] std::size_t grid_points() const noexcept { return grid_n_; }
   [[nodiscard]] Time grid_period() const noexcept { return grid_; }
   /// Recorded outputs of a loop at grid points 0..recorded-1.
+  /// A loop's current state (physical coordinates).
+  [[nodiscard]] std::vector<double> state(std::size_t loop) const {
+    const Eigen::VectorXd x = loops_.at(loop).plant.state();
+    return {x.data(), x.data() + x.size()};
+  }
   [[nodiscard]] const std::vector<double>& recorded(std::size_t loop) const {
     return loops_.at(loop).grid;
   }
