@@ -35,6 +35,7 @@ with Group() as g:
     b.wait(5)
     time.sleep(0.5)
     b2 = executors(g, "b-restarted", 6, 3, os.path.join(g.tmp, "b2"))
+    check(b2.wait_line(lambda l: l.startswith("@status running"), 20) is not None, "the restarted executors run")
     # A collision: ids 14..18 overlap the live ids 11..15 of process c.
     clash = executors(g, "clash", 14, 3, os.path.join(g.tmp, "clash"))
     rc = clash.wait(20)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -32,7 +33,8 @@ namespace {
 // The newest command for one executor, filled from a middleware thread.
 struct Mailbox {
   std::optional<msg::PeriodCommand> command;
-  std::uint64_t newest_seq = 0;  // wire seq of the newest command received
+  std::uint64_t newest_seq = 0;                    // wire seq of the newest command received
+  std::map<std::uint64_t, std::int64_t> arrivals;  // recent commands' arrival times, by seq
 };
 
 // Commands for every executor of this process, taken by a thread of its own
@@ -62,9 +64,12 @@ class CommandDesk {
     if (b.command && b.command->seq > after) return b.command;
     return std::nullopt;
   }
-  std::uint64_t newest_seq(std::uint32_t id) {
+  /// When the command answering report `seq` arrived, if it did.
+  std::optional<std::int64_t> arrival(std::uint32_t id, std::uint64_t seq) {
     const std::lock_guard lock(mutex_);
-    return boxes_[id].newest_seq;
+    const auto& a = boxes_[id].arrivals;
+    const auto it = a.find(seq);
+    return it == a.end() ? std::nullopt : std::optional(it->second);
   }
   /// Decision latencies [s] since the last call: command arrival - report sent.
   std::vector<double> latencies() {
@@ -97,6 +102,8 @@ class CommandDesk {
       if (s.data.report_wall_ns < started_) continue;
       if (s.data.seq <= it->second.newest_seq) continue;  // older than what we have
       it->second.newest_seq = s.data.seq;
+      it->second.arrivals[s.data.seq] = now;
+      if (it->second.arrivals.size() > 256) it->second.arrivals.erase(it->second.arrivals.begin());
       if (s.data.report_wall_ns > 0)
         latencies_.push_back(static_cast<double>(now - s.data.report_wall_ns) * 1e-9);
       it->second.command = std::move(s.data);
@@ -117,21 +124,34 @@ class CommandDesk {
 // newest command already received (for an earlier report). Never waits.
 class RealtimeSchedulerPort final : public sim::SchedulerPort {
  public:
+  /// `period_ns`: T_FS in wall time, the time each answer has.
   RealtimeSchedulerPort(std::uint32_t id, transport::Writer<msg::UtilisationReport>& reports,
-                        transport::Writer<msg::TrueExecutionTimes>* truth, CommandDesk& desk)
-      : id_(id), reports_(reports), truth_(truth), desk_(desk) {}
+                        transport::Writer<msg::TrueExecutionTimes>* truth, CommandDesk& desk,
+                        std::int64_t period_ns)
+      : id_(id), reports_(reports), truth_(truth), desk_(desk), period_ns_(period_ns) {}
 
   std::optional<sim::Command> decide(const sim::Report& r) override {
-    const std::uint64_t seq = r.seq + 1;
-    // The previous report's answer should be here by now: else a decision was missed.
-    if (seq > 1 && desk_.newest_seq(id_) < seq - 1) ++missed_;
+    judge(wall_ns());
     auto c = desk_.newest(id_, applied_);
     if (truth_ != nullptr) (void)truth_->write(truth_message(id_, r));
-    if (auto st = reports_.write(report_message(id_, r)); !st) ++write_errors_;
+    const auto rep = report_message(id_, r);
+    if (auto st = reports_.write(rep); !st) ++write_errors_;
     ++reports_sent_;
+    sent_.emplace_back(rep.seq, rep.wall_ns);
     if (!c) return std::nullopt;
     applied_ = c->seq;
     return sim::Command{c->seq - 1, c->periods};
+  }
+  /// A decision is missed when its command has not arrived one T_FS after
+  /// its report was sent, i.e. when the next report is due (not when it is
+  /// actually sent: an executor that stalls and catches up sends two at once).
+  void judge(std::int64_t now) {
+    while (!sent_.empty() && now - sent_.front().second >= period_ns_) {
+      const auto [seq, at] = sent_.front();
+      const auto arrived = desk_.arrival(id_, seq);
+      if (!arrived || *arrived - at > period_ns_) ++missed_;
+      sent_.pop_front();
+    }
   }
   [[nodiscard]] std::uint64_t missed() const noexcept { return missed_; }
   [[nodiscard]] std::uint64_t reports() const noexcept { return reports_sent_; }
@@ -142,6 +162,8 @@ class RealtimeSchedulerPort final : public sim::SchedulerPort {
   transport::Writer<msg::UtilisationReport>& reports_;
   transport::Writer<msg::TrueExecutionTimes>* truth_;
   CommandDesk& desk_;
+  std::int64_t period_ns_;
+  std::deque<std::pair<std::uint64_t, std::int64_t>> sent_;  // reports not yet judged: seq, sent at
   std::uint64_t applied_ = 0, missed_ = 0, reports_sent_ = 0, write_errors_ = 0;
 };
 
@@ -279,7 +301,8 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
           transport::topics::true_execution_times));
     desk.add(in.id);
     in.port = std::make_unique<RealtimeSchedulerPort>(
-        in.id, reports, policy->needs_truth() ? &*truth : nullptr, desk);
+        in.id, reports, policy->needs_truth() ? &*truth : nullptr, desk,
+        static_cast<std::int64_t>(in.sc.scheduler.period / opt.speed * 1e9));
     sim::PlantPort* plant = nullptr;
     if (opt.plant == "local") {
       in.local_plant = std::make_unique<sim::PlantSim>(in.sc);
@@ -391,6 +414,14 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
     if ((wall_s - last_offset) * opt.speed >= horizon) break;
   }
   for (auto& in : fleet) in.ex->finish();
+  // The last reports get their full period too before they are judged.
+  if (!stop_requested()) {
+    double period = 0.0;
+    for (const auto& in : fleet) period = std::max(period, in.sc.scheduler.period / opt.speed);
+    std::this_thread::sleep_for(std::chrono::duration<double>(period));
+    const std::int64_t now = wall_ns();
+    for (auto& in : fleet) in.port->judge(now);
+  }
   if (time) {
     msg::TimeControl tc;
     tc.executor_id = fleet.front().id;
