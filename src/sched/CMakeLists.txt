@@ -1,5 +1,6 @@
 add_library(fbsched_sched
   src/policy.cpp
+  src/host.cpp
   src/fuzzy_table.cpp)
 add_library(fbsched::sched ALIAS fbsched_sched)
 target_include_directories(fbsched_sched PUBLIC include)

@@ -1,7 +1,8 @@
 add_library(fbsched_sim
   src/plant_sim.cpp
   src/executor.cpp
-  src/simulate.cpp)
+  src/simulate.cpp
+  src/local_scheduler.cpp)
 add_library(fbsched::sim ALIAS fbsched_sim)
 target_include_directories(fbsched_sim PUBLIC include)
 target_link_libraries(fbsched_sim PUBLIC fbsched::config fbsched::core fbsched::kernel fbsched::sched

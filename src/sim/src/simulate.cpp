@@ -12,14 +12,13 @@ namespace fbsched::sim {
 
 RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& policies,
                    SimOptions opt) {
-  const auto policy = policies.create(sc.scheduler.policy);
+  LocalScheduler scheduler(policies, sc.scheduler.policy);
   PlantSim plant(sc);
-  LocalScheduler scheduler(*policy);
-  Executor ex(sc, plant, &scheduler, {policy->invoked(), opt.log_jobs});
+  Executor ex(sc, plant, &scheduler, {scheduler.invoked(), opt.log_jobs});
   ex.run();
   std::vector<std::vector<double>> grid;
   for (std::size_t l = 0; l < plant.loops(); ++l) grid.push_back(plant.recorded(l));
-  return collect(sc, policy->invoked(), ex.record(), grid, plant.grid_period());
+  return collect(sc, scheduler.invoked(), ex.record(), grid, plant.grid_period());
 }
 
 RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord& rec,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fbsched/kernel/kernel.hpp"
+#include "fbsched/sched/host.hpp"
 #include "fbsched/sched/policy.hpp"
 
 namespace fbsched::sim {
@@ -52,24 +53,21 @@ class SchedulerPort {
   virtual std::optional<Command> decide(const Report& report) = 0;
 };
 
-/// Runs a policy in the same process.
+/// Runs a policy in the same process, through the same host as the scheduler
+/// node, so an observation is built in one place.
 class LocalScheduler final : public SchedulerPort {
  public:
-  explicit LocalScheduler(sched::Policy& policy) : policy_(policy) {}
-  std::optional<Command> decide(const Report& report) override {
-    sched::Observation obs;
-    obs.seq = report.seq;
-    obs.time = kernel::to_seconds(report.t);
-    obs.measured_utilisation = report.measured_utilisation;
-    obs.periods = report.periods;
-    if (policy_.needs_truth()) obs.truth = &report.truth;
-    Command c{report.seq, std::vector<double>(report.periods.size())};
-    policy_.decide(obs, c.periods);
-    return c;
-  }
+  /// Throws sched::PolicyError for an unknown policy or a bad setting. The
+  /// registry must outlive the scheduler.
+  LocalScheduler(const sched::PolicyRegistry& registry, sched::PolicySpec spec);
+  std::optional<Command> decide(const Report& report) override;
+  /// False for open loop: the executor then runs no FS task.
+  [[nodiscard]] bool invoked() const noexcept { return host_.invoked(); }
+  [[nodiscard]] const sched::SchedulerHost& host() const noexcept { return host_; }
 
  private:
-  sched::Policy& policy_;
+  sched::SchedulerHost host_;
+  std::vector<sched::Decision> out_;  // reused: no allocation per decision for the list
 };
 
 }  // namespace fbsched::sim
