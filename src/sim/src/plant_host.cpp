@@ -1,0 +1,135 @@
+#include "fbsched/sim/plant_host.hpp"
+
+#include <algorithm>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace fbsched::sim {
+
+PlantHost::PlantHost(const config::Scenario& sc) : sc_(sc), loops_(sc.loops.size()) {}
+
+PlantHost::Instance& PlantHost::instance(std::uint32_t executor_id) {
+  auto& in = instances_[executor_id];
+  if (!in.sim) {
+    in.sim = std::make_unique<PlantSim>(sc_);
+    in.requests.resize(loops_);
+    in.acts.resize(loops_);
+    in.applied.assign(loops_, 0);
+    in.published.assign(loops_, 0);
+    in.answered.assign(loops_, 0);
+  }
+  return in;
+}
+
+void PlantHost::add(std::uint32_t executor_id) {
+  (void)instance(executor_id);
+}
+
+void PlantHost::on_request(const SampleRequest& r) {
+  if (r.loop >= loops_)
+    throw std::invalid_argument("plant: sample request for loop " + std::to_string(r.loop) +
+                                " of " + std::to_string(loops_));
+  auto& in = instance(r.executor_id);
+  if (r.seq <= in.answered[r.loop]) return;  // answered already: a duplicate
+  auto& q = in.requests[r.loop];
+  // Requests nearly always come in order, so the search starts at the back.
+  auto at = std::find_if(q.rbegin(), q.rend(), [&](const SampleRequest& x) {
+              return x.seq <= r.seq;
+            }).base();
+  if (at != q.begin() && std::prev(at)->seq == r.seq) return;  // queued already
+  q.insert(at, r);
+}
+
+void PlantHost::on_actuation(const Actuation& a) {
+  if (a.loop >= loops_)
+    throw std::invalid_argument("plant: actuation for loop " + std::to_string(a.loop) + " of " +
+                                std::to_string(loops_));
+  auto& in = instance(a.executor_id);
+  if (a.seq <= in.applied[a.loop]) return;  // applied already: a duplicate
+  in.acts[a.loop].emplace(a.seq, a);
+}
+
+bool PlantHost::apply_until(Instance& in, std::size_t loop, std::uint64_t upto) {
+  auto& pending = in.acts[loop];
+  while (in.applied[loop] < upto) {
+    const auto it = pending.find(in.applied[loop] + 1);
+    if (it == pending.end()) return false;
+    in.sim->actuate(loop, it->second.t, it->second.u);
+    in.applied[loop] = it->first;
+    pending.erase(it);
+  }
+  return true;
+}
+
+void PlantHost::answer(std::vector<SampleAnswer>& out) {
+  for (auto& [e, in] : instances_)
+    for (std::size_t l = 0; l < loops_; ++l) {
+      auto& q = in.requests[l];
+      // The plant only moves forward: a request waits for every earlier one.
+      while (!q.empty() && q.front().seq == in.answered[l] + 1 &&
+             apply_until(in, l, q.front().actuation_seq)) {
+        const SampleRequest& r = q.front();
+        out.push_back({e, r.loop, r.seq, r.t, in.sim->sample(l, r.t)});
+        in.answered[l] = r.seq;
+        q.pop_front();
+      }
+    }
+}
+
+void PlantHost::end(std::uint32_t executor_id, Time t, bool finished) {
+  auto& in = instance(executor_id);
+  // The executor sent every actuation before its end, so all of them count.
+  for (std::size_t l = 0; l < loops_; ++l) {
+    const auto last = in.acts[l].empty() ? in.applied[l] : in.acts[l].rbegin()->first;
+    (void)apply_until(in, l, last);
+  }
+  if (finished) in.sim->finish(t);
+  in.ended = true;
+}
+
+bool PlantHost::ended(std::uint32_t executor_id) const {
+  const auto it = instances_.find(executor_id);
+  return it != instances_.end() && it->second.ended;
+}
+
+bool PlantHost::all_ended() const {
+  return !instances_.empty() && std::all_of(instances_.begin(), instances_.end(),
+                                            [](const auto& kv) { return kv.second.ended; });
+}
+
+void PlantHost::grid_blocks(std::size_t block, bool all, std::vector<GridBlock>& out) {
+  if (block == 0) throw std::invalid_argument("plant: grid blocks of 0 points");
+  for (auto& [e, in] : instances_)
+    for (std::size_t l = 0; l < loops_; ++l) {
+      const auto& rec = in.sim->recorded(l);
+      auto& done = in.published[l];
+      while (done < rec.size() && (all || in.ended || rec.size() - done >= block)) {
+        const std::size_t n = std::min(block, rec.size() - done);
+        out.push_back({e, static_cast<std::uint32_t>(l), done, in.sim->grid_period(),
+                       std::vector<double>(rec.begin() + static_cast<std::ptrdiff_t>(done),
+                                           rec.begin() + static_cast<std::ptrdiff_t>(done + n))});
+        done += n;
+      }
+    }
+}
+
+std::vector<std::size_t> PlantHost::published(std::uint32_t executor_id) const {
+  const auto it = instances_.find(executor_id);
+  return it == instances_.end() ? std::vector<std::size_t>(loops_, 0) : it->second.published;
+}
+
+void PlantHost::set_published(std::uint32_t executor_id, std::vector<std::size_t> published) {
+  if (published.size() != loops_)
+    throw std::invalid_argument("plant: published counts for " + std::to_string(published.size()) +
+                                " loops, not " + std::to_string(loops_));
+  instance(executor_id).published = std::move(published);
+}
+
+const PlantSim* PlantHost::plant(std::uint32_t executor_id) const {
+  const auto it = instances_.find(executor_id);
+  return it == instances_.end() ? nullptr : it->second.sim.get();
+}
+
+}  // namespace fbsched::sim
