@@ -3,7 +3,8 @@ add_library(fbsched_sim
   src/executor.cpp
   src/simulate.cpp
   src/local_scheduler.cpp
-  src/plant_host.cpp)
+  src/plant_host.cpp
+  src/trace.cpp)
 add_library(fbsched::sim ALIAS fbsched_sim)
 target_include_directories(fbsched_sim PUBLIC include)
 target_link_libraries(fbsched_sim PUBLIC fbsched::config fbsched::core fbsched::kernel fbsched::sched
