@@ -5,27 +5,25 @@
 # Run: fbsched-launch deploy/fleet-100.yaml [--dds-vendor cyclonedds] [--set duration=10]
 name: fleet-100
 vars:
-  policy: ffs
-  noise: "0.1"
-  duration: "10"
   scenarios: ${deployment_dir}/scenarios/paper.yaml,${deployment_dir}/scenarios/fleet-light.yaml,${deployment_dir}/scenarios/fleet-heavy.yaml
 vendor: cyclonedds   # Fast DDS misses a few decisions at this load: docs/realtime.md
 domain: 23
-scenario: scenarios/paper.yaml
+run:               # passed to every component: --scenario, --policy, --noise, --duration
+  scenario: scenarios/paper.yaml   # checked by the launcher; the executors cycle over ${scenarios}
+  policy: ffs
+  noise: 0.1
+  duration: 10
 out: results/fleet-100
 timeout: 120
 processes:
   - name: scheduler
     component: scheduler
     until: stop
-    args: [--scenario, "${scenario}", --policy, "${policy}", --noise, "${noise}"]
   - name: executors-a
     component: executor
-    args: [--mode, realtime, --scenario, "${scenario}", --scenarios, "${scenarios}", --policy, "${policy}",
-           --noise, "${noise}", --duration, "${duration}", --executors, "50", --executor-id, "1", --step, "0.002",
-           --out, "${out}/a"]
+    args: [--mode, realtime, --scenarios, "${scenarios}", --executors, "50", --executor-id, "1",
+           --step, "0.002", --out, "${out}/a"]
   - name: executors-b
     component: executor
-    args: [--mode, realtime, --scenario, "${scenario}", --scenarios, "${scenarios}", --policy, "${policy}",
-           --noise, "${noise}", --duration, "${duration}", --executors, "50", --executor-id, "51", --step, "0.002",
-           --out, "${out}/b"]
+    args: [--mode, realtime, --scenarios, "${scenarios}", --executors, "50", --executor-id, "51",
+           --step, "0.002", --out, "${out}/b"]

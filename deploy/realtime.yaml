@@ -6,32 +6,30 @@
 # measured difference. Run: fbsched-launch deploy/realtime.yaml [--dds-vendor cyclonedds]
 name: realtime
 vars:
-  policy: ffs
-  noise: "0.1"
-  seed: "1"
   speed: "1"
   rate: "1000"
   plant_qos: sample_realtime   # best-effort keep-last 1, 50 ms lifespan; or `lockstep` (reliable)
 vendor: fastdds
 domain: 22
-scenario: scenarios/paper.yaml
+run:                           # passed to every component: --scenario, --policy, --noise, --seed
+  scenario: scenarios/paper.yaml
+  policy: ffs
+  noise: 0.1
+  seed: 1
 out: results/realtime-${policy}
 summary: ${out}/summary.json
 timeout: 120
 processes:
   - name: logger
     component: logger
-    args: [--scenario, "${scenario}", --policy, "${policy}", --noise, "${noise}", --seed, "${seed}", --out, "${out}"]
+    args: [--out, "${out}"]
   - name: plant
     component: plant
-    args: [--scenario, "${scenario}", --policy, "${policy}", --noise, "${noise}", --seed, "${seed}",
-           --mode, realtime, --rate, "${rate}", --qos, "${plant_qos}"]
+    args: [--mode, realtime, --rate, "${rate}", --qos, "${plant_qos}"]
   - name: scheduler
     component: scheduler
     until: stop
-    args: [--scenario, "${scenario}", --policy, "${policy}", --noise, "${noise}", --seed, "${seed}"]
   - name: executor
     component: executor
-    args: [--scenario, "${scenario}", --policy, "${policy}", --noise, "${noise}", --seed, "${seed}",
-           --mode, realtime, --plant, dds, --plant-qos, "${plant_qos}", --speed, "${speed}", --step, "0.001",
+    args: [--mode, realtime, --plant, dds, --plant-qos, "${plant_qos}", --speed, "${speed}", --step, "0.001",
            --out, "${out}/executor"]

@@ -23,10 +23,11 @@ constexpr const char* kUsage = R"(usage: fbsched-launch DEPLOYMENT.yaml [options
   --out DIR         output directory (logs in DIR/logs), overrides the file
   --grace S         seconds between SIGTERM and SIGKILL when stopping (default 3)
   --timeout S       wall-clock limit of the whole run (overrides the file)
-  --set NAME=VALUE  replace a variable declared under the deployment's vars:
+  --set NAME=VALUE  replace a variable declared under the deployment's vars:,
+                    or a run parameter: policy, noise, seed, duration
   --quiet           print only errors and the final results table
   --dry-run         print the command lines and environments, start nothing
-exit status: 0 success, 1 the run failed or timed out, 2 bad usage or deployment,
+exit status: 0 success, 1 the run failed or timed out, 2 bad usage, deployment or scenario,
              128+N stopped by signal N (130 for Ctrl-C)
 )";
 
@@ -98,7 +99,8 @@ Cli parse_cli(const std::vector<std::string>& argv) {
     } else if (a == "--set") {
       const std::string v = value();
       const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0) throw UsageError("--set: expected NAME=VALUE, got '" + v + "'");
+      if (eq == std::string::npos || eq == 0)
+        throw UsageError("--set: expected NAME=VALUE, got '" + v + "'");
       cli.overrides.vars[v.substr(0, eq)] = v.substr(eq + 1);
     } else if (a == "--grace") {
       cli.supervisor.grace = parse_seconds(a, value(), true);
@@ -125,12 +127,17 @@ fs::path bin_dir(const char* argv0) {
   return fs::absolute(argv0).parent_path();
 }
 
-void print_dry_run(const launch::Deployment& d) {
+void print_dry_run(const launch::Deployment& d,
+                   const std::optional<fbsched::config::Scenario>& scenario) {
   std::cout << "# deployment " << d.name << " (" << d.source.string() << "): domain " << d.domain
             << ", out " << d.out.string();
   if (d.timeout) std::cout << ", timeout " << *d.timeout << " s";
   if (!d.summary.empty()) std::cout << ", summary " << d.summary.string();
   std::cout << "\n";
+  if (scenario)
+    std::cout << "# scenario " << scenario->name << " (" << d.scenario.string() << "): policy "
+              << scenario->scheduler.policy.name << ", noise " << scenario->utilisation_noise
+              << ", seed " << scenario->seed << ", duration " << scenario->duration << " s\n";
   for (const auto& p : d.processes) {
     std::cout << "# " << p.name << ": vendor " << p.vendor << ", until "
               << (p.until == launch::Until::Exit ? "exit" : "stop") << ", start_delay "
@@ -155,11 +162,13 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    // Step 1: read and check everything before anything starts.
+    // Step 1: read and check everything before anything starts: the deployment,
+    // then its scenario with the run parameters, as every component will read it.
     const launch::Deployment d =
         launch::load_deployment(cli.deployment, bin_dir(argv[0]), cli.overrides);
+    const std::optional<fbsched::config::Scenario> scenario = launch::load_run_scenario(d);
     if (cli.dry_run) {
-      print_dry_run(d);
+      print_dry_run(d, scenario);
       return 0;
     }
     // Step 2: run it to the end.

@@ -3,4 +3,4 @@
 add_library(fbsched_launch src/deployment.cpp src/status.cpp src/supervisor.cpp)
 add_library(fbsched::launch ALIAS fbsched_launch)
 target_include_directories(fbsched_launch PUBLIC include)
-target_link_libraries(fbsched_launch PUBLIC fbsched::config PRIVATE yaml-cpp fbsched::warnings)
+target_link_libraries(fbsched_launch PUBLIC fbsched::config PRIVATE fbsched::warnings)

@@ -45,7 +45,9 @@ add_library(fbsched_transport_core STATIC
 target_include_directories(fbsched_transport_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fbsched_transport_core PUBLIC fbsched::msg PRIVATE yaml-cpp fbsched::warnings)
+# QoS files are read through fbsched::yaml, the checked reader in src/config (no other
+# fbsched dependency, so the graph stays acyclic).
+target_link_libraries(fbsched_transport_core PUBLIC fbsched::msg PRIVATE fbsched::yaml fbsched::warnings)
 set_target_properties(fbsched_transport_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(FBSCHED_TRANSPORT_VENDORS "")

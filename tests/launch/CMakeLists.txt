@@ -3,12 +3,13 @@
 add_executable(fbsched-test-child test_child.cpp)
 target_link_libraries(fbsched-test-child PRIVATE fbsched::warnings)
 
-add_executable(launch_tests deployment_test.cpp status_test.cpp launcher_test.cpp)
+add_executable(launch_tests deployment_test.cpp status_test.cpp launcher_test.cpp run_test.cpp)
 target_link_libraries(launch_tests PRIVATE fbsched::launch GTest::gtest_main fbsched::warnings)
 add_dependencies(launch_tests fbsched-launch fbsched-test-child)
 target_compile_definitions(launch_tests PRIVATE
   FBSCHED_LAUNCH_EXE="$<TARGET_FILE:fbsched-launch>"
   FBSCHED_BIN_DIR="$<TARGET_FILE_DIR:fbsched-test-child>"
-  FBSCHED_LAUNCH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  FBSCHED_LAUNCH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  FBSCHED_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 # Each case starts and reaps its own processes; the timeout is a backstop for a hang.
 gtest_discover_tests(launch_tests PROPERTIES TIMEOUT 30 LABELS launch)

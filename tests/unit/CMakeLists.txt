@@ -13,3 +13,17 @@ target_link_libraries(fbsched_unit_tests PRIVATE fbsched::sim fbsched::config GT
 target_compile_definitions(fbsched_unit_tests PRIVATE FBSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(fbsched_unit_tests
   PROPERTIES ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS unit)
+
+# The checked-YAML reader and the files it serves (scenarios, QoS profiles), and the
+# compiled-in Table 2. Run without FBSCHED_DATA_DIR: nothing here may need a data path.
+set(_config_tests yaml_test.cpp)
+if(TARGET fbsched_transport_core)
+  list(APPEND _config_tests qos_yaml_test.cpp)
+endif()
+add_executable(fbsched_config_tests ${_config_tests})
+target_link_libraries(fbsched_config_tests PRIVATE fbsched::config GTest::gtest_main fbsched::warnings)
+if(TARGET fbsched_transport_core)
+  target_link_libraries(fbsched_config_tests PRIVATE fbsched_transport_core)
+endif()
+target_compile_definitions(fbsched_config_tests PRIVATE FBSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fbsched_config_tests TEST_PREFIX "config." PROPERTIES LABELS "unit;config")

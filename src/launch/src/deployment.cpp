@@ -1,12 +1,12 @@
 #include "fbsched/launch/deployment.hpp"
 
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <initializer_list>
 #include <set>
 #include <sstream>
 
@@ -20,15 +20,13 @@ const std::vector<std::string>& known_vendors() {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A node together with its dotted key path, for messages.
-struct At {
-  YAML::Node node;
-  std::string key;
-};
+using config::Node;
 
 // Ids DDS accepts with the default port mapping (both vendors).
 constexpr int kMaxDomain = 232;
+
+// The run parameters, in the order they are read and passed on.
+constexpr std::array<const char*, 4> kRunParameters{"policy", "noise", "seed", "duration"};
 
 bool is_word(const std::string& s) {
   if (s.empty() || s.front() == '.' || s.front() == '-') return false;
@@ -50,6 +48,10 @@ bool is_env_name(const std::string& s) {
   return true;
 }
 
+bool is_run_parameter(const std::string& s) {
+  return std::find(kRunParameters.begin(), kRunParameters.end(), s) != kRunParameters.end();
+}
+
 bool is_executable_file(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
@@ -65,196 +67,227 @@ fs::path absolute_normal(const fs::path& p) {
   return fs::absolute(p).lexically_normal();
 }
 
+template <class T>
+std::optional<T> parse_whole(const std::string& s) {
+  T v{};
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || p != s.data() + s.size() || s.empty()) return std::nullopt;
+  return v;
+}
+
+// The shortest text that reads back as the same double.
+std::string number_text(double v) {
+  std::array<char, 32> buf{};
+  const auto [p, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), p);
+}
+
 class Parser {
  public:
-  Parser(std::string file, fs::path base, fs::path bin, const Overrides& o)
-      : file_(std::move(file)), bin_(std::move(bin)), over_(o) {
+  Parser(fs::path base, fs::path bin, const Overrides& o) : bin_(std::move(bin)), over_(o) {
     d_.deployment_dir = absolute_normal(base);
   }
 
-  Deployment parse(const YAML::Node& root) {
-    const At top{root, ""};
-    if (!root.IsDefined() || root.IsNull())
-      fail(root, "", "empty deployment (expected a mapping with 'processes')");
-    expect_map(top,
-               {"name", "vars", "vendor", "domain", "scenario", "out", "summary", "timeout", "processes"});
+  Deployment parse(const Node& top) {
+    file_ = top.file();
+    if (top.is_null()) top.fail("empty deployment (expected a mapping with 'processes')");
+    top.expect_map({"name", "vars", "vendor", "domain", "scenario", "run", "out", "summary",
+                    "timeout", "processes"});
     d_.source = file_;
-    has_scenario_ = static_cast<bool>(root["scenario"]);
+    const Node run = top["run"];
+    if (run) run.expect_map({"scenario", "policy", "noise", "seed", "duration"});
+    if (run && top["scenario"])
+      run["scenario"].fail("give the scenario once: under run: or at top level, not both");
+    has_scenario_ = top["scenario"] || run["scenario"];
 
     // Variables become available in this order, so each field may use the ones before it.
-    if (const At a = child(top, "name"); a.node) {
-      d_.name = scalar(a);
+    if (const Node a = top["name"]) {
+      d_.name = a.text();
       if (!is_word(d_.name))
-        fail(a.node, a.key,
-             "'" + d_.name + "' is not a valid name (letters, digits, '_', '-', '.')");
+        a.fail("'" + d_.name + "' is not a valid name (letters, digits, '_', '-', '.')");
     } else {
       d_.name = fs::path(file_).stem().string();
     }
     vars_["name"] = d_.name;
     vars_["deployment_dir"] = d_.deployment_dir.string();
 
-    // User variables with defaults, e.g. the policy; --set NAME=VALUE replaces one.
+    // User variables with defaults; --set NAME=VALUE replaces one.
     std::set<std::string> declared;
-    if (const At a = child(top, "vars"); a.node) {
-      if (!a.node.IsMap()) fail(a.node, a.key, "expected a mapping of NAME: value");
-      for (const auto& kv : a.node) {
-        const std::string k = kv.first.as<std::string>();
-        const At v{kv.second, join(a.key, k)};
-        if (!is_word(k)) fail(kv.first, v.key, "'" + k + "' is not a valid variable name");
+    if (const Node a = top["vars"]) {
+      if (!a.is_map()) a.fail("expected a mapping of NAME: value");
+      for (const auto& [k, key, value] : a.entries()) {
+        if (!is_word(k)) key.fail("'" + k + "' is not a valid variable name");
         if (vars_.count(k) || k == "domain" || k == "scenario" || k == "out")
-          fail(kv.first, v.key, "'" + k + "' is a built-in variable");
-        vars_[k] = subst(v, scalar(v));
+          key.fail("'" + k + "' is a built-in variable");
+        if (run && is_run_parameter(k))
+          key.fail("'" + k + "' is a run parameter: give it once, as run." + k);
+        vars_[k] = subst(value, value.text());
         declared.insert(k);
       }
     }
     for (const auto& [k, v] : over_.vars) {
+      if (run && is_run_parameter(k)) continue;  // read with the run parameters below
       if (!declared.count(k))
-        throw ConfigError(file_, 0, 0, "vars",
-                          "--set " + k + ": the deployment declares no variable '" + k + "' under vars:");
+        throw ConfigError(
+            file_, 0, 0, "vars",
+            "--set " + k + ": the deployment declares no variable '" + k +
+                "' under vars:" + (is_run_parameter(k) ? " and has no run: block" : ""));
       vars_[k] = v;
     }
 
-    if (const At a = child(top, "vendor"); a.node) d_.vendor = vendor(a);
-    if (const At a = child(top, "domain"); a.node) d_.domain = domain(a);
+    if (const Node a = top["vendor"]) d_.vendor = vendor(a);
+    if (const Node a = top["domain"]) d_.domain = static_cast<int>(domain(a));
     if (over_.domain) d_.domain = *over_.domain;
     vars_["domain"] = std::to_string(d_.domain);
 
-    if (const At a = child(top, "scenario"); a.node) {
-      d_.scenario = absolute_normal(d_.deployment_dir / subst(a, scalar(a)));
+    if (const Node a = run ? run["scenario"] : top["scenario"]) {
+      d_.scenario = absolute_normal(d_.deployment_dir / subst(a, a.text()));
       std::error_code ec;
       if (!fs::is_regular_file(d_.scenario, ec))
-        fail(a.node, a.key, "scenario file " + d_.scenario.string() + " not found");
+        a.fail("scenario file " + d_.scenario.string() + " not found");
       vars_["scenario"] = d_.scenario.string();
+    } else if (run) {
+      run.fail("names no scenario (run.scenario: the scenario file)");
+    }
+    if (run) {
+      d_.run.emplace();
+      for (const char* k : kRunParameters) run_parameter(run[k], k);
     }
 
     {
-      const At a = child(top, "out");
+      const Node a = top["out"];
       // The file's value is still checked when --out replaces it, so a bad file fails everywhere.
-      const fs::path from_file =
-          a.node ? fs::path(subst(a, scalar(a))) : fs::path("results") / d_.name;
-      if (a.node && from_file.empty()) fail(a.node, a.key, "must not be empty");
+      const fs::path from_file = a ? fs::path(subst(a, a.text())) : fs::path("results") / d_.name;
+      if (a && from_file.empty()) a.fail("must not be empty");
       d_.out = absolute_normal(over_.out ? *over_.out : from_file);
       vars_["out"] = d_.out.string();
     }
 
-    if (const At a = child(top, "summary"); a.node) {
-      const std::string s = subst(a, scalar(a));
-      if (s.empty()) fail(a.node, a.key, "must not be empty");
+    if (const Node a = top["summary"]) {
+      const std::string s = subst(a, a.text());
+      if (s.empty()) a.fail("must not be empty");
       d_.summary = absolute_normal(s);
     }
 
-    if (const At a = child(top, "timeout"); a.node) {
-      const double t = number(a);
-      if (!(t > 0.0)) fail(a.node, a.key, "must be > 0 seconds");
-      d_.timeout = t;
-    }
+    if (const Node a = top["timeout"]) d_.timeout = a.number(positive, "must be > 0 seconds");
     if (over_.timeout) d_.timeout = *over_.timeout;
 
-    const At procs = child(top, "processes");
-    if (!procs.node) fail(root, "processes", "missing key (a list of processes to start)");
-    if (!procs.node.IsSequence()) fail(procs.node, procs.key, "expected a list of processes");
-    if (procs.node.size() == 0) fail(procs.node, procs.key, "must list at least one process");
+    const Node procs = top["processes"].require("missing key (a list of processes to start)");
+    if (!procs.is_sequence()) procs.fail("expected a list of processes");
+    if (procs.size() == 0) procs.fail("must list at least one process");
     std::set<std::string> names;
-    for (std::size_t i = 0; i < procs.node.size(); ++i) {
-      const At p{procs.node[i], procs.key + "[" + std::to_string(i) + "]"};
+    for (const Node& p : procs.items()) {
       ProcessSpec spec = process(p);
-      if (!names.insert(spec.name).second) {
-        const At n = child(p, "name");
-        fail(n.node, n.key, "duplicate process name '" + spec.name + "'");
-      }
+      if (!names.insert(spec.name).second)
+        p["name"].fail("duplicate process name '" + spec.name + "'");
       d_.processes.push_back(std::move(spec));
     }
     return std::move(d_);
   }
 
  private:
-  ProcessSpec process(const At& p) {
-    expect_map(p, {"name", "component", "command", "args", "vendor", "env", "until", "start_delay",
-                   "fbsched_args"});
+  static bool positive(double v) { return v > 0.0; }
+
+  // policy, noise, seed or duration: from --set, else from the file; checked here so
+  // that a bad value fails before anything starts, then ${name} and passed to every component.
+  void run_parameter(const Node& a, const std::string& key) {
+    std::string text;
+    const auto set = over_.vars.find(key);
+    if (set != over_.vars.end())
+      text = set->second;
+    else if (a)
+      text = subst(a, a.text());
+    else
+      return;
+    const auto bad = [&](const std::string& msg) {
+      if (set != over_.vars.end())
+        throw ConfigError(file_, 0, 0, key, "--set " + key + "=" + text + ": " + msg);
+      a.fail(msg);
+    };
+    RunParameters& r = *d_.run;
+    if (key == "policy") {
+      if (!is_word(text)) bad("'" + text + "' is not a valid policy name");
+      r.policy = text;
+    } else if (key == "seed") {
+      r.seed = parse_whole<std::uint64_t>(text);
+      if (!r.seed) bad("expected an integer >= 0, got '" + text + "'");
+    } else {
+      const auto v = parse_whole<double>(text);
+      if (!v || !std::isfinite(*v)) bad("expected a number, got '" + text + "'");
+      if (key == "noise") {
+        if (!(*v >= 0.0 && *v <= 1.0)) bad("utilisation noise r must be in [0, 1]");
+        r.noise = v;
+      } else {
+        if (!(*v >= 1e-3 && *v <= 1e6)) bad("must be in [0.001, 1e6] seconds");
+        r.duration = v;
+      }
+    }
+    vars_[key] = text;
+  }
+
+  ProcessSpec process(const Node& p) {
+    p.expect_map({"name", "component", "command", "args", "vendor", "env", "until", "start_delay",
+                  "fbsched_args", "run_args"});
     ProcessSpec s;
-    s.line = p.node.Mark().line + 1;
+    s.line = p.line();
 
-    const At name = child(p, "name");
-    if (!name.node) fail(p.node, name.key, "missing key");
-    s.name = scalar(name);
+    const Node name = p["name"].require("missing key");
+    s.name = name.text();
     if (!is_word(s.name))
-      fail(name.node, name.key,
-           "'" + s.name + "' is not a valid process name (letters, digits, '_', '-', '.')");
+      name.fail("'" + s.name + "' is not a valid process name (letters, digits, '_', '-', '.')");
 
-    const At comp = child(p, "component");
-    const At cmd = child(p, "command");
-    if (comp.node && cmd.node)
-      fail(cmd.node, cmd.key, "give either 'component' or 'command', not both");
-    if (!comp.node && !cmd.node) fail(p.node, p.key, "missing key 'component' (or 'command')");
-    if (comp.node) {
-      s.component = scalar(comp);
-      if (!is_word(s.component))
-        fail(comp.node, comp.key, "'" + s.component + "' is not a valid component name");
+    const Node comp = p["component"];
+    const Node cmd = p["command"];
+    if (comp && cmd) cmd.fail("give either 'component' or 'command', not both");
+    if (!comp && !cmd) p.fail("missing key 'component' (or 'command')");
+    if (comp) {
+      s.component = comp.text();
+      if (!is_word(s.component)) comp.fail("'" + s.component + "' is not a valid component name");
       const fs::path exe = bin_ / ("fbsched-" + s.component);
       if (!is_executable_file(exe))
-        fail(comp.node, comp.key,
-             "component '" + s.component + "': executable " + exe.string() + " not found");
+        comp.fail("component '" + s.component + "': executable " + exe.string() + " not found");
       s.executable = exe.string();
       s.fbsched_args = true;
     } else {
       const std::vector<std::string> words = list(cmd);
-      if (words.empty()) fail(cmd.node, cmd.key, "must name the program to run");
-      s.executable = resolve_command(At{cmd.node[0], cmd.key + "[0]"}, words.front());
+      if (words.empty()) cmd.fail("must name the program to run");
+      s.executable = resolve_command(cmd[0], words.front());
       s.args.assign(words.begin() + 1, words.end());
       s.fbsched_args = false;
     }
 
-    if (const At a = child(p, "args"); a.node) {
+    if (const Node a = p["args"]) {
       const auto more = list(a);
       s.args.insert(s.args.end(), more.begin(), more.end());
     }
 
     s.vendor = d_.vendor;
-    if (const At a = child(p, "vendor"); a.node) s.vendor = vendor(a);
+    if (const Node a = p["vendor"]) s.vendor = vendor(a);
     if (over_.vendor) s.vendor = *over_.vendor;
 
-    if (const At a = child(p, "env"); a.node) {
-      if (!a.node.IsMap()) fail(a.node, a.key, "expected a mapping of NAME: value");
-      check_unique_keys(a);
-      for (const auto& kv : a.node) {
-        const At k{kv.first, a.key + "." + kv.first.as<std::string>()};
-        const std::string var = kv.first.as<std::string>();
-        if (!is_env_name(var))
-          fail(kv.first, k.key, "'" + var + "' is not a valid environment variable name");
-        s.env[var] = subst(At{kv.second, k.key}, scalar(At{kv.second, k.key}));
+    if (const Node a = p["env"]) {
+      if (!a.is_map()) a.fail("expected a mapping of NAME: value");
+      for (const auto& [var, key, value] : a.entries()) {
+        if (!is_env_name(var)) key.fail("'" + var + "' is not a valid environment variable name");
+        s.env[var] = subst(value, value.text());
       }
     }
 
-    if (const At a = child(p, "until"); a.node) {
-      const std::string u = scalar(a);
-      if (u == "exit") {
-        s.until = Until::Exit;
-      } else if (u == "stop") {
-        s.until = Until::Stop;
-      } else {
-        fail(a.node, a.key, "'" + u + "' is not one of: exit, stop");
-      }
-    }
-
-    if (const At a = child(p, "start_delay"); a.node) {
-      s.start_delay = number(a);
-      if (!(s.start_delay >= 0.0)) fail(a.node, a.key, "must be >= 0 seconds");
-    }
-
-    if (const At a = child(p, "fbsched_args"); a.node) {
-      if (!a.node.IsScalar()) fail(a.node, a.key, "expected true or false");
-      bool b = false;
-      if (!YAML::convert<bool>::decode(a.node, b)) fail(a.node, a.key, "expected true or false");
-      s.fbsched_args = b;
-    }
+    if (const Node a = p["until"])
+      s.until = a.choice<Until>({{"exit", Until::Exit}, {"stop", Until::Stop}});
+    if (const Node a = p["start_delay"])
+      s.start_delay = a.number([](double v) { return v >= 0.0; }, "must be >= 0 seconds");
+    if (const Node a = p["fbsched_args"]) s.fbsched_args = a.boolean();
+    s.run_args = s.fbsched_args;
+    if (const Node a = p["run_args"]) s.run_args = a.boolean();
     return s;
   }
 
-  std::string resolve_command(const At& a, const std::string& word) const {
+  std::string resolve_command(const Node& a, const std::string& word) const {
     if (word.find('/') != std::string::npos) {
       const fs::path exe = absolute_normal(d_.deployment_dir / word);
       if (!is_executable_file(exe))
-        fail(a.node, a.key, "command " + exe.string() + " not found or not executable");
+        a.fail("command " + exe.string() + " not found or not executable");
       return exe.string();
     }
     // A bare name is looked up on PATH now, so a typo fails before anything starts.
@@ -263,50 +296,30 @@ class Parser {
     for (std::string dir; std::getline(dirs, dir, ':');) {
       if (!dir.empty() && is_executable_file(fs::path(dir) / word)) return word;
     }
-    fail(a.node, a.key, "command '" + word + "' not found on PATH");
+    a.fail("command '" + word + "' not found on PATH");
   }
 
-  std::string vendor(const At& a) const {
-    const std::string v = scalar(a);
+  static std::string vendor(const Node& a) {
+    const std::string v = a.text();
     for (const auto& k : known_vendors())
       if (k == v) return v;
-    fail(a.node, a.key,
-         "unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");
+    a.fail("unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");
   }
 
-  int domain(const At& a) const {
-    int v = 0;
-    if (!a.node.IsScalar() || !YAML::convert<int>::decode(a.node, v))
-      fail(a.node, a.key, "expected an integer");
-    if (v < 0 || v > kMaxDomain)
-      fail(a.node, a.key, "must lie in 0.." + std::to_string(kMaxDomain));
+  static std::int64_t domain(const Node& a) {
+    const std::int64_t v = a.integer();
+    if (v < 0 || v > kMaxDomain) a.fail("must lie in 0.." + std::to_string(kMaxDomain));
     return v;
   }
 
-  double number(const At& a) const {
-    double v = 0.0;
-    if (!a.node.IsScalar() || !YAML::convert<double>::decode(a.node, v) || !std::isfinite(v))
-      fail(a.node, a.key, "expected a number");
-    return v;
-  }
-
-  std::string scalar(const At& a) const {
-    if (!a.node.IsScalar()) fail(a.node, a.key, "expected a string");
-    return a.node.as<std::string>();
-  }
-
-  std::vector<std::string> list(const At& a) const {
-    if (!a.node.IsSequence()) fail(a.node, a.key, "expected a list of strings");
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < a.node.size(); ++i) {
-      const At e{a.node[i], a.key + "[" + std::to_string(i) + "]"};
-      out.push_back(subst(e, scalar(e)));
-    }
+  std::vector<std::string> list(const Node& a) const {
+    std::vector<std::string> out = a.texts();
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = subst(a[i], out[i]);
     return out;
   }
 
   // ${var} -> value; $${ -> literal ${. Unknown or not-yet-defined variables are errors.
-  std::string subst(const At& a, const std::string& s) const {
+  std::string subst(const Node& a, const std::string& s) const {
     std::string out;
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (s.compare(i, 3, "$${") == 0) {
@@ -319,63 +332,25 @@ class Parser {
         continue;
       }
       const std::size_t end = s.find('}', i + 2);
-      if (end == std::string::npos) fail(a.node, a.key, "unterminated '${' in '" + s + "'");
+      if (end == std::string::npos) a.fail("unterminated '${' in '" + s + "'");
       const std::string var = s.substr(i + 2, end - i - 2);
       const auto it = vars_.find(var);
       if (it == vars_.end()) {
         static const std::set<std::string> all{"name", "deployment_dir", "domain", "scenario",
                                                "out"};
         if (var == "scenario" && !has_scenario_)
-          fail(a.node, a.key, "${scenario} is used but the deployment names no 'scenario'");
-        if (all.count(var))
-          fail(a.node, a.key,
-               "${" + var + "} is not available here (it is defined after this key)");
-        fail(a.node, a.key,
-             "unknown variable ${" + var +
-                 "} (known: ${name}, ${deployment_dir}, ${domain}, ${scenario}, ${out} and those under vars:)");
+          a.fail("${scenario} is used but the deployment names no 'scenario'");
+        if (all.count(var) || is_run_parameter(var))
+          a.fail("${" + var +
+                 "} is not available here (it is defined after this key, or not at all)");
+        a.fail("unknown variable ${" + var +
+               "} (known: ${name}, ${deployment_dir}, ${domain}, ${scenario}, ${policy}, "
+               "${noise}, ${seed}, ${duration}, ${out} and those under vars:)");
       }
       out += it->second;
       i = end;
     }
     return out;
-  }
-
-  void check_unique_keys(const At& a) const {
-    std::set<std::string> seen;
-    for (const auto& kv : a.node) {
-      const std::string k = kv.first.as<std::string>();
-      if (!seen.insert(k).second) fail(kv.first, join(a.key, k), "duplicate key");
-    }
-  }
-
-  void expect_map(const At& a, std::initializer_list<const char*> allowed) const {
-    if (!a.node.IsMap()) fail(a.node, a.key, "expected a mapping");
-    check_unique_keys(a);
-    for (const auto& kv : a.node) {
-      const auto name = kv.first.as<std::string>();
-      bool ok = false;
-      for (const char* k : allowed) ok = ok || name == k;
-      if (!ok) {
-        std::string known;
-        for (const char* k : allowed) known += (known.empty() ? "" : ", ") + std::string(k);
-        fail(kv.first, join(a.key, name), "unknown key (allowed: " + known + ")");
-      }
-    }
-  }
-
-  static std::string join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
-
-  [[nodiscard]] static At child(const At& a, const char* name) {
-    return {a.node[name], join(a.key, name)};
-  }
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
-                         const std::string& msg) const {
-    const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
-    const bool known = m.line >= 0;
-    throw ConfigError(file_, known ? m.line + 1 : 0, known ? m.column + 1 : 0, key, msg);
   }
 
   std::string file_;
@@ -391,37 +366,66 @@ class Parser {
 Deployment parse_deployment(const std::string& yaml, const std::string& name,
                             const fs::path& base_dir, const fs::path& bin_dir,
                             const Overrides& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name, e.mark.line + 1, e.mark.column + 1, "", "malformed YAML: " + e.msg);
-  }
-  try {
-    return Parser(name, base_dir, bin_dir, overrides).parse(root);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(name, e.mark.line + 1, e.mark.column + 1, "", e.msg);
-  }
+  return Parser(base_dir, bin_dir, overrides).parse(config::parse_yaml(yaml, name));
 }
 
 Deployment load_deployment(const fs::path& file, const fs::path& bin_dir,
                            const Overrides& overrides) {
-  std::ifstream in(file);
-  if (!in)
-    throw ConfigError(file.string(), 0, 0, "",
-                      "cannot open deployment file (no such file or unreadable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
   const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-  return parse_deployment(ss.str(), file.string(), dir, bin_dir, overrides);
+  return Parser(dir, bin_dir, overrides).parse(config::load_yaml(file, "deployment file"));
+}
+
+std::optional<config::Scenario> load_run_scenario(const Deployment& d) {
+  if (d.scenario.empty()) return std::nullopt;
+  config::Scenario sc = config::load_scenario(d.scenario);
+  if (!d.run) return sc;
+  // The same overrides every component applies to the same file.
+  const RunParameters& r = *d.run;
+  if (r.policy) sc.scheduler.policy.name = *r.policy;
+  if (r.noise) sc.utilisation_noise = *r.noise;
+  if (r.seed) sc.seed = *r.seed;
+  if (r.duration) {
+    if (*r.duration < sc.sample_period)
+      throw ConfigError(d.source.string(), 0, 0, "run.duration",
+                        number_text(*r.duration) +
+                            " s is shorter than the scenario's metrics.sample_period (" +
+                            number_text(sc.sample_period) + " s)");
+    sc.duration = *r.duration;
+  }
+  return sc;
+}
+
+std::vector<std::string> run_arguments(const Deployment& d) {
+  if (!d.run) return {};
+  std::vector<std::string> out;
+  const auto add = [&](const char* option, const std::string& value) {
+    out.insert(out.end(), {option, value});
+  };
+  const RunParameters& r = *d.run;
+  add("--scenario", d.scenario.string());
+  if (r.policy) add("--policy", *r.policy);
+  if (r.noise) add("--noise", number_text(*r.noise));
+  if (r.seed) add("--seed", std::to_string(*r.seed));
+  if (r.duration) add("--duration", number_text(*r.duration));
+  return out;
 }
 
 std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p) {
   std::vector<std::string> argv{p.executable};
   argv.insert(argv.end(), p.args.begin(), p.args.end());
+  if (p.run_args) {
+    // The run parameters, except those the process's own args already give.
+    const std::vector<std::string> run = run_arguments(d);
+    for (std::size_t i = 0; i + 1 < run.size(); i += 2) {
+      const bool own = std::any_of(p.args.begin(), p.args.end(), [&](const std::string& a) {
+        return a == run[i] || a.rfind(run[i] + "=", 0) == 0;
+      });
+      if (!own) argv.insert(argv.end(), {run[i], run[i + 1]});
+    }
+  }
   if (p.fbsched_args) {
-    argv.insert(argv.end(),
-                {"--dds-vendor", p.vendor, "--dds-domain", std::to_string(d.domain), "--id", p.name});
+    argv.insert(argv.end(), {"--dds-vendor", p.vendor, "--dds-domain", std::to_string(d.domain),
+                             "--id", p.name});
   }
   return argv;
 }

@@ -1,15 +1,11 @@
+#include <charconv>
+#include <fbsched/config/yaml.hpp>
 #include <fbsched/transport/error.hpp>
 #include <fbsched/transport/qos.hpp>
+#include <limits>
+#include <stdexcept>
 
 #include "embedded.hpp"
-
-#include <yaml-cpp/yaml.h>
-
-#include <charconv>
-#include <fstream>
-#include <set>
-#include <sstream>
-#include <stdexcept>
 
 namespace fbsched::transport {
 
@@ -24,170 +20,124 @@ Duration parse_duration(std::string_view text) {
   }
   const std::string_view unit(ptr, static_cast<std::size_t>(end - ptr));
   double scale = 0.0;
-  if (unit == "ns") scale = 1.0;
-  else if (unit == "us") scale = 1e3;
-  else if (unit == "ms") scale = 1e6;
-  else if (unit == "s") scale = 1e9;
-  else throw std::invalid_argument("bad duration unit in '" + std::string(text) +
-                                   "' (expected ns, us, ms or s)");
+  if (unit == "ns")
+    scale = 1.0;
+  else if (unit == "us")
+    scale = 1e3;
+  else if (unit == "ms")
+    scale = 1e6;
+  else if (unit == "s")
+    scale = 1e9;
+  else
+    throw std::invalid_argument("bad duration unit in '" + std::string(text) +
+                                "' (expected ns, us, ms or s)");
   return Duration(static_cast<Duration::rep>(value * scale));
 }
 
 namespace {
 
-class Parser {
- public:
-  explicit Parser(std::string origin) : origin_(std::move(origin)) {}
+using config::Node;
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
-    std::ostringstream os;
-    os << origin_;
-    if (node.Mark().line >= 0) os << ':' << node.Mark().line + 1;
-    os << ": " << key << ": " << what;
-    throw TransportError(os.str());
+Duration duration(const Node& n) {
+  try {
+    return parse_duration(n.text());
+  } catch (const std::invalid_argument& e) {
+    n.fail(e.what());
   }
+}
 
-  std::string scalar(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected a scalar");
-    return node.Scalar();
+std::int32_t integer(const Node& n, std::int32_t min) {
+  return static_cast<std::int32_t>(n.integer(min, std::numeric_limits<std::int32_t>::max()));
+}
+
+QosProfile read_profile(const std::string& name, const Node& node) {
+  node.expect_map({"reliability", "durability", "history", "deadline", "liveliness", "lifespan",
+                   "ownership", "max_blocking"});
+  constexpr std::string_view unknown = "unknown value";
+  QosProfile q;
+  q.name = name;
+  if (const Node n = node["reliability"])
+    q.reliability = n.choice<Reliability>(
+        {{"reliable", Reliability::reliable}, {"best_effort", Reliability::best_effort}}, unknown);
+  if (const Node n = node["durability"])
+    q.durability = n.choice<Durability>(
+        {{"volatile", Durability::volatile_}, {"transient_local", Durability::transient_local}},
+        unknown);
+  if (const Node h = node["history"]) {
+    h.expect_map({"kind", "depth"});
+    if (const Node n = h["kind"])
+      q.history = n.choice<History>(
+          {{"keep_last", History::keep_last}, {"keep_all", History::keep_all}}, unknown);
+    if (const Node n = h["depth"]) q.depth = integer(n, 1);
   }
-
-  template <class Enum>
-  Enum choose(const YAML::Node& node, const std::string& key,
-              std::initializer_list<std::pair<const char*, Enum>> options) const {
-    const std::string value = scalar(node, key);
-    std::string names;
-    for (const auto& [name, e] : options) {
-      if (value == name) return e;
-      names += (names.empty() ? "" : ", ") + std::string(name);
-    }
-    fail(node, key, "unknown value '" + value + "' (expected one of: " + names + ")");
+  if (const Node n = node["deadline"]) q.deadline = duration(n);
+  if (const Node l = node["liveliness"]) {
+    l.expect_map({"kind", "lease"});
+    if (const Node n = l["kind"])
+      q.liveliness =
+          n.choice<Liveliness>({{"automatic", Liveliness::automatic},
+                                {"manual_by_participant", Liveliness::manual_by_participant},
+                                {"manual_by_topic", Liveliness::manual_by_topic}},
+                               unknown);
+    if (const Node n = l["lease"]) q.liveliness_lease = duration(n);
   }
-
-  Duration duration(const YAML::Node& node, const std::string& key) const {
-    try {
-      return parse_duration(scalar(node, key));
-    } catch (const std::invalid_argument& e) {
-      fail(node, key, e.what());
-    }
+  if (const Node n = node["lifespan"]) q.lifespan = duration(n);
+  if (const Node o = node["ownership"]) {
+    o.expect_map({"kind", "strength"});
+    if (const Node n = o["kind"])
+      q.ownership = n.choice<Ownership>(
+          {{"shared", Ownership::shared}, {"exclusive", Ownership::exclusive}}, unknown);
+    if (const Node n = o["strength"]) q.ownership_strength = integer(n, 0);
   }
+  if (const Node n = node["max_blocking"]) q.max_blocking = duration(n);
+  return q;
+}
 
-  std::int32_t integer(const YAML::Node& node, const std::string& key, std::int32_t min) const {
-    const std::string text = scalar(node, key);
-    std::int32_t value = 0;
-    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || ptr != text.data() + text.size() || value < min) {
-      fail(node, key, "expected an integer >= " + std::to_string(min) + ", got '" + text + "'");
-    }
-    return value;
-  }
-
-  void only_keys(const YAML::Node& map, const std::string& where,
-                 std::initializer_list<const char*> allowed) const {
-    if (!map.IsMap()) fail(map, where, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.Scalar();
-      bool ok = false;
-      std::string names;
-      for (const char* a : allowed) {
-        ok = ok || k == a;
-        names += (names.empty() ? "" : ", ") + std::string(a);
-      }
-      if (!ok) fail(kv.first, where + "." + k, "unknown key (expected one of: " + names + ")");
-    }
-  }
-
-  QosProfile profile(const std::string& name, const YAML::Node& node) const {
-    const std::string at = "profiles." + name;
-    only_keys(node, at, {"reliability", "durability", "history", "deadline", "liveliness",
-                         "lifespan", "ownership", "max_blocking"});
-    QosProfile q;
-    q.name = name;
-    if (auto n = node["reliability"]) {
-      q.reliability = choose<Reliability>(n, at + ".reliability",
-                                          {{"reliable", Reliability::reliable},
-                                           {"best_effort", Reliability::best_effort}});
-    }
-    if (auto n = node["durability"]) {
-      q.durability = choose<Durability>(n, at + ".durability",
-                                        {{"volatile", Durability::volatile_},
-                                         {"transient_local", Durability::transient_local}});
-    }
-    if (auto h = node["history"]) {
-      only_keys(h, at + ".history", {"kind", "depth"});
-      if (auto n = h["kind"]) {
-        q.history = choose<History>(n, at + ".history.kind",
-                                    {{"keep_last", History::keep_last}, {"keep_all", History::keep_all}});
-      }
-      if (auto n = h["depth"]) q.depth = integer(n, at + ".history.depth", 1);
-    }
-    if (auto n = node["deadline"]) q.deadline = duration(n, at + ".deadline");
-    if (auto l = node["liveliness"]) {
-      only_keys(l, at + ".liveliness", {"kind", "lease"});
-      if (auto n = l["kind"]) {
-        q.liveliness = choose<Liveliness>(
-            n, at + ".liveliness.kind",
-            {{"automatic", Liveliness::automatic},
-             {"manual_by_participant", Liveliness::manual_by_participant},
-             {"manual_by_topic", Liveliness::manual_by_topic}});
-      }
-      if (auto n = l["lease"]) q.liveliness_lease = duration(n, at + ".liveliness.lease");
-    }
-    if (auto n = node["lifespan"]) q.lifespan = duration(n, at + ".lifespan");
-    if (auto o = node["ownership"]) {
-      only_keys(o, at + ".ownership", {"kind", "strength"});
-      if (auto n = o["kind"]) {
-        q.ownership = choose<Ownership>(n, at + ".ownership.kind",
-                                        {{"shared", Ownership::shared}, {"exclusive", Ownership::exclusive}});
-      }
-      if (auto n = o["strength"]) q.ownership_strength = integer(n, at + ".ownership.strength", 0);
-    }
-    if (auto n = node["max_blocking"]) q.max_blocking = duration(n, at + ".max_blocking");
-    return q;
-  }
-
- private:
-  std::string origin_;
-};
+// The transport's one error type, worded as before: "origin:line: key: message".
+TransportError transport_error(const config::ConfigError& e) {
+  std::string s = e.file();
+  if (e.line() > 0) s += ":" + std::to_string(e.line());
+  s += ": ";
+  if (!e.key().empty()) s += e.key() + ": ";
+  return TransportError(s + e.message());
+}
 
 }  // namespace
 
-std::shared_ptr<const QosLibrary> QosLibrary::parse(std::string_view yaml, const std::string& origin) {
-  Parser p(origin);
-  YAML::Node root;
+std::shared_ptr<const QosLibrary> QosLibrary::parse(std::string_view yaml,
+                                                    const std::string& origin) {
   try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw TransportError(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    return from(config::parse_yaml(yaml, origin));
+  } catch (const config::ConfigError& e) {
+    throw transport_error(e);
   }
-  p.only_keys(root, "(top level)", {"profiles", "topics"});
-  auto lib = std::make_shared<QosLibrary>();
-  const YAML::Node profiles = root["profiles"];
-  if (!profiles || !profiles.IsMap()) p.fail(root, "profiles", "missing or not a mapping");
-  for (const auto& kv : profiles) {
-    const std::string name = kv.first.Scalar();
-    lib->profiles_.emplace(name, p.profile(name, kv.second));
-  }
-  if (const YAML::Node topics = root["topics"]) {
-    if (!topics.IsMap()) p.fail(topics, "topics", "expected a mapping of topic: profile");
-    for (const auto& kv : topics) {
-      const std::string topic = kv.first.Scalar();
-      const std::string profile = p.scalar(kv.second, "topics." + topic);
-      if (lib->profiles_.find(profile) == lib->profiles_.end()) {
-        p.fail(kv.second, "topics." + topic, "unknown QoS profile '" + profile + "'");
-      }
-      lib->topics_.emplace(topic, profile);
-    }
-  }
-  return lib;
 }
 
 std::shared_ptr<const QosLibrary> QosLibrary::load_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw TransportError("cannot read QoS file '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path);
+  try {
+    return from(config::load_yaml(path, "QoS file"));
+  } catch (const config::ConfigError& e) {
+    throw transport_error(e);
+  }
+}
+
+std::shared_ptr<const QosLibrary> QosLibrary::from(const config::Node& root) {
+  root.expect_map({"profiles", "topics"});
+  auto lib = std::make_shared<QosLibrary>();
+  const Node profiles = root["profiles"];
+  if (!profiles.is_map()) profiles.fail("missing or not a mapping");
+  for (const auto& [name, key, value] : profiles.entries())
+    lib->profiles_.emplace(name, read_profile(name, value));
+  if (const Node topics = root["topics"]) {
+    if (!topics.is_map()) topics.fail("expected a mapping of topic: profile");
+    for (const auto& [topic, key, value] : topics.entries()) {
+      const std::string name = value.text();
+      if (lib->profiles_.find(name) == lib->profiles_.end())
+        value.fail("unknown QoS profile '" + name + "'");
+      lib->topics_.emplace(topic, name);
+    }
+  }
+  return lib;
 }
 
 std::shared_ptr<const QosLibrary> QosLibrary::builtin() {
@@ -201,7 +151,8 @@ const QosProfile& QosLibrary::profile(std::string_view name) const {
   if (it == profiles_.end()) {
     std::string names;
     for (const auto& n : profile_names()) names += (names.empty() ? "" : ", ") + n;
-    throw TransportError("unknown QoS profile '" + std::string(name) + "' (available: " + names + ")");
+    throw TransportError("unknown QoS profile '" + std::string(name) + "' (available: " + names +
+                         ")");
   }
   return it->second;
 }

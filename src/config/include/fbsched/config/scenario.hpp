@@ -4,11 +4,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "fbsched/config/yaml.hpp"  // ConfigError
 #include "fbsched/core/exec_time.hpp"
 #include "fbsched/core/lti.hpp"
 #include "fbsched/core/pid.hpp"
@@ -17,19 +17,6 @@
 #include "fbsched/sched/policy.hpp"
 
 namespace fbsched::config {
-
-/// A configuration error with where it happened: "file:line:col: key: message".
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(std::string file, int line, int column, std::string key, std::string message);
-  [[nodiscard]] const std::string& file() const noexcept { return file_; }
-  [[nodiscard]] int line() const noexcept { return line_; }
-  [[nodiscard]] const std::string& key() const noexcept { return key_; }
-
- private:
-  std::string file_, key_;
-  int line_;
-};
 
 struct LoopSpec {
   /// Loop name, e.g. "x"; used in trace column names.

@@ -4,13 +4,14 @@
 // unless the whole file is right. No DDS here: the vendor is only a word that
 // is passed on to each component's command line.
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "fbsched/config/scenario.hpp"  // ConfigError: "file:line:col: key: message"
+#include "fbsched/config/scenario.hpp"  // Scenario; ConfigError: "file:line:col: key: message"
 
 namespace fbsched::launch {
 
@@ -45,11 +46,27 @@ struct ProcessSpec {
   Until until = Until::Exit;
   /// Seconds after the run starts before this process is started.
   double start_delay = 0.0;
-  /// Append `--dds-vendor V --domain N --id NAME` (default: true for components, false for
-  /// commands).
+  /// Append `--dds-vendor V --dds-domain N --id NAME` (default: true for components, false
+  /// for commands).
   bool fbsched_args = true;
+  /// Append the run arguments (run_arguments()); default: fbsched_args.
+  bool run_args = true;
   /// Line of the entry in the deployment file, for messages.
   int line = 0;
+};
+
+/// The `run:` block: the scenario (Deployment::scenario) and the overrides of
+/// its numbers, named once for the whole deployment (or by --set NAME=VALUE).
+/// Every process with `run_args` is given the same ones (see command_line()).
+struct RunParameters {
+  /// `policy:`, overrides the scenario's scheduler.policy.
+  std::optional<std::string> policy;
+  /// `noise:`, the utilisation noise r in [0, 1].
+  std::optional<double> noise;
+  /// `seed:`, >= 0.
+  std::optional<std::uint64_t> seed;
+  /// `duration:`, run length [s] in [0.001, 1e6].
+  std::optional<double> duration;
 };
 
 struct Deployment {
@@ -63,8 +80,11 @@ struct Deployment {
   std::string vendor = "fastdds";
   /// DDS domain id, 0..232.
   int domain = 0;
-  /// Absolute scenario path; empty when the deployment names none.
+  /// Absolute scenario path (`run.scenario`, or the older top-level `scenario`);
+  /// empty when the deployment names none.
   std::filesystem::path scenario;
+  /// The `run:` block; nullopt without one (then no run arguments are passed).
+  std::optional<RunParameters> run;
   /// Absolute output directory; logs go to `<out>/logs/<name>.log`.
   std::filesystem::path out;
   /// Absolute summary.json to print at the end; empty for none.
@@ -82,7 +102,8 @@ struct Overrides {
   /// Relative to the current directory.
   std::optional<std::filesystem::path> out;
   std::optional<double> timeout;
-  /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`.
+  /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`,
+  /// or, with a `run:` block, a run parameter (policy, noise, seed, duration).
   std::map<std::string, std::string> vars;
 };
 
@@ -100,7 +121,20 @@ struct Overrides {
                                           const std::filesystem::path& bin_dir,
                                           const Overrides& overrides = {});
 
-/// The full argv of a process: executable, args, then the fbsched arguments if enabled.
+/// The deployment's scenario as every component will run it: config::load_scenario()
+/// of `d.scenario`, with the run parameters applied. The launcher calls this
+/// before it starts anything, so that a bad scenario starts nothing. nullopt
+/// when the deployment names no scenario. Throws ConfigError
+/// ("scenario.yaml:line:col: key: message").
+[[nodiscard]] std::optional<config::Scenario> load_run_scenario(const Deployment& d);
+
+/// `--scenario S --policy P --noise R --seed N --duration T` from the `run:`
+/// block, each only if given; empty without a `run:` block.
+[[nodiscard]] std::vector<std::string> run_arguments(const Deployment& d);
+
+/// The full argv of a process: executable, args, then the run arguments if
+/// run_args is on (each one the process's own args do not already give), then
+/// `--dds-vendor V --dds-domain N --id NAME` if fbsched_args is on.
 [[nodiscard]] std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p);
 
 /// Log file of a process: `<out>/logs/<name>.log`.

@@ -39,7 +39,7 @@ class LookupTable {
   /// integers in -7..7, separated by spaces or commas; rows are e = -6..6,
   /// columns ec = -6..6. Throws TableError naming the file and line.
   static LookupTable load(const std::filesystem::path& file);
-  /// The shipped copy of the paper's Table 2 (data/fuzzy/paper-table2.txt).
+  /// The paper's Table 2, compiled in from data/fuzzy/paper-table2.txt (no file is read).
   static LookupTable paper();
   /// Writes the format that load() reads, with a comment header.
   void save(const std::filesystem::path& file, const std::string& comment = {}) const;
@@ -60,7 +60,8 @@ class LookupTable {
   Grid grid_{};
 };
 
-/// Where fbsched's shipped data lives: $FBSCHED_DATA_DIR, else the source tree's data/.
+/// Where fbsched's shipped data lives: $FBSCHED_DATA_DIR, else share/fbsched/data
+/// beside the running program's bin/ directory (in the build tree, a link to data/).
 [[nodiscard]] std::filesystem::path data_dir();
 
 }  // namespace fbsched::sched

@@ -10,6 +10,10 @@
 #include <string_view>
 #include <vector>
 
+namespace fbsched::config {
+class Node;
+}
+
 namespace fbsched::transport {
 
 using Duration = std::chrono::nanoseconds;
@@ -25,19 +29,19 @@ enum class Ownership { shared, exclusive };
 /// The QoS of one endpoint. The same profile is used on both sides of a topic;
 /// DDS's request/offer rules decide whether two different ones match.
 struct QosProfile {
-  std::string name = "default";                  ///< for messages only
+  std::string name = "default";  ///< for messages only
   Reliability reliability = Reliability::reliable;
   Durability durability = Durability::volatile_;
   History history = History::keep_last;
   /// keep_last depth per instance; with transient_local also the number of
   /// samples per instance a late joiner receives.
   std::int32_t depth = 1;
-  Duration deadline = kInfinite;                 ///< max gap between samples of an instance
+  Duration deadline = kInfinite;  ///< max gap between samples of an instance
   Liveliness liveliness = Liveliness::automatic;
-  Duration liveliness_lease = kInfinite;         ///< writer counts as dead after this silence
-  Duration lifespan = kInfinite;                 ///< samples older than this are dropped
+  Duration liveliness_lease = kInfinite;  ///< writer counts as dead after this silence
+  Duration lifespan = kInfinite;          ///< samples older than this are dropped
   Ownership ownership = Ownership::shared;
-  std::int32_t ownership_strength = 0;           ///< writers only, exclusive ownership
+  std::int32_t ownership_strength = 0;  ///< writers only, exclusive ownership
   /// How long a reliable write may block on a full history before it fails.
   Duration max_blocking = std::chrono::milliseconds(1000);
 
@@ -50,8 +54,9 @@ class QosLibrary {
  public:
   /// The library compiled in from deploy/qos/fbsched-qos.yaml.
   static std::shared_ptr<const QosLibrary> builtin();
-  /// Parse YAML text; `origin` names the source in error messages.
-  /// Throws TransportError naming origin, line and key on any problem.
+  /// Parse YAML text through the checked reader (fbsched/config/yaml.hpp:
+  /// duplicate and unknown keys are errors); `origin` names the source in
+  /// error messages. Throws TransportError "origin:line: key: message".
   static std::shared_ptr<const QosLibrary> parse(std::string_view yaml, const std::string& origin);
   /// Load a file (see parse()).
   static std::shared_ptr<const QosLibrary> load_file(const std::string& path);
@@ -63,6 +68,8 @@ class QosLibrary {
   [[nodiscard]] std::vector<std::string> profile_names() const;
 
  private:
+  static std::shared_ptr<const QosLibrary> from(const config::Node& root);
+
   std::map<std::string, QosProfile, std::less<>> profiles_;
   std::map<std::string, std::string, std::less<>> topics_;
 };
