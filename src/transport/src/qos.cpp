@@ -50,45 +50,46 @@ std::int32_t integer(const Node& n, std::int32_t min) {
   return static_cast<std::int32_t>(n.integer(min, std::numeric_limits<std::int32_t>::max()));
 }
 
+constexpr std::string_view kUnknown = "unknown value";
+
+// A {kind: K, <second>: V} mapping (history, liveliness, ownership).
+template <class E, class F>
+void kind_and(const Node& n, std::string_view second,
+              std::initializer_list<std::pair<std::string_view, E>> kinds, E& kind,
+              F&& read_second) {
+  n.expect_map({"kind", second});
+  if (const Node k = n["kind"]) kind = k.choice<E>(kinds, kUnknown);
+  if (const Node v = n[second]) read_second(v);
+}
+
 QosProfile read_profile(const std::string& name, const Node& node) {
   node.expect_map({"reliability", "durability", "history", "deadline", "liveliness", "lifespan",
                    "ownership", "max_blocking"});
-  constexpr std::string_view unknown = "unknown value";
   QosProfile q;
   q.name = name;
   if (const Node n = node["reliability"])
     q.reliability = n.choice<Reliability>(
-        {{"reliable", Reliability::reliable}, {"best_effort", Reliability::best_effort}}, unknown);
+        {{"reliable", Reliability::reliable}, {"best_effort", Reliability::best_effort}}, kUnknown);
   if (const Node n = node["durability"])
     q.durability = n.choice<Durability>(
         {{"volatile", Durability::volatile_}, {"transient_local", Durability::transient_local}},
-        unknown);
-  if (const Node h = node["history"]) {
-    h.expect_map({"kind", "depth"});
-    if (const Node n = h["kind"])
-      q.history = n.choice<History>(
-          {{"keep_last", History::keep_last}, {"keep_all", History::keep_all}}, unknown);
-    if (const Node n = h["depth"]) q.depth = integer(n, 1);
-  }
+        kUnknown);
+  if (const Node n = node["history"])
+    kind_and<History>(n, "depth",
+                      {{"keep_last", History::keep_last}, {"keep_all", History::keep_all}},
+                      q.history, [&](const Node& v) { q.depth = integer(v, 1); });
   if (const Node n = node["deadline"]) q.deadline = duration(n);
-  if (const Node l = node["liveliness"]) {
-    l.expect_map({"kind", "lease"});
-    if (const Node n = l["kind"])
-      q.liveliness =
-          n.choice<Liveliness>({{"automatic", Liveliness::automatic},
-                                {"manual_by_participant", Liveliness::manual_by_participant},
-                                {"manual_by_topic", Liveliness::manual_by_topic}},
-                               unknown);
-    if (const Node n = l["lease"]) q.liveliness_lease = duration(n);
-  }
+  if (const Node n = node["liveliness"])
+    kind_and<Liveliness>(n, "lease",
+                         {{"automatic", Liveliness::automatic},
+                          {"manual_by_participant", Liveliness::manual_by_participant},
+                          {"manual_by_topic", Liveliness::manual_by_topic}},
+                         q.liveliness, [&](const Node& v) { q.liveliness_lease = duration(v); });
   if (const Node n = node["lifespan"]) q.lifespan = duration(n);
-  if (const Node o = node["ownership"]) {
-    o.expect_map({"kind", "strength"});
-    if (const Node n = o["kind"])
-      q.ownership = n.choice<Ownership>(
-          {{"shared", Ownership::shared}, {"exclusive", Ownership::exclusive}}, unknown);
-    if (const Node n = o["strength"]) q.ownership_strength = integer(n, 0);
-  }
+  if (const Node n = node["ownership"])
+    kind_and<Ownership>(n, "strength",
+                        {{"shared", Ownership::shared}, {"exclusive", Ownership::exclusive}},
+                        q.ownership, [&](const Node& v) { q.ownership_strength = integer(v, 0); });
   if (const Node n = node["max_blocking"]) q.max_blocking = duration(n);
   return q;
 }
