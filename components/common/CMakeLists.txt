@@ -14,7 +14,7 @@ add_library(fbsched_component
 add_library(fbsched::component ALIAS fbsched_component)
 target_include_directories(fbsched_component PUBLIC include)
 target_link_libraries(fbsched_component
-  PUBLIC fbsched::transport fbsched::sim fbsched::config fbsched::sched fbsched::fuzzy
+  PUBLIC fbsched::transport fbsched::sim fbsched::report fbsched::config fbsched::sched fbsched::fuzzy
   PRIVATE fbsched::warnings)
 
 # Argument parsing and the policy registry only: for executables without DDS.

@@ -18,6 +18,7 @@
 #include "fbsched/component/args.hpp"
 #include "fbsched/component/policies.hpp"
 #include "fbsched/config/scenario.hpp"
+#include "fbsched/report/outputs.hpp"
 #include "fbsched/report/table.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
@@ -77,7 +78,7 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   const auto result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
   const std::filesystem::path out =
       a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
-  fbsched::sim::write_outputs(result, out);
+  fbsched::report::write_outputs(result, out);
   if (!a.has("--quiet")) {
     fbsched::report::print_run(std::cout, result.summary);
     std::cout << "outputs: " << out.string() << "/\n";

@@ -134,10 +134,14 @@ void print_dry_run(const launch::Deployment& d,
   if (d.timeout) std::cout << ", timeout " << *d.timeout << " s";
   if (!d.summary.empty()) std::cout << ", summary " << d.summary.string();
   std::cout << "\n";
-  if (scenario)
-    std::cout << "# scenario " << scenario->name << " (" << d.scenario.string() << "): policy "
-              << scenario->scheduler.policy.name << ", noise " << scenario->utilisation_noise
-              << ", seed " << scenario->seed << ", duration " << scenario->duration << " s\n";
+  if (scenario) {
+    std::cout << "# scenario " << scenario->name << " (" << d.scenario.string() << ") checked";
+    if (d.run)  // what every component will run: the scenario with the run block applied
+      std::cout << ": policy " << scenario->scheduler.policy.name << ", noise "
+                << scenario->utilisation_noise << ", seed " << scenario->seed << ", duration "
+                << scenario->duration << " s";
+    std::cout << "\n";
+  }
   for (const auto& p : d.processes) {
     std::cout << "# " << p.name << ": vendor " << p.vendor << ", until "
               << (p.until == launch::Until::Exit ? "exit" : "stop") << ", start_delay "

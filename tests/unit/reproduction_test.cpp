@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fbsched/config/scenario.hpp"
+#include "fbsched/report/outputs.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 
@@ -91,10 +92,10 @@ TEST(Reproduction, SameSeedGivesBitIdenticalOutputs) {
     ss << in.rdbuf();
     return ss.str();
   };
-  fbsched::sim::write_outputs(fbsched::sim::simulate(sc, reg), dir / "a");
-  fbsched::sim::write_outputs(fbsched::sim::simulate(sc, reg), dir / "b");
+  fbsched::report::write_outputs(fbsched::sim::simulate(sc, reg), dir / "a");
+  fbsched::report::write_outputs(fbsched::sim::simulate(sc, reg), dir / "b");
   sc.seed += 1;
-  fbsched::sim::write_outputs(fbsched::sim::simulate(sc, reg), dir / "c");
+  fbsched::report::write_outputs(fbsched::sim::simulate(sc, reg), dir / "c");
   for (const char* f : {"trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv",
                         "jobs.csv", "summary.json"}) {
     const std::string a = read(dir / "a" / f);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fbsched/component/policies.hpp"
+#include "fbsched/report/outputs.hpp"
 #include "fbsched/sim/simulate.hpp"
 
 namespace fbsched::component {
@@ -232,7 +233,7 @@ int run_logger(const LoggerOptions& opt, transport::Participant& participant,
   rec.foreign = run_end->foreign_commands;
 
   const auto result = sim::collect(sc, fs, rec, outputs, grid_period);
-  sim::write_outputs(result, opt.out);
+  report::write_outputs(result, opt.out);
   {
     std::ofstream ev(opt.out / "events.csv");
     ev << "wall_s,virtual_s,component,event\n";

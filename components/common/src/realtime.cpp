@@ -15,6 +15,7 @@
 #include "fbsched/component/dds_ports.hpp"
 #include "fbsched/component/policies.hpp"
 #include "fbsched/component/trace_publisher.hpp"
+#include "fbsched/report/outputs.hpp"
 #include "fbsched/sim/executor.hpp"
 #include "fbsched/sim/plant_sim.hpp"
 #include "fbsched/sim/simulate.hpp"
@@ -464,7 +465,7 @@ int run_realtime_executor(const RealtimeOptions& opt, transport::Participant& pa
           grid.push_back(in.local_plant->recorded(l));
         const auto result =
             sim::collect(in.sc, in.fs, in.ex->record(), grid, in.local_plant->grid_period());
-        sim::write_outputs(result, opt.out / ("executor-" + std::to_string(in.id)));
+        report::write_outputs(result, opt.out / ("executor-" + std::to_string(in.id)));
         mean_error = result.summary.mean_error;
       }
       char row[256];

@@ -23,7 +23,7 @@ void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepR
 }  // namespace fbsched::report
 
 namespace fbsched::report {
-/// Reads a summary.json written by sim::write_outputs (or the logger).
+/// Reads a summary.json written by report::write_outputs (or the logger).
 /// Throws std::runtime_error naming the file on a missing or malformed file.
 [[nodiscard]] sim::Summary read_summary(const std::filesystem::path& file);
 }  // namespace fbsched::report

@@ -1,7 +1,6 @@
 #pragma once
 // The in-process runner (fbsched's embedded default) and its results.
 
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -61,16 +60,12 @@ struct SimOptions {
 
 /// Builds a RunResult from what the components produced: the executor's
 /// record and the plant's grid outputs per loop. The in-process runner and
-/// the distributed logger both call this, so their outputs are the same bytes.
+/// the distributed logger both call this, so their outputs are the same bytes
+/// (written by report::write_outputs).
 /// `fs_task`: whether an FS task ran (it is then the last task in the job log).
 [[nodiscard]] RunResult collect(const config::Scenario& sc, bool fs_task,
                                 const ExecutorRecord& record,
                                 const std::vector<std::vector<double>>& grid_outputs,
                                 Time grid_period);
-
-/// Writes trajectory.csv, scheduler.csv, periods.csv, utilisation.csv,
-/// jobs.csv and summary.json into dir (created if needed).
-void write_outputs(const RunResult& r, const std::filesystem::path& dir);
-[[nodiscard]] std::string summary_json(const Summary& s);
 
 }  // namespace fbsched::sim
