@@ -2,14 +2,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -22,6 +20,7 @@
 #include "fbsched/report/table.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
+#include "fbsched/sim/sweep.hpp"
 #include "fuzzy_table.hpp"
 
 namespace {
@@ -110,61 +109,23 @@ int cmd_sweep(const std::vector<std::string>& argv) {
                             ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
                             : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
 
-  // Open loop and ideal do not read Û, so the noise level changes nothing: run them once.
-  struct Cell {
-    std::string policy;
-    double noise;
-  };
-  std::vector<Cell> cells;
-  for (const auto& p : policies) {
-    if (p == "open" || p == "ideal") {
-      cells.push_back({p, 0.0});
-      continue;
-    }
-    for (double r : noise) cells.push_back({p, r});
-  }
-  const std::size_t total = cells.size() * static_cast<std::size_t>(seeds);
-  std::vector<fbsched::sim::Summary> runs(total);
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex io;
-  std::exception_ptr failure;
   const bool tty = ::isatty(2) != 0;
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < total;) {
-      try {
-        Scenario sc = base;
-        sc.scheduler.policy.name = cells[k / static_cast<std::size_t>(seeds)].policy;
-        sc.utilisation_noise = cells[k / static_cast<std::size_t>(seeds)].noise;
-        sc.seed = base.seed + k % static_cast<std::size_t>(seeds);
-        runs[k] = fbsched::sim::simulate(sc, reg, {false}).summary;
-      } catch (...) {
-        const std::lock_guard lock(io);
-        if (!failure) failure = std::current_exception();
-        next = total;  // stop handing out work
-      }
-      const std::size_t d = ++done;
-      // Redraw in place on a terminal; in a log, a line per tenth of the work.
-      const std::lock_guard lock(io);
-      if (tty)
-        std::fprintf(stderr, "\rsweep: %zu/%zu runs", d, total);
-      else if (d == total || d % std::max<std::size_t>(1, total / 10) == 0)
-        std::fprintf(stderr, "sweep: %zu/%zu runs\n", d, total);
-      std::fflush(stderr);
-    }
+  const auto progress = [tty](std::size_t d, std::size_t total) {
+    // Redraw in place on a terminal; in a log, a line per tenth of the work.
+    if (tty)
+      std::fprintf(stderr, "\rsweep: %zu/%zu runs", d, total);
+    else if (d == total || d % std::max<std::size_t>(1, total / 10) == 0)
+      std::fprintf(stderr, "sweep: %zu/%zu runs\n", d, total);
+    std::fflush(stderr);
   };
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (tty) std::fprintf(stderr, "\n");
-  if (failure) std::rethrow_exception(failure);
-
   std::vector<fbsched::report::SweepRow> rows;
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    fbsched::report::SweepRow row{cells[c].policy, cells[c].noise, {}};
-    for (int s = 0; s < seeds; ++s)
-      row.runs.push_back(runs[c * static_cast<std::size_t>(seeds) + static_cast<std::size_t>(s)]);
-    rows.push_back(std::move(row));
+  try {
+    rows = fbsched::sim::sweep(base, reg, {policies, noise, seeds, jobs}, progress);
+  } catch (...) {
+    if (tty) std::fprintf(stderr, "\n");  // the error goes on a line of its own
+    throw;
   }
+  if (tty) std::fprintf(stderr, "\n");
   fbsched::report::print_sweep(std::cout, base.name, seeds, rows);
   if (auto out = a.get("--out")) fbsched::report::write_sweep_csv(*out, rows);
   return 0;

@@ -4,7 +4,8 @@ add_library(fbsched_sim
   src/simulate.cpp
   src/local_scheduler.cpp
   src/plant_host.cpp
-  src/trace.cpp)
+  src/trace.cpp
+  src/sweep.cpp)
 add_library(fbsched::sim ALIAS fbsched_sim)
 target_include_directories(fbsched_sim PUBLIC include)
 target_link_libraries(fbsched_sim PUBLIC fbsched::config fbsched::core fbsched::kernel fbsched::sched

@@ -6,16 +6,14 @@
 #include <vector>
 
 #include "fbsched/sim/simulate.hpp"
+#include "fbsched/sim/sweep.hpp"
 
 namespace fbsched::report {
 
 void print_run(std::ostream& os, const sim::Summary& s);
 
-struct SweepRow {
-  std::string policy;
-  double noise;
-  std::vector<sim::Summary> runs;
-};
+/// One sweep cell (sim::sweep computes them; this only prints them).
+using SweepRow = sim::SweepRow;
 void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
                  const std::vector<SweepRow>& rows);
 void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
