@@ -2,6 +2,18 @@
 # with the writer in a separate process; configuration and bad-input tests;
 # a loopback-only check under strace. Each ctest test gets its own DDS domain
 # (60..69) so that ctest -j never lets two tests discover each other.
+
+# The message table against idl/fbsched_msg.idl, and the bound checks
+# derived from it: no DDS, so it runs whatever vendors are built.
+add_executable(fbsched_transport_msg_table_test msg_table_test.cpp)
+target_include_directories(fbsched_transport_msg_table_test PRIVATE ${PROJECT_SOURCE_DIR}/src/transport/src)
+target_link_libraries(fbsched_transport_msg_table_test PRIVATE
+  fbsched_transport_core GTest::gtest_main fbsched::warnings)
+target_compile_definitions(fbsched_transport_msg_table_test PRIVATE
+  FBSCHED_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/fbsched_msg.idl")
+add_test(NAME transport.msg_table COMMAND fbsched_transport_msg_table_test)
+set_tests_properties(transport.msg_table PROPERTIES TIMEOUT 60 LABELS "transport")
+
 if(NOT TARGET fbsched_transport OR NOT FBSCHED_TRANSPORT_VENDORS)
   return()
 endif()
@@ -22,6 +34,13 @@ foreach(t contract config)
   add_dependencies(fbsched_transport_${t}_test fbsched_transport_peer)
 endforeach()
 
+# Every topic type once through each vendor pair, in this process: run by
+# hand per pair (FBSCHED_TEST_WRITER/READER/DOMAIN); ctest runs the cross
+# pair, which needs both converters to agree.
+add_executable(fbsched_transport_roundtrip_test roundtrip_test.cpp)
+target_link_libraries(fbsched_transport_roundtrip_test PRIVATE
+  fbsched::transport GTest::gtest_main fbsched::warnings)
+
 set(_domain 60)
 foreach(w IN LISTS FBSCHED_TRANSPORT_VENDORS)
   foreach(r IN LISTS FBSCHED_TRANSPORT_VENDORS)
@@ -32,6 +51,13 @@ foreach(w IN LISTS FBSCHED_TRANSPORT_VENDORS)
     math(EXPR _domain "${_domain} + 1")
   endforeach()
 endforeach()
+
+list(GET FBSCHED_TRANSPORT_VENDORS 0 _rt_w)
+list(GET FBSCHED_TRANSPORT_VENDORS -1 _rt_r)
+add_test(NAME transport.roundtrip COMMAND fbsched_transport_roundtrip_test)
+set_tests_properties(transport.roundtrip PROPERTIES
+  ENVIRONMENT "FBSCHED_TEST_WRITER=${_rt_w};FBSCHED_TEST_READER=${_rt_r};FBSCHED_TEST_DOMAIN=67"
+  TIMEOUT 120 LABELS "transport")
 
 add_test(NAME transport.config COMMAND fbsched_transport_config_test)
 set_tests_properties(transport.config PROPERTIES

@@ -1,302 +1,107 @@
 #include "convert.hpp"
 
-#include <fbsched/msg/messages.hpp>
+#include <fbsched/msg/reflect.hpp>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 #include "fbsched_msg.h"
 #include "fbsched_msgPubSubTypes.h"
-
-#include <string>
+#include "message_types.hpp"
+#include "wire_binding.hpp"
 
 namespace fbsched::transport::fastdds {
 namespace {
 
+// The table's bounds name fbsched::msg's constants unqualified; wire types
+// are always written w::, so nothing is ambiguous.
+using namespace fbsched::msg;
 namespace d = fbsched::msg;
 namespace w = fbsched_fastdds::msg;  // the renamed IDL module, see rename_idl_module.cmake
 
-static_assert(d::kMaxTasks == w::MAX_TASKS && d::kMaxState == w::MAX_STATE &&
-                  d::kMaxSignals == w::MAX_SIGNALS && d::kMaxName == w::MAX_NAME &&
-                  d::kMaxText == w::MAX_TEXT,
-              "messages.hpp bounds differ from idl/fbsched_msg.idl");
+#define FBSCHED_FAST_CONSTANT(name, idl_name, value) \
+  static_assert(d::name == w::idl_name, "message_table.hpp differs from the IDL: " #idl_name);
+FBSCHED_MSG_CONSTANTS(FBSCHED_FAST_CONSTANT)
+#undef FBSCHED_FAST_CONSTANT
 
-template <std::size_t N>
-std::string str(const eprosima::fastrtps::fixed_string<N>& s) {
-  return std::string(s.c_str(), s.size());
-}
+template <class T>
+struct Wire;  // domain struct -> its generated class and type support
 
-// ---- domain -> wire (bounds already validated) ----
-void to(const d::PlantSampleRequest& s, w::PlantSampleRequest& o) {
-  o.executor_id(s.executor_id);
-  o.loop_id(s.loop_id);
-  o.seq(s.seq);
-  o.virtual_time(s.virtual_time);
-  o.actuation_seq(s.actuation_seq);
-}
-void to(const d::PlantOutput& s, w::PlantOutput& o) {
-  o.executor_id(s.executor_id);
-  o.loop_id(s.loop_id);
-  o.request_seq(s.request_seq);
-  o.virtual_time(s.virtual_time);
-  o.state() = s.state;
-  o.output() = s.output;
-  o.wall_ns(s.wall_ns);
-}
-void to(const d::ActuatorCommand& s, w::ActuatorCommand& o) {
-  o.executor_id(s.executor_id);
-  o.loop_id(s.loop_id);
-  o.seq(s.seq);
-  o.virtual_time(s.virtual_time);
-  o.u() = s.u;
-  o.wall_ns(s.wall_ns);
-}
-void to(const d::UtilisationReport& s, w::UtilisationReport& o) {
-  o.executor_id(s.executor_id);
-  o.seq(s.seq);
-  o.virtual_time(s.virtual_time);
-  o.measured_utilisation(s.measured_utilisation);
-  o.periods() = s.periods;
-  o.wall_ns(s.wall_ns);
-}
-void to(const d::PeriodCommand& s, w::PeriodCommand& o) {
-  o.executor_id(s.executor_id);
-  o.seq(s.seq);
-  o.periods() = s.periods;
-  o.eta(s.eta);
-  o.report_wall_ns(s.report_wall_ns);
-  o.wall_ns(s.wall_ns);
-  o.policy() = s.policy;
-}
-void to(const d::TrueExecutionTimes& s, w::TrueExecutionTimes& o) {
-  o.executor_id(s.executor_id);
-  o.seq(s.seq);
-  o.virtual_time(s.virtual_time);
-  o.execution_times() = s.execution_times;
-  o.others_utilisation(s.others_utilisation);
-}
-void to(const d::JobStatistics& s, w::JobStatistics& o) {
-  o.executor_id(s.executor_id);
-  o.seq(s.seq);
-  o.virtual_time(s.virtual_time);
-  o.tasks().resize(s.tasks.size());
-  for (std::size_t i = 0; i < s.tasks.size(); ++i) {
-    const auto& t = s.tasks[i];
-    auto& u = o.tasks()[i];
-    u.task_id(t.task_id);
-    u.name() = t.name;
-    u.released(t.released);
-    u.completed(t.completed);
-    u.missed(t.missed);
-  }
-  o.busy_fraction(s.busy_fraction);
-}
-void to(const d::ComponentStatus& s, w::ComponentStatus& o) {
-  o.component_id() = s.component_id;
-  o.kind(static_cast<w::ComponentKind>(s.kind));
-  o.state(static_cast<w::ComponentState>(s.state));
-  o.virtual_time(s.virtual_time);
-  o.wall_ns(s.wall_ns);
-  o.message() = s.message;
-}
-void to(const d::Heartbeat& s, w::Heartbeat& o) {
-  o.component_id() = s.component_id;
-  o.kind(static_cast<w::ComponentKind>(s.kind));
-  o.count(s.count);
-  o.virtual_time(s.virtual_time);
-  o.wall_ns(s.wall_ns);
-}
-void to(const d::TimeControl& s, w::TimeControl& o) {
-  o.executor_id(s.executor_id);
-  o.kind(static_cast<w::TimeControlKind>(s.kind));
-  o.seq(s.seq);
-  o.virtual_time(s.virtual_time);
-  o.horizon(s.horizon);
-  o.run_id() = s.run_id;
-  o.wall_ns(s.wall_ns);
-  o.message() = s.message;
-  o.invocations(s.invocations);
-  o.job_events(s.job_events);
-  o.rejected_commands(s.rejected_commands);
-  o.foreign_commands(s.foreign_commands);
-}
-void to(const d::InvocationRecord& s, w::InvocationRecord& o) {
-  o.executor_id(s.executor_id);
-  o.seq(s.seq);
-  o.t_ns(s.t_ns);
-  o.measured_utilisation(s.measured_utilisation);
-  o.actual_utilisation(s.actual_utilisation);
-  o.outcome(s.outcome);
-  o.periods() = s.periods;
-  o.applied_ns(s.applied_ns);
-}
-void to(const d::PlantTrace& s, w::PlantTrace& o) {
-  o.executor_id(s.executor_id);
-  o.loop_id(s.loop_id);
-  o.first(s.first);
-  o.grid_period(s.grid_period);
-  o.outputs() = s.outputs;
-}
-void to(const d::JobEventBatch& s, w::JobEventBatch& o) {
-  o.executor_id(s.executor_id);
-  o.seq(s.seq);
-  o.events().resize(s.events.size());
-  for (std::size_t i = 0; i < s.events.size(); ++i) {
-    auto& e = o.events()[i];
-    e.t_ns(s.events[i].t_ns);
-    e.task(s.events[i].task);
-    e.job(s.events[i].job);
-    e.kind(s.events[i].kind);
-  }
-}
+// Fast DDS generates an accessor per field: op sees the domain member and the
+// reference the accessor returns (a value for scalars of a const sample).
+#define FBSCHED_FAST_FIELD(role, type, name, bound, init) \
+  op(std::integral_constant<std::size_t, (bound)>{}, dom.name, wire.name());
+#define FBSCHED_FAST_BIND(Name)                 \
+  template <>                                   \
+  struct Wire<d::Name> {                        \
+    using type = w::Name;                       \
+    using pubsub = w::Name##PubSubType;         \
+    FBSCHED_WIRE_EACH(Name, FBSCHED_FAST_FIELD) \
+  };
+FBSCHED_MSG_STRUCTS(FBSCHED_FAST_BIND)
+#undef FBSCHED_FAST_BIND
+#undef FBSCHED_FAST_FIELD
 
-// ---- wire -> domain (validated afterwards) ----
-void from(const w::PlantSampleRequest& s, d::PlantSampleRequest& o) {
-  o.executor_id = s.executor_id();
-  o.loop_id = s.loop_id();
-  o.seq = s.seq();
-  o.virtual_time = s.virtual_time();
-  o.actuation_seq = s.actuation_seq();
-}
-void from(const w::PlantOutput& s, d::PlantOutput& o) {
-  o.executor_id = s.executor_id();
-  o.loop_id = s.loop_id();
-  o.request_seq = s.request_seq();
-  o.virtual_time = s.virtual_time();
-  o.state = s.state();
-  o.output = s.output();
-  o.wall_ns = s.wall_ns();
-}
-void from(const w::ActuatorCommand& s, d::ActuatorCommand& o) {
-  o.executor_id = s.executor_id();
-  o.loop_id = s.loop_id();
-  o.seq = s.seq();
-  o.virtual_time = s.virtual_time();
-  o.u = s.u();
-  o.wall_ns = s.wall_ns();
-}
-void from(const w::UtilisationReport& s, d::UtilisationReport& o) {
-  o.executor_id = s.executor_id();
-  o.seq = s.seq();
-  o.virtual_time = s.virtual_time();
-  o.measured_utilisation = s.measured_utilisation();
-  o.periods = s.periods();
-  o.wall_ns = s.wall_ns();
-}
-void from(const w::PeriodCommand& s, d::PeriodCommand& o) {
-  o.executor_id = s.executor_id();
-  o.seq = s.seq();
-  o.periods = s.periods();
-  o.eta = s.eta();
-  o.report_wall_ns = s.report_wall_ns();
-  o.wall_ns = s.wall_ns();
-  o.policy = str(s.policy());
-}
-void from(const w::TrueExecutionTimes& s, d::TrueExecutionTimes& o) {
-  o.executor_id = s.executor_id();
-  o.seq = s.seq();
-  o.virtual_time = s.virtual_time();
-  o.execution_times = s.execution_times();
-  o.others_utilisation = s.others_utilisation();
-}
-void from(const w::JobStatistics& s, d::JobStatistics& o) {
-  o.executor_id = s.executor_id();
-  o.seq = s.seq();
-  o.virtual_time = s.virtual_time();
-  o.tasks.resize(s.tasks().size());
-  for (std::size_t i = 0; i < s.tasks().size(); ++i) {
-    const auto& t = s.tasks()[i];
-    auto& u = o.tasks[i];
-    u.task_id = t.task_id();
-    u.name = str(t.name());
-    u.released = t.released();
-    u.completed = t.completed();
-    u.missed = t.missed();
-  }
-  o.busy_fraction = s.busy_fraction();
-}
-void from(const w::ComponentStatus& s, d::ComponentStatus& o) {
-  o.component_id = str(s.component_id());
-  o.kind = static_cast<d::ComponentKind>(s.kind());
-  o.state = static_cast<d::ComponentState>(s.state());
-  o.virtual_time = s.virtual_time();
-  o.wall_ns = s.wall_ns();
-  o.message = str(s.message());
-}
-void from(const w::Heartbeat& s, d::Heartbeat& o) {
-  o.component_id = str(s.component_id());
-  o.kind = static_cast<d::ComponentKind>(s.kind());
-  o.count = s.count();
-  o.virtual_time = s.virtual_time();
-  o.wall_ns = s.wall_ns();
-}
-void from(const w::TimeControl& s, d::TimeControl& o) {
-  o.executor_id = s.executor_id();
-  o.kind = static_cast<d::TimeControlKind>(s.kind());
-  o.seq = s.seq();
-  o.virtual_time = s.virtual_time();
-  o.horizon = s.horizon();
-  o.run_id = str(s.run_id());
-  o.wall_ns = s.wall_ns();
-  o.message = str(s.message());
-  o.invocations = s.invocations();
-  o.job_events = s.job_events();
-  o.rejected_commands = s.rejected_commands();
-  o.foreign_commands = s.foreign_commands();
-}
-void from(const w::InvocationRecord& s, d::InvocationRecord& o) {
-  o.executor_id = s.executor_id();
-  o.seq = s.seq();
-  o.t_ns = s.t_ns();
-  o.measured_utilisation = s.measured_utilisation();
-  o.actual_utilisation = s.actual_utilisation();
-  o.outcome = s.outcome();
-  o.periods = s.periods();
-  o.applied_ns = s.applied_ns();
-}
-void from(const w::PlantTrace& s, d::PlantTrace& o) {
-  o.executor_id = s.executor_id();
-  o.loop_id = s.loop_id();
-  o.first = s.first();
-  o.grid_period = s.grid_period();
-  o.outputs = s.outputs();
-}
-void from(const w::JobEventBatch& s, d::JobEventBatch& o) {
-  o.executor_id = s.executor_id();
-  o.seq = s.seq();
-  o.events.resize(s.events().size());
-  for (std::size_t i = 0; i < s.events().size(); ++i) {
-    const auto& e = s.events()[i];
-    o.events[i] = {e.t_ns(), e.task(), e.job(), e.kind()};
-  }
-}
+// How fastddsgen spells a bounded string and a sequence.
+struct Vendor {
+  template <std::size_t Bound>
+  using string_t = eprosima::fastrtps::fixed_string<Bound>;
+  template <class Seq>
+  using element_t = typename Seq::value_type;
+};
 
-template <class D, class W, class PubSub>
-TypeOps ops() {
-  return TypeOps{
-      []() -> eprosima::fastdds::dds::TopicDataType* { return new PubSub(); },
-      [](const void* dom, void* wire) { to(*static_cast<const D*>(dom), *static_cast<W*>(wire)); },
-      [](const void* wire, void* dom) { from(*static_cast<const W*>(wire), *static_cast<D*>(dom)); }};
-}
+// Bounds are validated before a write, so nothing here truncates.
+struct ToWire {
+  template <std::size_t Bound, class D, class W>
+  void operator()(std::integral_constant<std::size_t, Bound>, const D& dom, W& wire) const {
+    detail::check_field<Vendor, Bound, D, W>();
+    if constexpr (is_struct_sequence_v<D>) {
+      wire.resize(dom.size());
+      detail::each_element<Wire<typename D::value_type>>(dom.data(), wire.data(), dom.size(),
+                                                         *this);
+    } else if constexpr (std::is_same_v<D, std::string> || is_sequence_v<D>) {
+      wire = dom;
+    } else {
+      wire = static_cast<W>(dom);  // a scalar, or an enum of the same values
+    }
+  }
+};
+
+// Received samples are validated afterwards: Fast DDS's vectors do not
+// enforce IDL bounds.
+struct FromWire {
+  template <std::size_t Bound, class D, class W>
+  void operator()(std::integral_constant<std::size_t, Bound>, D& dom, const W& wire) const {
+    using Wv = std::remove_cvref_t<W>;
+    detail::check_field<Vendor, Bound, D, Wv>();
+    if constexpr (is_struct_sequence_v<D>) {
+      dom.resize(wire.size());
+      detail::each_element<Wire<typename D::value_type>>(dom.data(), wire.data(), wire.size(),
+                                                         *this);
+    } else if constexpr (std::is_same_v<D, std::string>) {
+      dom.assign(wire.c_str(), wire.size());
+    } else if constexpr (is_sequence_v<D>) {
+      dom = wire;
+    } else {
+      dom = static_cast<D>(wire);
+    }
+  }
+};
+
+struct MakeOps {
+  template <class T>
+  TypeOps operator()() const {
+    using Bind = Wire<T>;
+    return {[]() -> eprosima::fastdds::dds::TopicDataType* { return new typename Bind::pubsub(); },
+            [](const void* dom, void* wire) { detail::to_wire<Bind, T>(dom, wire, ToWire{}); },
+            [](const void* wire, void* dom) { detail::from_wire<Bind, T>(wire, dom, FromWire{}); }};
+  }
+};
 
 }  // namespace
 
 const TypeOps& type_ops(TypeId id) {
-  static const TypeOps table[] = {
-      ops<d::PlantSampleRequest, w::PlantSampleRequest, w::PlantSampleRequestPubSubType>(),
-      ops<d::PlantOutput, w::PlantOutput, w::PlantOutputPubSubType>(),
-      ops<d::ActuatorCommand, w::ActuatorCommand, w::ActuatorCommandPubSubType>(),
-      ops<d::UtilisationReport, w::UtilisationReport, w::UtilisationReportPubSubType>(),
-      ops<d::PeriodCommand, w::PeriodCommand, w::PeriodCommandPubSubType>(),
-      ops<d::TrueExecutionTimes, w::TrueExecutionTimes, w::TrueExecutionTimesPubSubType>(),
-      ops<d::JobStatistics, w::JobStatistics, w::JobStatisticsPubSubType>(),
-      ops<d::ComponentStatus, w::ComponentStatus, w::ComponentStatusPubSubType>(),
-      ops<d::Heartbeat, w::Heartbeat, w::HeartbeatPubSubType>(),
-      ops<d::TimeControl, w::TimeControl, w::TimeControlPubSubType>(),
-      ops<d::InvocationRecord, w::InvocationRecord, w::InvocationRecordPubSubType>(),
-      ops<d::JobEventBatch, w::JobEventBatch, w::JobEventBatchPubSubType>(),
-      ops<d::PlantTrace, w::PlantTrace, w::PlantTracePubSubType>(),
-  };
-  // The table follows TypeId's order.
-  static_assert(static_cast<int>(TypeId::plant_trace) == 12);
-  return table[static_cast<std::size_t>(id)];
+  return detail::table_entry<TypeOps, MakeOps>(id);
 }
 
 }  // namespace fbsched::transport::fastdds

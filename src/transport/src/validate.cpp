@@ -1,147 +1,101 @@
 #include "validate.hpp"
 
+#include <array>
+#include <fbsched/msg/reflect.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include "message_types.hpp"
 
 namespace fbsched::transport::detail {
 namespace {
 
-using namespace fbsched::msg;
+// Where a field sits, e.g. JobStatistics.tasks[].name. Kept as a chain of
+// views and spelled out only on failure, so that a sample within its bounds
+// costs no allocation.
+struct Path {
+  const Path* parent;
+  std::string_view name;
+  std::string_view separator;  // between the parent and this name
 
-// Collects the first violation; checks stay cheap when everything is in bounds.
+  std::string text() const {
+    return parent == nullptr ? std::string(name)
+                             : parent->text() + std::string(separator) + std::string(name);
+  }
+};
+
+// Walks a sample with the table and keeps the first violation.
 class Checker {
  public:
-  explicit Checker(const char* type) : type_(type) {}
+  template <msg::Reflected T>
+  void check_struct(const Path& at, const T& sample) {
+    msg::for_each_field(sample, [&](const msg::FieldInfo& info, const auto& member) {
+      if (status_.ok()) check_field(Path{&at, info.name, "."}, info, member);
+    });
+  }
 
-  template <class V>
-  void sequence(const char* field, const V& v, std::size_t bound) {
-    if (status_.ok() && v.size() > bound) {
-      fail(Errc::bound_exceeded, field, "has " + std::to_string(v.size()) +
-                                            " elements, IDL bound is " + std::to_string(bound));
-    }
-  }
-  void string(const char* field, const std::string& s, std::size_t bound) {
-    if (!status_.ok()) return;
-    if (s.size() > bound) {
-      fail(Errc::bound_exceeded, field,
-           "is " + std::to_string(s.size()) + " bytes, IDL bound is " + std::to_string(bound));
-    } else if (s.find('\0') != std::string::npos) {
-      fail(Errc::bad_parameter, field, "contains a NUL byte, which IDL strings cannot carry");
-    }
-  }
-  template <class E>
-  void enumeration(const char* field, E value, E last) {
-    if (status_.ok() && static_cast<std::uint32_t>(value) > static_cast<std::uint32_t>(last)) {
-      fail(Errc::bad_parameter, field,
-           "has value " + std::to_string(static_cast<std::uint32_t>(value)) + " outside the enum");
-    }
-  }
   Status done() { return std::move(status_); }
 
  private:
-  void fail(Errc code, const char* field, const std::string& what) {
-    status_ = Status(code, std::string(type_) + "." + field + " " + what);
+  template <class M>
+  void check_field(const Path& at, const msg::FieldInfo& info, const M& m) {
+    if constexpr (std::is_same_v<M, std::string>) {
+      if (m.size() > info.bound) {
+        fail(Errc::bound_exceeded, at,
+             "is " + std::to_string(m.size()) + " bytes, IDL bound is " +
+                 std::to_string(info.bound));
+      } else if (m.find('\0') != std::string::npos) {
+        fail(Errc::bad_parameter, at, "contains a NUL byte, which IDL strings cannot carry");
+      }
+    } else if constexpr (msg::is_sequence_v<M>) {
+      if (m.size() > info.bound) {
+        fail(Errc::bound_exceeded, at,
+             "has " + std::to_string(m.size()) + " elements, IDL bound is " +
+                 std::to_string(info.bound));
+      } else if constexpr (msg::is_struct_sequence_v<M>) {
+        const Path element{&at, "[]", ""};
+        for (const auto& e : m) {
+          if (!status_.ok()) break;
+          check_struct(element, e);
+        }
+      }
+    } else if constexpr (std::is_enum_v<M>) {
+      const auto value = static_cast<std::underlying_type_t<M>>(m);
+      if (value >= msg::ReflectEnum<M>::enumerators.size()) {
+        fail(Errc::bad_parameter, at, "has value " + std::to_string(value) + " outside the enum");
+      }
+    } else {
+      static_assert(std::is_arithmetic_v<M>,
+                    "message_table.hpp: a field kind validate() does not know");
+    }
   }
-  const char* type_;
+
+  void fail(Errc code, const Path& at, const std::string& what) {
+    status_ = Status(code, at.text() + " " + what);
+  }
+
   Status status_;
 };
 
-Status check(const PlantSampleRequest&) { return {}; }
-Status check(const PlantOutput& s) {
-  Checker c("PlantOutput");
-  c.sequence("state", s.state, kMaxState);
-  c.sequence("output", s.output, kMaxSignals);
-  return c.done();
-}
-Status check(const ActuatorCommand& s) {
-  Checker c("ActuatorCommand");
-  c.sequence("u", s.u, kMaxSignals);
-  return c.done();
-}
-Status check(const UtilisationReport& s) {
-  Checker c("UtilisationReport");
-  c.sequence("periods", s.periods, kMaxTasks);
-  return c.done();
-}
-Status check(const PeriodCommand& s) {
-  Checker c("PeriodCommand");
-  c.sequence("periods", s.periods, kMaxTasks);
-  c.string("policy", s.policy, kMaxName);
-  return c.done();
-}
-Status check(const TrueExecutionTimes& s) {
-  Checker c("TrueExecutionTimes");
-  c.sequence("execution_times", s.execution_times, kMaxTasks);
-  return c.done();
-}
-Status check(const JobStatistics& s) {
-  Checker c("JobStatistics");
-  c.sequence("tasks", s.tasks, kMaxTasks);
-  for (const auto& t : s.tasks) c.string("tasks[].name", t.name, kMaxName);
-  return c.done();
-}
-Status check(const ComponentStatus& s) {
-  Checker c("ComponentStatus");
-  c.string("component_id", s.component_id, kMaxName);
-  c.string("message", s.message, kMaxText);
-  c.enumeration("kind", s.kind, ComponentKind::launcher);
-  c.enumeration("state", s.state, ComponentState::failed);
-  return c.done();
-}
-Status check(const Heartbeat& s) {
-  Checker c("Heartbeat");
-  c.string("component_id", s.component_id, kMaxName);
-  c.enumeration("kind", s.kind, ComponentKind::launcher);
-  return c.done();
-}
-Status check(const TimeControl& s) {
-  Checker c("TimeControl");
-  c.string("run_id", s.run_id, kMaxName);
-  c.string("message", s.message, kMaxText);
-  c.enumeration("kind", s.kind, TimeControlKind::run_abort);
-  return c.done();
-}
+using Check = Status (*)(const void*);
 
-Status check(const InvocationRecord& s) {
-  Checker c("InvocationRecord");
-  c.sequence("periods", s.periods, kMaxTasks);
-  return c.done();
-}
-Status check(const PlantTrace& s) {
-  Checker c("PlantTrace");
-  c.sequence("outputs", s.outputs, kMaxTrace);
-  return c.done();
-}
-Status check(const JobEventBatch& s) {
-  Checker c("JobEventBatch");
-  c.sequence("events", s.events, kMaxJobEvents);
-  return c.done();
-}
-
-template <class T>
-Status as(const void* p) {
-  return check(*static_cast<const T*>(p));
-}
+struct MakeCheck {
+  template <class T>
+  Check operator()() const {
+    return [](const void* sample) {
+      Checker c;
+      c.check_struct(Path{nullptr, msg::Reflect<T>::name, ""}, *static_cast<const T*>(sample));
+      return c.done();
+    };
+  }
+};
 
 }  // namespace
 
 Status validate(TypeId type, const void* sample) {
-  switch (type) {
-    case TypeId::plant_sample_request: return as<PlantSampleRequest>(sample);
-    case TypeId::plant_output: return as<PlantOutput>(sample);
-    case TypeId::actuator_command: return as<ActuatorCommand>(sample);
-    case TypeId::utilisation_report: return as<UtilisationReport>(sample);
-    case TypeId::period_command: return as<PeriodCommand>(sample);
-    case TypeId::true_execution_times: return as<TrueExecutionTimes>(sample);
-    case TypeId::job_statistics: return as<JobStatistics>(sample);
-    case TypeId::component_status: return as<ComponentStatus>(sample);
-    case TypeId::heartbeat: return as<Heartbeat>(sample);
-    case TypeId::time_control: return as<TimeControl>(sample);
-    case TypeId::invocation_record: return as<InvocationRecord>(sample);
-    case TypeId::job_event_batch: return as<JobEventBatch>(sample);
-    case TypeId::plant_trace: return as<PlantTrace>(sample);
-  }
-  return {Errc::bad_parameter, "unknown type id"};
+  if (static_cast<std::size_t>(type) >= kTypeCount) return {Errc::bad_parameter, "unknown type id"};
+  return table_entry<Check, MakeCheck>(type)(sample);
 }
 
 }  // namespace fbsched::transport::detail
