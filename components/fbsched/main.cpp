@@ -16,6 +16,7 @@
 #include "fbsched/component/args.hpp"
 #include "fbsched/component/policies.hpp"
 #include "fbsched/config/scenario.hpp"
+#include "fbsched/nodes/composed.hpp"
 #include "fbsched/report/outputs.hpp"
 #include "fbsched/report/table.hpp"
 #include "fbsched/sched/policies.hpp"
@@ -29,6 +30,7 @@ using fbsched::config::Scenario;
 
 constexpr const char* kUsage = R"(usage:
   fbsched simulate SCENARIO [--policy NAME] [--noise R] [--seed N] [--out DIR] [--no-jobs] [--quiet]
+                            [--composed]
   fbsched sweep SCENARIO [--policies a,b,...] [--noise r1,r2,...] [--seeds N] [--jobs J] [--out DIR]
   fbsched fuzzy-table DESIGN [--out FILE]
   fbsched policies
@@ -66,7 +68,8 @@ void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg,
 }
 
 int cmd_simulate(const std::vector<std::string>& argv) {
-  const Args a(argv, {"--policy", "--noise", "--seed", "--out"}, {"--no-jobs", "--quiet"});
+  const Args a(argv, {"--policy", "--noise", "--seed", "--out"},
+               {"--no-jobs", "--quiet", "--composed"});
   if (a.positional().size() != 1) throw UsageError("simulate needs exactly one SCENARIO");
   Scenario sc = fbsched::config::load_scenario(a.positional()[0]);
   const auto reg = fbsched::component::policy_registry();
@@ -74,10 +77,24 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   check_policy(sc, reg, a.has("--policy") ? "--policy" : nullptr);
   if (auto r = a.get("--noise")) sc.utilisation_noise = parse_double("--noise", *r, 0.0, 1.0);
   if (auto s = a.get("--seed")) sc.seed = parse_uint("--seed", *s);
-  const auto result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
   const std::filesystem::path out =
       a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
-  fbsched::report::write_outputs(result, out);
+  fbsched::sim::RunResult result;
+  if (a.has("--composed")) {
+    // The component nodes on one runtime over the in-process transport; their
+    // logger writes the outputs.
+    auto composed = fbsched::nodes::run_composed(sc, reg, {out, !a.has("--no-jobs")});
+    for (const auto& n : composed.report.nodes)
+      if (n.outcome != fbsched::node::NodeOutcome::completed)
+        throw std::runtime_error("composed run: " + n.id + " " +
+                                 std::string(fbsched::node::to_string(n.outcome)) +
+                                 (n.message.empty() ? "" : ": " + n.message));
+    if (!composed.result) throw std::runtime_error("composed run: the logger has no result");
+    result = std::move(*composed.result);
+  } else {
+    result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
+    fbsched::report::write_outputs(result, out);
+  }
   if (!a.has("--quiet")) {
     fbsched::report::print_run(std::cout, result.summary);
     std::cout << "outputs: " << out.string() << "/\n";

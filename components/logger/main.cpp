@@ -1,5 +1,7 @@
 // fbsched-logger: writes a distributed run's traces and summary (docs/deploy.md).
-#include "fbsched/component/logger.hpp"
+#include "fbsched/component/main.hpp"
+
+#include "fbsched/nodes/policies.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -9,23 +11,15 @@ constexpr const char* kUsage =
 )";
 
 int body(const std::vector<std::string>& argv) {
-  using namespace fbsched::component;
-  const auto names =
-      component_options({"--out", "--executor-id", "--drain-timeout", "--start-timeout"});
-  const Args a(argv, names, {});
-  if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
-  LoggerOptions o;
-  o.run = run_options(a);
-  const auto out = a.get("--out");
-  if (!out) throw UsageError("--out is required");
-  o.out = *out;
-  o.executor_id =
-      static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(o.executor_id));
-  o.drain_timeout = a.number("--drain-timeout", 0.001, 3600).value_or(o.drain_timeout);
-  o.start_timeout = a.number("--start-timeout", 0.001, 86400).value_or(o.start_timeout);
-  const std::string id = a.get("--id").value_or("logger");
-  auto participant = make_participant(a, id);
-  return run_logger(o, participant, id);
+  using namespace fbsched;
+  const auto a = component::component_args(
+      argv, {"--out", "--executor-id", "--drain-timeout", "--start-timeout"});
+  const auto sc = component::run_options(a).load();
+  const auto opt = component::logger_options(a);
+  const bool fs = nodes::policy_registry().create(sc.scheduler.policy)->invoked();
+  nodes::LoggerNode node(sc, fs, opt);
+  auto participant = component::make_participant(a, opt.id);
+  return component::run_nodes("fbsched-logger", participant, {&node});
 }
 }  // namespace
 

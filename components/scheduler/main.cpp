@@ -1,5 +1,7 @@
 // fbsched-scheduler: the feedback scheduler as an independent process (docs/deploy.md).
-#include "fbsched/component/scheduler.hpp"
+#include "fbsched/component/main.hpp"
+
+#include "fbsched/nodes/policies.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -9,16 +11,14 @@ constexpr const char* kUsage =
 )";
 
 int body(const std::vector<std::string>& argv) {
-  using namespace fbsched::component;
-  const auto names = component_options({"--max-decisions"});
-  const Args a(argv, names, {});
-  if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
-  SchedulerOptions o;
-  o.run = run_options(a);
-  o.max_decisions = a.uint("--max-decisions").value_or(0);
-  const std::string id = a.get("--id").value_or("scheduler");
-  auto participant = make_participant(a, id);
-  return run_scheduler(o, participant, id);
+  using namespace fbsched;
+  const auto a = component::component_args(argv, {"--max-decisions"});
+  const auto sc = component::run_options(a).load();
+  const auto opt = component::scheduler_options(a);
+  const auto registry = nodes::policy_registry();
+  nodes::SchedulerNode node(sc, registry, opt);
+  auto participant = component::make_participant(a, opt.id);
+  return component::run_nodes("fbsched-scheduler", participant, {&node});
 }
 }  // namespace
 

@@ -3,6 +3,7 @@ add_library(fbsched_sim
   src/executor.cpp
   src/simulate.cpp
   src/local_scheduler.cpp
+  src/acceptance.cpp
   src/plant_host.cpp
   src/trace.cpp
   src/sweep.cpp)

@@ -84,6 +84,7 @@ configure_file(src/builtin_backends.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_b
 
 add_library(fbsched_transport STATIC
   src/participant.cpp
+  inproc/backend.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_backends.cpp)
 add_library(fbsched::transport ALIAS fbsched_transport)
 target_link_libraries(fbsched_transport PUBLIC fbsched_transport_core PRIVATE fbsched::warnings)

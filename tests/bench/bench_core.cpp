@@ -6,6 +6,8 @@
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/core/lti.hpp"
 #include "fbsched/kernel/kernel.hpp"
+#include "fbsched/nodes/composed.hpp"
+#include "fbsched/nodes/policies.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 
@@ -35,6 +37,27 @@ BENCHMARK_CAPTURE(BM_CaseStudy, ffs, "ffs", false)->Unit(benchmark::kMillisecond
 BENCHMARK_CAPTURE(BM_CaseStudy, ffs_with_job_log, "ffs", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CaseStudy, ideal, "ideal", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CaseStudy, open, "open", false)->Unit(benchmark::kMillisecond);
+
+// The same case study composed: the four component nodes on one runtime over
+// the in-process transport (issue 9: within 1.5x of BM_CaseStudy/ffs). The
+// logger keeps the result in memory; no file is written.
+void BM_Composed(benchmark::State& state, const char* policy, bool log_jobs) {
+  const auto sc = paper(policy);
+  const auto reg = fbsched::nodes::policy_registry();
+  std::size_t events = 0;
+  for (auto _ : state) {
+    auto r = fbsched::nodes::run_composed(sc, reg, {{}, log_jobs});
+    if (!r.result) {
+      state.SkipWithError("composed run did not complete");
+      break;
+    }
+    events = r.result->jobs.size();
+    benchmark::DoNotOptimize(r.result->summary.mean_error);
+  }
+  state.counters["job_events"] = static_cast<double>(events);
+}
+BENCHMARK_CAPTURE(BM_Composed, ffs, "ffs", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Composed, ffs_with_job_log, "ffs", true)->Unit(benchmark::kMillisecond);
 
 // Kernel alone: hooks that only hand out execution times.
 struct Fixed final : fbsched::kernel::Hooks {

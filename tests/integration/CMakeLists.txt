@@ -3,6 +3,16 @@ add_test(NAME cli.bad_input
 set_tests_properties(cli.bad_input PROPERTIES
   ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS integration TIMEOUT 120)
 
+# ---- Composition (issue 9): the nodes in one process over the in-process transport ----
+foreach(case "ffs;0.1" "ideal;0" "open;0")
+  list(GET case 0 policy)
+  list(GET case 1 noise)
+  add_test(NAME composed.lockstep.${policy} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/composed_equality.sh
+    ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${policy} ${noise})
+  set_tests_properties(composed.lockstep.${policy} PROPERTIES
+    ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS integration TIMEOUT 120)
+endforeach()
+
 # ---- Distributed components (issue 5): every test owns its DDS domain id ----
 add_executable(fbsched-test-injector tools/injector.cpp)
 target_link_libraries(fbsched-test-injector PRIVATE fbsched::component fbsched::warnings)

@@ -31,6 +31,7 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
       fs_(settings.fs_task ? sc.tasks.size() : kernel_.size()),
       noise_(sc.seed, kNoiseStream),
       ref_(target_->dimension()),
+      accept_({}, {settings.realtime, settings.fallback_after}),
       end_(kernel::from_seconds(sc.duration)),
       window_(kernel::from_seconds(sc.window)) {
   if (settings.fs_task && scheduler == nullptr)
@@ -49,6 +50,9 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
   }
   last_exec_.assign(sc.tasks.size(), 0.0);
   u_.assign(sc.tasks.size(), 0.0);
+  std::vector<double> h_max;
+  for (const std::size_t i : control_) h_max.push_back(sc.tasks[i].h_max);
+  accept_ = CommandAcceptance(std::move(h_max), {settings.realtime, settings.fallback_after});
 }
 
 kernel::Time Executor::on_arrival(std::size_t task, std::uint64_t, kernel::Time t) {
@@ -77,7 +81,7 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
     // runs that differ only in r see the same execution times.
     const double delta = sc_.utilisation_noise * noise_.normal();
     r.measured_utilisation = std::clamp(u + delta, 0.0, 1.0);
-    const std::optional<Command> answer = scheduler_->decide(r);
+    const Answer answer = scheduler_->decide(r, accept_);
 
     Invocation inv;
     inv.seq = seq_;
@@ -88,23 +92,22 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
         seq_ == 0 || span <= 0
             ? std::numeric_limits<double>::quiet_NaN()
             : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
-    if (!answer) {
-      inv.outcome = Invocation::Outcome::NoAnswer;
-    } else if (validate(*answer, seq_)) {
-      inv.outcome = Invocation::Outcome::Rejected;
-      count_rejected();
-    }
-    if (settings_.realtime) {
-      // Nothing new is normal in real time: hold, unless the silence is long.
-      if (inv.outcome == Invocation::Outcome::Applied) {
-        without_command_ = 0;
-        last_applied_ = answer->seq + 1;
-      } else if (++without_command_ < settings_.fallback_after) {
+    switch (accept_.resolve(answer)) {
+      case CommandAcceptance::Verdict::applied:
+        inv.outcome = Invocation::Outcome::Applied;
+        break;
+      case CommandAcceptance::Verdict::no_answer:
+        inv.outcome = Invocation::Outcome::NoAnswer;
+        break;
+      case CommandAcceptance::Verdict::rejected:
+        inv.outcome = Invocation::Outcome::Rejected;
+        break;
+      case CommandAcceptance::Verdict::held:
         inv.outcome = Invocation::Outcome::Held;
-      }
+        break;
     }
     if (inv.outcome == Invocation::Outcome::Applied) {
-      pending_ = answer->periods;
+      pending_ = answer.command->periods;
     } else if (inv.outcome == Invocation::Outcome::Held) {
       pending_ = r.periods;
     } else {
@@ -144,30 +147,6 @@ void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {
   if (control_slot_[task] >= 0) plant_.actuate(sc_.tasks[task].loop, t, u_[task]);
 }
 
-std::optional<std::string> Executor::validate(const Command& c, std::uint64_t seq) const {
-  if (settings_.realtime) {
-    // The newest answer to any report up to this one, newer than the last applied.
-    if (c.seq > seq || c.seq + 1 <= last_applied_)
-      return "sequence number " + std::to_string(c.seq) +
-             " is not newer than the last command applied";
-  } else if (c.seq != seq) {
-    return "sequence number " + std::to_string(c.seq) + " does not match report " +
-           std::to_string(seq);
-  }
-  if (c.periods.size() != control_.size())
-    return "command has " + std::to_string(c.periods.size()) + " periods, expected " +
-           std::to_string(control_.size());
-  for (std::size_t k = 0; k < c.periods.size(); ++k) {
-    const double h = c.periods[k];
-    const double h_max = sc_.tasks[control_[k]].h_max;
-    if (!std::isfinite(h)) return "period " + std::to_string(k) + " is not finite";
-    // 1 ns is the kernel's resolution: anything shorter cannot be scheduled.
-    if (!(h >= 1e-9)) return "period " + std::to_string(k) + " is not positive";
-    if (h > h_max * (1.0 + 1e-12)) return "period " + std::to_string(k) + " exceeds h_max";
-  }
-  return std::nullopt;
-}
-
 void Executor::run_until(Time t) {
   t = std::min(t, end_);
   while (next_window_ < t) {
@@ -201,6 +180,8 @@ void Executor::finish() {
     record_.totals.push_back({st.arrivals, st.completed, st.deadline_misses});
   }
   record_.jobs = kernel_.log();
+  record_.rejected = accept_.rejected();
+  record_.foreign = accept_.foreign();
   plant_.finish(end_);
 }
 

@@ -1,14 +1,14 @@
-#include <fbsched/transport/transport.hpp>
-
 #include <algorithm>
 #include <charconv>
 #include <cstdlib>
+#include <fbsched/transport/transport.hpp>
 #include <mutex>
 
 namespace fbsched::transport {
 namespace detail {
 
 void register_builtin_backends(BackendRegistry& registry);  // generated
+void register_inproc_backend(BackendRegistry& registry);    // inproc/backend.cpp
 extern const char* const build_default_vendor;              // generated
 
 namespace {
@@ -35,6 +35,7 @@ BackendRegistry& BackendRegistry::instance() {
   static BackendRegistry* registry = [] {
     auto* r = new BackendRegistry();  // never destroyed: participants may outlive main's statics
     register_builtin_backends(*r);
+    register_inproc_backend(*r);
     return r;
   }();
   return *registry;
@@ -56,16 +57,24 @@ std::vector<std::string> BackendRegistry::names() const {
 
 }  // namespace detail
 
-std::vector<std::string> available_vendors() { return detail::BackendRegistry::instance().names(); }
+std::vector<std::string> available_vendors() {
+  return detail::BackendRegistry::instance().names();
+}
 
-std::string_view default_vendor() noexcept { return detail::build_default_vendor; }
+std::string_view default_vendor() noexcept {
+  return detail::build_default_vendor;
+}
 
 std::string_view to_string(VendorSource source) noexcept {
   switch (source) {
-    case VendorSource::command_line: return "--dds-vendor";
-    case VendorSource::environment: return "FBSCHED_DDS_VENDOR";
-    case VendorSource::deployment: return "deployment";
-    case VendorSource::build_default: return "build default";
+    case VendorSource::command_line:
+      return "--dds-vendor";
+    case VendorSource::environment:
+      return "FBSCHED_DDS_VENDOR";
+    case VendorSource::deployment:
+      return "deployment";
+    case VendorSource::build_default:
+      return "build default";
   }
   return "unknown";
 }

@@ -6,14 +6,23 @@
 //   a stale seq (seq - 2), a duplicate of the real command for seq - 1,
 //   and a valid-looking command for another executor id.
 // 7 of them count as rejected, 1 as foreign.
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <limits>
 #include <map>
 
-#include "fbsched/component/runtime.hpp"
+#include "fbsched/component/main.hpp"
+#include "fbsched/node/status.hpp"
 
 namespace {
+// A test tool, not a node: it loops until its signal.
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop(int) {
+  g_stop.store(true);
+}
+
 constexpr const char* kUsage =
     R"(usage: fbsched-test-injector [--executor-id N] [--from SEQ] [--every K] [--count N] [--h-max S]
                             [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
@@ -22,17 +31,17 @@ constexpr const char* kUsage =
 int body(const std::vector<std::string>& argv) {
   using namespace fbsched;
   using namespace fbsched::component;
-  auto names = kTransportOptionNames;
-  for (const char* n : {"--executor-id", "--every", "--count", "--h-max", "--from"})
-    names.push_back(n);
-  const Args a(argv, names, {});
+  std::signal(SIGINT, on_stop);
+  std::signal(SIGTERM, on_stop);
+  const Args a = component_args(argv, {"--executor-id", "--every", "--count", "--h-max", "--from"});
   const auto id = static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(1));
   const auto every = a.uint("--every").value_or(10);
   const auto count = a.uint("--count").value_or(10);
   const auto from = a.uint("--from").value_or(3);
   const double h_max = a.number("--h-max", 1e-9, 1e3).value_or(0.007);
   auto participant = make_participant(a, a.get("--id").value_or("injector"));
-  StatusReporter status(participant, a.get("--id").value_or("injector"), msg::ComponentKind::other);
+  node::StatusReporter status(participant, a.get("--id").value_or("injector"),
+                              msg::ComponentKind::other, node::SteadyClock::instance(), true);
   // Deep reader histories: a keep-last-1 reader would miss reports (and so targets) when it lags.
   auto deep = [&](std::string_view topic) {
     auto q = participant.qos().for_topic(topic);
@@ -58,7 +67,7 @@ int body(const std::vector<std::string>& argv) {
     c.policy = "injector";
     if (auto st = commands.write(c); st) ++sent;
   };
-  while (!stop_requested()) {
+  while (!g_stop.load()) {
     (void)reports.wait_for_data(std::chrono::milliseconds(20));
     cbuf.clear();
     real.take(cbuf);

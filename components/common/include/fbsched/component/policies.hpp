@@ -1,7 +1,7 @@
 #pragma once
-#include "fbsched/sched/policy.hpp"
+// Every policy this build knows (the node library's registry), for the CLI.
+#include "fbsched/nodes/policies.hpp"
 
 namespace fbsched::component {
-/// Every policy this build knows: the built-in ones plus the fuzzy library's.
-[[nodiscard]] sched::PolicyRegistry policy_registry();
+using nodes::policy_registry;
 }  // namespace fbsched::component

@@ -14,6 +14,7 @@
 #include "fbsched/core/rng.hpp"
 #include "fbsched/core/trajectory.hpp"
 #include "fbsched/kernel/kernel.hpp"
+#include "fbsched/sim/acceptance.hpp"
 #include "fbsched/sim/ports.hpp"
 
 namespace fbsched::sim {
@@ -109,11 +110,8 @@ class Executor final : private kernel::Hooks {
   [[nodiscard]] Time now() const noexcept { return kernel_.now(); }
   [[nodiscard]] Time end() const noexcept { return end_; }
 
-  /// Why a command is refused, or nullopt if it is valid for report `seq`.
-  [[nodiscard]] std::optional<std::string> validate(const Command& c, std::uint64_t seq) const;
-  /// Counts a refused command (ports that receive candidates call this).
-  void count_rejected() noexcept { ++record_.rejected; }
-  void count_foreign() noexcept { ++record_.foreign; }
+  /// The one judge of the scheduler's commands.
+  [[nodiscard]] const CommandAcceptance& acceptance() const noexcept { return accept_; }
 
  private:
   kernel::Time on_arrival(std::size_t task, std::uint64_t job, kernel::Time t) override;
@@ -141,8 +139,7 @@ class Executor final : private kernel::Hooks {
   Time last_fs_ = 0;
   Time last_fs_busy_ = 0;
   std::uint64_t seq_ = 0;
-  std::uint64_t last_applied_ = 0;  // real time: seq + 1 of the last command applied
-  std::uint32_t without_command_ = 0;
+  CommandAcceptance accept_;
   Time end_, window_;
   Time next_window_ = 0;
   Time window_busy_ = 0;

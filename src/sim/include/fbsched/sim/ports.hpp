@@ -45,12 +45,16 @@ struct Command {
   std::vector<double> periods;
 };
 
+class CommandAcceptance;
+struct Answer;
+
 /// The executor's view of the feedback scheduler.
 class SchedulerPort {
  public:
   virtual ~SchedulerPort() = default;
-  /// The command for this report, or nullopt if no scheduler answered in time.
-  virtual std::optional<Command> decide(const Report& report) = 0;
+  /// Sends the report and collects the answer: every candidate command is
+  /// offered to `accept` exactly once, and the accepted one (if any) returned.
+  virtual Answer decide(const Report& report, CommandAcceptance& accept) = 0;
 };
 
 /// Runs a policy in the same process, through the same host as the scheduler
@@ -60,7 +64,7 @@ class LocalScheduler final : public SchedulerPort {
   /// Throws sched::PolicyError for an unknown policy or a bad setting. The
   /// registry must outlive the scheduler.
   LocalScheduler(const sched::PolicyRegistry& registry, sched::PolicySpec spec);
-  std::optional<Command> decide(const Report& report) override;
+  Answer decide(const Report& report, CommandAcceptance& accept) override;
   /// False for open loop: the executor then runs no FS task.
   [[nodiscard]] bool invoked() const noexcept { return host_.invoked(); }
   [[nodiscard]] const sched::SchedulerHost& host() const noexcept { return host_; }

@@ -171,7 +171,8 @@
   F(data, std::uint64_t,   invocations,       0,        0)  /* run_end: InvocationRecord samples sent */ \
   F(data, std::uint64_t,   job_events,        0,        0)  /* run_end: JobEvent entries sent in all batches */ \
   F(data, std::uint64_t,   rejected_commands, 0,        0)  /* run_end: commands the executor refused */ \
-  F(data, std::uint64_t,   foreign_commands,  0,        0)  /* run_end: commands for another executor id, ignored */
+  F(data, std::uint64_t,   foreign_commands,  0,        0)  /* run_end: commands for another executor id, ignored */ \
+  F(data, double,          speed,             0,        0.0)  /* run_start: virtual s per wall s; 0 lockstep */
 
 /* Executor -> logger: one FS invocation as the executor decided it. */
 #define FBSCHED_MSG_FIELDS_InvocationRecord(F)                                                 \

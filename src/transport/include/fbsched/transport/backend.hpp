@@ -2,14 +2,13 @@
 // The interface a DDS backend implements (src/transport/<vendor>/). Users of
 // the transport never need this header; Participant, Writer and Reader wrap it.
 
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
 #include <fbsched/transport/error.hpp>
 #include <fbsched/transport/events.hpp>
 #include <fbsched/transport/qos.hpp>
 #include <fbsched/transport/topics.hpp>
-
-#include <atomic>
-#include <condition_variable>
-#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -92,12 +91,40 @@ class ReaderImpl {
   virtual bool wait_for_data(Duration timeout) = 0;
 };
 
+/// How to copy, move and key a domain struct without knowing its type: what
+/// a backend that carries the structs themselves (inproc) needs.
+struct TypeOps {
+  void* (*clone)(const void* sample);
+  void (*move_into)(void* from, void* to);
+  void (*destroy)(void* sample) noexcept;
+  /// The instance a sample belongs to (its key fields, hashed).
+  std::uint64_t (*key)(const void* sample);
+};
+
+/// Key fields by name: executor_id (+ loop_id) or component_id, as in the IDL.
+template <class T>
+std::uint64_t instance_key(const T& s) {
+  std::uint64_t k = 0;
+  if constexpr (requires { s.executor_id; }) k = s.executor_id;
+  if constexpr (requires { s.loop_id; }) k = (k << 32) | s.loop_id;
+  if constexpr (requires { s.component_id; }) k = std::hash<std::string>{}(s.component_id);
+  return k;
+}
+
+template <class T>
+inline constexpr TypeOps type_ops{
+    [](const void* s) -> void* { return new T(*static_cast<const T*>(s)); },
+    [](void* from, void* to) { *static_cast<T*>(to) = std::move(*static_cast<T*>(from)); },
+    [](void* s) noexcept { delete static_cast<T*>(s); },
+    [](const void* s) { return instance_key(*static_cast<const T*>(s)); }};
+
 struct EndpointSpec {
   TypeId type;
   std::string_view type_name;  ///< "fbsched::msg::X", identical for every vendor
   std::string topic;
   QosProfile qos;
   std::shared_ptr<EndpointState> state;
+  const TypeOps* ops = nullptr;
 };
 
 class ParticipantImpl {

@@ -156,7 +156,7 @@ class Participant {
   static detail::EndpointSpec spec(std::string_view topic, const QosProfile& qos,
                                    std::shared_ptr<detail::EndpointState> state) {
     return {TopicType<T>::type_id, TopicType<T>::type_name, std::string(topic), qos,
-            std::move(state)};
+            std::move(state), &detail::type_ops<T>};
   }
   std::string vendor_;
   std::uint32_t domain_id_ = 0;

@@ -1,14 +1,12 @@
-#include "fbsched/component/policies.hpp"
+#include "fbsched/nodes/policies.hpp"
 
 #include "fbsched/fuzzy/online_policy.hpp"
 #include "fbsched/sched/policies.hpp"
 
-namespace fbsched::component {
-
+namespace fbsched::nodes {
 sched::PolicyRegistry policy_registry() {
   auto reg = sched::PolicyRegistry::builtin();
   fuzzy::register_policies(reg);
   return reg;
 }
-
-}  // namespace fbsched::component
+}  // namespace fbsched::nodes

@@ -1,0 +1,71 @@
+#pragma once
+// The runtime's only view of time, so that tests can replace it. Times are
+// nanoseconds on a monotonic clock (comparable across processes on one host
+// for SteadyClock).
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+
+namespace fbsched::node {
+
+/// Wakes a waiting runtime when data arrives. notify() may be called from
+/// any thread (a middleware listener); it never blocks for long.
+class Waker {
+ public:
+  /// Lock-free unless a thread is waiting (a composed run never waits on data).
+  void notify() noexcept;
+  /// A counter that notify() increments: wait until it differs from `seen`.
+  [[nodiscard]] std::uint64_t generation() const noexcept {
+    return generation_.load(std::memory_order_acquire);
+  }
+  /// Blocks until generation() != seen or `until_ns` on CLOCK_MONOTONIC.
+  void wait(std::uint64_t seen, std::int64_t until_ns);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> waiters_{0};
+};
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  [[nodiscard]] virtual std::int64_t now() const noexcept = 0;
+  /// Sleeps until `t` (absolute).
+  virtual void sleep_until(std::int64_t t) = 0;
+  /// Sleeps until `t` or until `waker` moves past generation `seen`.
+  virtual void wait_until(std::int64_t t, Waker& waker, std::uint64_t seen) = 0;
+};
+
+/// CLOCK_MONOTONIC; sleeps with clock_nanosleep(TIMER_ABSTIME).
+class SteadyClock final : public Clock {
+ public:
+  [[nodiscard]] std::int64_t now() const noexcept override;
+  void sleep_until(std::int64_t t) override;
+  void wait_until(std::int64_t t, Waker& waker, std::uint64_t seen) override;
+  /// The process-wide instance.
+  static SteadyClock& instance();
+};
+
+/// Time moves only when someone waits: a wait with nothing to wake it jumps
+/// straight to its deadline. A 15-s peer timeout then costs no wall time.
+class FakeClock final : public Clock {
+ public:
+  explicit FakeClock(std::int64_t start = 1'000'000'000) : now_(start) {}
+  [[nodiscard]] std::int64_t now() const noexcept override { return now_; }
+  void sleep_until(std::int64_t t) override {
+    if (t > now_) now_ = t;
+  }
+  void wait_until(std::int64_t t, Waker& waker, std::uint64_t seen) override {
+    if (waker.generation() == seen) sleep_until(t);
+  }
+  void advance(std::int64_t dt) { now_ += dt; }
+
+ private:
+  std::int64_t now_;
+};
+
+}  // namespace fbsched::node

@@ -1,0 +1,189 @@
+#pragma once
+// A component as a lifecycle node (after rclcpp's LifecycleNode):
+//
+//   configure -> activate -> step ... step -> deactivate -> shutdown
+//
+// configure() creates the endpoints and validates its settings; activate()
+// waits for the peers and runs the start protocol; step() does one bounded
+// piece of work and returns; deactivate() runs the end protocol (or the
+// abort) and flushes; shutdown() releases everything. The NodeRuntime calls
+// them; a node never loops forever, reads no signal and decides no exit code.
+//
+// Errors: every lifecycle call may throw NodeError (or any std::exception);
+// the runtime then marks the node failed, publishes that, and still calls
+// deactivate(aborted) and shutdown().
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <stop_token>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fbsched/msg/messages.hpp"
+#include "fbsched/node/clock.hpp"
+#include "fbsched/node/status.hpp"
+#include "fbsched/transport/transport.hpp"
+
+namespace fbsched::node {
+
+/// The node layer's one error type: what() is meant for the user.
+class NodeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class StepStatus : std::uint8_t {
+  busy,  ///< did work; step again at once
+  idle,  ///< nothing to do: step again when data arrives or at wake_at
+  done   ///< finished: the runtime deactivates the node
+};
+
+struct StepResult {
+  StepStatus status = StepStatus::idle;
+  /// idle: step again no later than this (clock ns); 0 = the runtime's poll period.
+  std::int64_t wake_at = 0;
+  static StepResult busy() { return {StepStatus::busy, 0}; }
+  static StepResult idle(std::int64_t wake_at = 0) { return {StepStatus::idle, wake_at}; }
+  static StepResult done() { return {StepStatus::done, 0}; }
+};
+
+/// How a node ended.
+enum class NodeOutcome : std::uint8_t {
+  completed,  ///< ran to its end
+  stopped,    ///< a stop was requested before the end
+  failed      ///< an error ended it (see NodeContext::error())
+};
+[[nodiscard]] std::string_view to_string(NodeOutcome o) noexcept;
+
+class NodeRuntime;
+
+/// What a node gets from the runtime: participant, clock, status, stop token
+/// and the one way to wait (await), which in a composed process keeps the
+/// other nodes stepping while this one waits.
+class NodeContext {
+ public:
+  NodeContext(NodeRuntime& runtime, transport::Participant& participant, std::string id,
+              msg::ComponentKind kind);
+
+  [[nodiscard]] transport::Participant& participant() noexcept { return participant_; }
+  [[nodiscard]] Clock& clock() noexcept;
+  [[nodiscard]] std::int64_t now() const noexcept;
+  [[nodiscard]] StatusReporter& status() noexcept { return status_; }
+  [[nodiscard]] const std::string& id() const noexcept { return id_; }
+  [[nodiscard]] std::stop_token stop_token() const noexcept { return stop_.get_token(); }
+  [[nodiscard]] bool stop_requested() const noexcept { return stop_.stop_requested(); }
+
+  /// A reader whose data wakes the runtime.
+  template <transport::Message T>
+  transport::Reader<T> reader(std::string_view topic, transport::ReaderOptions options = {}) {
+    return reader<T>(topic, participant_.qos().for_topic(topic), std::move(options));
+  }
+  template <transport::Message T>
+  transport::Reader<T> reader(std::string_view topic, const transport::QosProfile& qos,
+                              transport::ReaderOptions options = {}) {
+    options.on_data_available = wake_callback(std::move(options.on_data_available));
+    return participant_.create_reader<T>(topic, qos, std::move(options));
+  }
+  template <transport::Message T>
+  transport::Writer<T> writer(std::string_view topic, transport::WriterOptions options = {}) {
+    return participant_.create_writer<T>(topic, std::move(options));
+  }
+  template <transport::Message T>
+  transport::Writer<T> writer(std::string_view topic, const transport::QosProfile& qos,
+                              transport::WriterOptions options = {}) {
+    return participant_.create_writer<T>(topic, qos, std::move(options));
+  }
+
+  /// Waits until pred() holds, `timeout_s` passes or a stop is requested;
+  /// returns pred(). The only blocking call a node makes: composed, it steps
+  /// the other nodes meanwhile.
+  template <class Pred>
+  bool await(Pred&& pred, double timeout_s) {
+    // A function pointer and a context, not a std::function: this is the
+    // hot path of every lockstep round trip.
+    using P = std::remove_reference_t<Pred>;
+    return await_impl([](void* p) { return static_cast<bool>((*static_cast<P*>(p))()); },
+                      const_cast<void*>(static_cast<const void*>(std::addressof(pred))), timeout_s);
+  }
+  /// Until `answered()`: calls `send()` every `period_s`, for at most `timeout_s`.
+  bool retry_until(const std::function<void()>& send, const std::function<bool()>& answered,
+                   double period_s, double timeout_s);
+
+  /// One required peer: what to call it in the error, and when it is there.
+  struct Peer {
+    std::string what;
+    std::function<bool()> present;
+  };
+  /// Waits for every peer in turn, sharing one timeout. The first missing one
+  /// sets the node failed ("no <what>") and throws NodeError naming it, the
+  /// timeout, the domain and the vendor. Returns false (no error) on a stop.
+  bool await_peers(const std::vector<Peer>& peers, double timeout_s);
+  /// What await_peers does for a missing peer: sets the node failed and throws.
+  [[noreturn]] void missing_peer(const std::string& what, double timeout_s);
+
+  /// The newest state of every other component, from the status topic.
+  class PeerTable {
+   public:
+    explicit PeerTable(NodeContext& ctx);
+    /// Takes waiting status samples.
+    void update();
+    /// A component of `kind` (other than ourselves) is in one of `states`.
+    [[nodiscard]] bool any(msg::ComponentKind kind,
+                           std::initializer_list<msg::ComponentState> states);
+
+   private:
+    std::string self_;
+    transport::Reader<msg::ComponentStatus> reader_;
+    std::vector<transport::Sample<msg::ComponentStatus>> buf_;
+    std::map<std::string, msg::ComponentStatus> latest_;
+  };
+  /// Waits until a logger reports stopped or failed (proof it has every
+  /// trace sample, so our writers may go). Warns on stderr after `timeout_s`.
+  bool await_logger_done(PeerTable& peers, double timeout_s);
+
+  /// Why the node failed, if it did.
+  [[nodiscard]] const std::string& error() const noexcept { return error_; }
+
+ private:
+  friend class NodeRuntime;
+  std::function<void()> wake_callback(std::function<void()> chained);
+  bool await_impl(bool (*pred)(void*), void* ctx, double timeout_s);
+  NodeRuntime& runtime_;
+  transport::Participant& participant_;
+  std::string id_;
+  StatusReporter status_;
+  std::stop_source stop_;
+  std::string error_;
+  // Set by this node's readers when data arrives (any thread): the runtime
+  // steps nodes with data first, so a composed round trip steps one node.
+  std::shared_ptr<std::atomic<bool>> pending_ = std::make_shared<std::atomic<bool>>(true);
+};
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  /// Component id on the status topic, e.g. "executor".
+  [[nodiscard]] virtual std::string_view id() const noexcept = 0;
+  [[nodiscard]] virtual msg::ComponentKind kind() const noexcept = 0;
+  virtual void configure(NodeContext& ctx) = 0;
+  virtual void activate(NodeContext& ctx) = 0;
+  virtual StepResult step(NodeContext& ctx) = 0;
+  /// `aborted`: a stop or an error ended the run early.
+  virtual void deactivate(NodeContext& ctx, bool aborted) = 0;
+  virtual void shutdown(NodeContext&) {}
+  /// A node that serves until told to stop (a scheduler, a plant kept
+  /// running) completes, rather than stops, on a stop request.
+  [[nodiscard]] virtual bool stop_is_normal() const noexcept { return false; }
+  /// Called once the node ended, to decide its outcome beyond the lifecycle
+  /// (e.g. a run that degraded). Default: none.
+  [[nodiscard]] virtual std::optional<std::string> problem() const { return std::nullopt; }
+};
+
+}  // namespace fbsched::node

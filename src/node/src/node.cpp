@@ -1,0 +1,150 @@
+#include "fbsched/node/node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "fbsched/node/runtime.hpp"
+
+namespace fbsched::node {
+
+std::string_view to_string(NodeOutcome o) noexcept {
+  switch (o) {
+    case NodeOutcome::completed:
+      return "completed";
+    case NodeOutcome::stopped:
+      return "stopped";
+    case NodeOutcome::failed:
+      return "failed";
+  }
+  return "?";
+}
+
+namespace {
+std::int64_t to_ns(double s) {
+  // Timeouts of hours are fine; "forever" saturates instead of overflowing.
+  if (!(s < 9e9)) return INT64_MAX / 2;
+  return static_cast<std::int64_t>(std::max(0.0, s) * 1e9);
+}
+}  // namespace
+
+NodeContext::NodeContext(NodeRuntime& runtime, transport::Participant& participant, std::string id,
+                         msg::ComponentKind kind)
+    : runtime_(runtime),
+      participant_(participant),
+      id_(id),
+      status_(participant, std::move(id), kind, runtime.clock(), runtime.options().print_status) {}
+
+Clock& NodeContext::clock() noexcept {
+  return runtime_.clock();
+}
+std::int64_t NodeContext::now() const noexcept {
+  return runtime_.clock().now();
+}
+
+std::function<void()> NodeContext::wake_callback(std::function<void()> chained) {
+  std::shared_ptr<Waker> w = runtime_.waker_;
+  std::shared_ptr<std::atomic<bool>> pending = pending_;
+  if (!chained)
+    return [w, pending] {
+      pending->store(true, std::memory_order_release);
+      w->notify();
+    };
+  return [w, pending, f = std::move(chained)] {
+    f();
+    pending->store(true, std::memory_order_release);
+    w->notify();
+  };
+}
+
+bool NodeContext::await_impl(bool (*pred_fn)(void*), void* pred_ctx, double timeout_s) {
+  const auto pred = [&] { return pred_fn(pred_ctx); };
+  Clock& clock = runtime_.clock();
+  const std::int64_t deadline = clock.now() + to_ns(timeout_s);
+  for (std::uint32_t round = 0;; ++round) {
+    const std::uint64_t seen = runtime_.waker().generation();
+    if (pred()) return true;
+    // Heartbeats and the stop flag: not on every round of a busy wait, which
+    // in a composed run is one plant round trip.
+    if ((round & 63) == 63) runtime_.service();
+    if (stop_requested()) return pred();
+    const bool busy = runtime_.pump(this);
+    if (pred()) return true;
+    const std::int64_t now = clock.now();
+    if (now >= deadline) return false;
+    if (!busy) {
+      runtime_.service();
+      clock.wait_until(std::min(deadline, now + runtime_.options().poll_ns), runtime_.waker(),
+                       seen);
+    }
+  }
+}
+
+bool NodeContext::retry_until(const std::function<void()>& send,
+                              const std::function<bool()>& answered, double period_s,
+                              double timeout_s) {
+  const std::int64_t deadline = now() + to_ns(timeout_s);
+  while (!stop_requested()) {
+    send();
+    const double left = static_cast<double>(deadline - now()) * 1e-9;
+    if (left <= 0) return answered();
+    if (await(answered, std::min(period_s, left))) return true;
+  }
+  return false;
+}
+
+bool NodeContext::await_peers(const std::vector<Peer>& peers, double timeout_s) {
+  const std::int64_t deadline = now() + to_ns(timeout_s);
+  for (const auto& p : peers) {
+    const double left = std::max(0.0, static_cast<double>(deadline - now()) * 1e-9);
+    if (await(p.present, left)) continue;
+    if (stop_requested()) return false;
+    missing_peer(p.what, timeout_s);
+  }
+  return true;
+}
+
+void NodeContext::missing_peer(const std::string& what, double timeout_s) {
+  status_.set(msg::ComponentState::failed, status_.virtual_time(), "no " + what);
+  char t[32];
+  std::snprintf(t, sizeof t, "%g", timeout_s);
+  throw NodeError("no " + what + " appeared within " + t + " s (domain " +
+                  std::to_string(participant_.domain_id()) + ", vendor " + participant_.vendor() +
+                  ")");
+}
+
+NodeContext::PeerTable::PeerTable(NodeContext& ctx)
+    : self_(ctx.id()),
+      reader_(ctx.reader<msg::ComponentStatus>(transport::topics::component_status)) {}
+
+void NodeContext::PeerTable::update() {
+  buf_.clear();
+  reader_.take(buf_);
+  for (auto& s : buf_)
+    if (s.info.valid_data && s.data.component_id != self_)
+      latest_[s.data.component_id] = std::move(s.data);
+}
+
+bool NodeContext::PeerTable::any(msg::ComponentKind kind,
+                                 std::initializer_list<msg::ComponentState> states) {
+  update();
+  for (const auto& [id, s] : latest_)
+    if (s.kind == kind && std::find(states.begin(), states.end(), s.state) != states.end())
+      return true;
+  return false;
+}
+
+bool NodeContext::await_logger_done(PeerTable& peers, double timeout_s) {
+  const bool done = await(
+      [&] {
+        return peers.any(msg::ComponentKind::logger,
+                         {msg::ComponentState::stopped, msg::ComponentState::failed});
+      },
+      timeout_s);
+  if (!done && !stop_requested())
+    std::fprintf(stderr, "%s: warning: the logger did not confirm the end of the run\n",
+                 id_.c_str());
+  return done;
+}
+
+}  // namespace fbsched::node

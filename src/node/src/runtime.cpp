@@ -1,0 +1,198 @@
+#include "fbsched/node/runtime.hpp"
+
+#include <algorithm>
+
+namespace fbsched::node {
+
+bool RunReport::all_completed() const noexcept {
+  return std::all_of(nodes.begin(), nodes.end(),
+                     [](const auto& n) { return n.outcome == NodeOutcome::completed; });
+}
+bool RunReport::any_failed() const noexcept {
+  return std::any_of(nodes.begin(), nodes.end(),
+                     [](const auto& n) { return n.outcome == NodeOutcome::failed; });
+}
+bool RunReport::any_stopped() const noexcept {
+  return std::any_of(nodes.begin(), nodes.end(),
+                     [](const auto& n) { return n.outcome == NodeOutcome::stopped; });
+}
+
+NodeRuntime::NodeRuntime(transport::Participant& participant, RuntimeOptions options)
+    : participant_(participant),
+      options_(options),
+      clock_(options.clock ? options.clock : &SteadyClock::instance()) {}
+
+NodeRuntime::~NodeRuntime() = default;
+
+void NodeRuntime::add(Node& node) {
+  Slot s;
+  s.node = &node;
+  slots_.push_back(std::move(s));
+}
+
+bool NodeRuntime::stop_seen() noexcept {
+  if (!stopping_ && stop_flag_.load(std::memory_order_relaxed)) {
+    stopping_ = true;
+    for (auto& s : slots_)
+      if (s.ctx) s.ctx->stop_.request_stop();
+  }
+  return stopping_;
+}
+
+void NodeRuntime::service() {
+  (void)stop_seen();
+  for (auto& s : slots_)
+    if (s.ctx && s.phase != Phase::ended) s.ctx->status_.beat();
+}
+
+void NodeRuntime::fail(Slot& s, const std::string& what) {
+  s.outcome = NodeOutcome::failed;
+  s.ctx->error_ = what;
+  s.ctx->status_.set(msg::ComponentState::failed, s.ctx->status_.virtual_time(), what);
+  // One failure ends the run for every node of this runtime.
+  stopping_ = true;
+  for (auto& o : slots_)
+    if (o.ctx) o.ctx->stop_.request_stop();
+}
+
+void NodeRuntime::end(Slot& s, bool aborted) {
+  if (s.deactivated) return;
+  s.deactivated = true;
+  s.in_call = true;
+  try {
+    s.node->deactivate(*s.ctx, aborted);
+  } catch (const std::exception& e) {
+    if (s.outcome != NodeOutcome::failed) fail(s, e.what());
+  }
+  s.in_call = false;
+  s.phase = Phase::ended;
+}
+
+StepStatus NodeRuntime::step(Slot& s) {
+  s.in_call = true;
+  StepResult r;
+  try {
+    r = s.node->step(*s.ctx);
+  } catch (const std::exception& e) {
+    s.in_call = false;
+    fail(s, e.what());
+    end(s, true);
+    return StepStatus::done;
+  }
+  s.in_call = false;
+  s.wake_at = r.status == StepStatus::idle ? r.wake_at : 0;
+  if (r.status == StepStatus::done) end(s, false);
+  return r.status;
+}
+
+bool NodeRuntime::pump(const NodeContext* waiting) {
+  // Nodes with data (or more work) first; only if none had any, every node
+  // once: some wait on matches or timeouts, which raise no data.
+  bool busy = false, stepped = false;
+  const auto run = [&](Slot& s) {
+    const StepStatus st = step(s);
+    if (st == StepStatus::busy) s.ctx->pending_->store(true, std::memory_order_relaxed);
+    busy = st != StepStatus::idle || busy;
+    stepped = true;
+  };
+  const auto steppable = [&](const Slot& s) {
+    return s.ctx.get() != waiting && !s.in_call && s.phase == Phase::active;
+  };
+  const std::int64_t now = clock_->now();
+  for (auto& s : slots_) {
+    if (!steppable(s)) continue;
+    const bool due = s.wake_at > 0 && now >= s.wake_at;
+    if (s.ctx->pending_->exchange(false, std::memory_order_acq_rel) || due) run(s);
+  }
+  if (!stepped)
+    for (auto& s : slots_)
+      if (steppable(s)) {
+        s.ctx->pending_->store(false, std::memory_order_relaxed);
+        run(s);
+      }
+  return busy;
+}
+
+RunReport NodeRuntime::run() {
+  for (auto& s : slots_)
+    s.ctx = std::make_unique<NodeContext>(*this, participant_, std::string(s.node->id()),
+                                          s.node->kind());
+  const auto lifecycle = [&](Phase to, auto&& call) {
+    for (auto& s : slots_) {
+      if (stop_seen() || s.outcome == NodeOutcome::failed) break;
+      s.in_call = true;
+      try {
+        call(s);
+        s.phase = to;
+      } catch (const std::exception& e) {
+        s.in_call = false;
+        fail(s, e.what());
+        break;
+      }
+      s.in_call = false;
+    }
+  };
+  lifecycle(Phase::configured, [](Slot& s) { s.node->configure(*s.ctx); });
+  bool all_configured = std::all_of(slots_.begin(), slots_.end(),
+                                    [](const Slot& s) { return s.phase == Phase::configured; });
+  if (all_configured) lifecycle(Phase::active, [](Slot& s) { s.node->activate(*s.ctx); });
+
+  while (true) {
+    service();
+    const bool any_active = std::any_of(slots_.begin(), slots_.end(),
+                                        [](const Slot& s) { return s.phase == Phase::active; });
+    if (!any_active) break;
+    // Nodes that serve until stopped (a scheduler) end with the last node
+    // they serve, when there is one: a composed run ends by itself.
+    const bool clients = std::any_of(slots_.begin(), slots_.end(),
+                                     [](const Slot& s) { return !s.node->stop_is_normal(); });
+    const bool clients_active = std::any_of(slots_.begin(), slots_.end(), [](const Slot& s) {
+      return !s.node->stop_is_normal() && s.phase == Phase::active;
+    });
+    if (clients && !clients_active && !stopping_) {
+      for (auto& s : slots_)
+        if (s.phase == Phase::active) end(s, false);
+      continue;
+    }
+    if (stopping_) {
+      for (auto& s : slots_)
+        if (s.phase == Phase::active) {
+          if (s.outcome != NodeOutcome::failed)
+            s.outcome = s.node->stop_is_normal() ? NodeOutcome::completed : NodeOutcome::stopped;
+          end(s, !s.node->stop_is_normal());
+        }
+      continue;
+    }
+    const std::uint64_t seen = waker_->generation();
+    if (pump(nullptr)) continue;
+    std::int64_t next = clock_->now() + options_.poll_ns;
+    for (const auto& s : slots_)
+      if (s.phase == Phase::active && s.wake_at > 0) next = std::min(next, s.wake_at);
+    clock_->wait_until(next, *waker_, seen);
+  }
+  // Nodes that failed or were never activated still get their abort.
+  for (auto& s : slots_) {
+    if (s.phase == Phase::configured ||
+        (s.phase == Phase::added && s.outcome == NodeOutcome::failed)) {
+      if (s.outcome != NodeOutcome::failed) s.outcome = NodeOutcome::stopped;
+      end(s, true);
+    } else if (s.phase == Phase::added) {
+      s.outcome = s.outcome == NodeOutcome::failed ? s.outcome : NodeOutcome::stopped;
+    }
+  }
+  RunReport report;
+  for (auto& s : slots_) {
+    try {
+      s.node->shutdown(*s.ctx);
+    } catch (const std::exception& e) {
+      if (s.outcome != NodeOutcome::failed) fail(s, e.what());
+    }
+    NodeReport r{std::string(s.node->id()), s.outcome, s.ctx->error()};
+    if (r.outcome == NodeOutcome::completed)
+      if (auto p = s.node->problem()) r.message = *p;
+    report.nodes.push_back(std::move(r));
+  }
+  return report;
+}
+
+}  // namespace fbsched::node

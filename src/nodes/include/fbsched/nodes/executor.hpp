@@ -1,0 +1,114 @@
+#pragma once
+// The control-task executor as a node, for both time models. It hosts one
+// sim::Executor (lockstep), or a fleet of them (real time), each with its
+// own executor id, scenario and seed, sharing this node's endpoints.
+//
+// The time model is a pacer plus a kind of port:
+// - lockstep: request/reply ports; the pacer moves virtual time one window a
+//   step, as fast as the peers answer, or at `speed` x the wall clock;
+// - real time: ports that never wait (newest command, predicted plant
+//   state); the pacer follows the wall clock at `speed`.
+// Command acceptance (sim::CommandAcceptance) is the same object in both.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"
+#include "fbsched/node/node.hpp"
+#include "fbsched/node/pacer.hpp"
+#include "fbsched/nodes/ports.hpp"
+#include "fbsched/nodes/trace_publisher.hpp"
+#include "fbsched/sched/policy.hpp"
+#include "fbsched/sim/executor.hpp"
+#include "fbsched/sim/plant_sim.hpp"
+
+namespace fbsched::nodes {
+
+enum class TimeModel : std::uint8_t { lockstep, realtime };
+
+struct ExecutorOptions {
+  std::string id = "executor";
+  TimeModel time = TimeModel::lockstep;
+  /// Executor ids first_id .. first_id + executors - 1 (real time: a fleet).
+  std::uint32_t first_id = 1;
+  std::uint32_t executors = 1;
+  /// Virtual seconds per wall second. Lockstep: 0 runs as fast as the peers
+  /// allow. Real time: 1 is real time.
+  double speed = 0.0;
+  /// Real time: wall step of the pacer [s].
+  double step = 0.001;
+  /// Real time: "local" (the plant in this process, exact) or "dds".
+  std::string plant = "dds";
+  /// Real time: QoS profile of the plant's state samples.
+  std::string plant_qos = "sample_realtime";
+  /// Lockstep: wall wait for each command [s] and for each plant answer [s].
+  double scheduler_timeout = 1.0;
+  double plant_timeout = 5.0;
+  /// Wait for the peers at start [s]; real time: 0 starts without a scheduler.
+  double peer_timeout = 15.0;
+  /// A logger records the run: wait for it at start and for it to finish.
+  bool require_logger = true;
+  /// Keep the kernel's job log (jobs.csv).
+  bool log_jobs = true;
+  /// Real time: per-executor outputs under out/executor-<id>/, fleet.csv, latency.csv.
+  std::filesystem::path out;
+  /// Real time: listen this long at start for live executors using our ids [s].
+  double collision_window = 1.5;
+  /// Real time: spread the executors' FS phases over one T_FS.
+  bool stagger = true;
+  /// Real time: invocations in a row without a command before the fallback.
+  std::uint32_t fallback_after = 5;
+};
+
+class ExecutorNode final : public node::Node {
+ public:
+  /// `scenarios`: one per executor, or one for all (cycled); executor k of a
+  /// fleet of more than one gets seed + k.
+  ExecutorNode(std::vector<config::Scenario> scenarios, const sched::PolicyRegistry& registry,
+               ExecutorOptions options);
+  ~ExecutorNode() override;
+  [[nodiscard]] std::string_view id() const noexcept override { return opt_.id; }
+  [[nodiscard]] msg::ComponentKind kind() const noexcept override {
+    return msg::ComponentKind::executor;
+  }
+  void configure(node::NodeContext& ctx) override;
+  void activate(node::NodeContext& ctx) override;
+  node::StepResult step(node::NodeContext& ctx) override;
+  void deactivate(node::NodeContext& ctx, bool aborted) override;
+  void shutdown(node::NodeContext& ctx) override;
+
+  /// Executor k's record (after the run).
+  [[nodiscard]] const sim::ExecutorRecord& record(std::size_t k = 0) const;
+
+ private:
+  struct Instance;
+  void check_collisions(node::NodeContext& ctx);
+  void start_lockstep(node::NodeContext& ctx);
+  void start_realtime(node::NodeContext& ctx);
+  void end_lockstep(node::NodeContext& ctx, bool aborted);
+  void end_realtime(node::NodeContext& ctx, bool aborted);
+  void write_fleet_outputs();
+  [[nodiscard]] std::string fleet_text(const char* head) const;
+  void publish_time(msg::TimeControl tc, const char* what, bool must);
+
+  std::vector<config::Scenario> scenarios_;
+  const sched::PolicyRegistry& registry_;
+  ExecutorOptions opt_;
+  node::NodeContext* ctx_ = nullptr;
+  std::unique_ptr<node::Pacer> pacer_;
+  std::vector<std::unique_ptr<Instance>> fleet_;
+  std::optional<transport::Writer<msg::UtilisationReport>> reports_;
+  std::optional<transport::Writer<msg::TrueExecutionTimes>> truth_;
+  std::optional<transport::Writer<msg::TimeControl>> time_;
+  std::unique_ptr<CommandDesk> desk_;
+  std::unique_ptr<node::NodeContext::PeerTable> peers_;
+  std::int64_t start_wall_ = 0, run_wall_ = 0, last_print_ = 0;
+  double horizon_ = 0.0;
+  std::vector<double> all_latencies_, window_latencies_;
+  std::uint64_t decisions_before_ = 0;
+};
+
+}  // namespace fbsched::nodes

@@ -1,0 +1,77 @@
+#pragma once
+// The logger as a node: a TraceAssembler fed from the trace topics, which
+// writes the run's outputs (the same bytes as the in-process runner) and
+// events.csv once every piece the executor announced is in.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"
+#include "fbsched/node/node.hpp"
+#include "fbsched/sim/simulate.hpp"
+#include "fbsched/sim/trace.hpp"
+
+namespace fbsched::nodes {
+
+struct LoggerOptions {
+  std::string id = "logger";
+  /// Output directory; empty keeps the result in memory only (benchmarks).
+  std::filesystem::path out;
+  /// The executor whose run is recorded.
+  std::uint32_t executor_id = 1;
+  /// After the run's end, how long to wait for missing trace pieces [s].
+  double drain_timeout = 10.0;
+  /// How long to wait for a run to start [s].
+  double start_timeout = 60.0;
+};
+
+class LoggerNode final : public node::Node {
+ public:
+  /// `fs_task`: whether the run has an FS task (the policy is invoked).
+  LoggerNode(const config::Scenario& sc, bool fs_task, LoggerOptions options);
+  [[nodiscard]] std::string_view id() const noexcept override { return opt_.id; }
+  [[nodiscard]] msg::ComponentKind kind() const noexcept override {
+    return msg::ComponentKind::logger;
+  }
+  void configure(node::NodeContext& ctx) override;
+  void activate(node::NodeContext& ctx) override;
+  node::StepResult step(node::NodeContext& ctx) override;
+  void deactivate(node::NodeContext& ctx, bool aborted) override;
+  void shutdown(node::NodeContext& ctx) override;
+  /// The run's result, once the logger completed.
+  [[nodiscard]] const std::optional<sim::RunResult>& result() const noexcept { return result_; }
+
+ private:
+  void event(const std::string& component, const std::string& what, double virtual_time);
+
+  const config::Scenario& sc_;
+  LoggerOptions opt_;
+  sim::TraceAssembler assembler_;
+  std::optional<transport::Reader<msg::PlantTrace>> grid_;
+  std::optional<transport::Reader<msg::InvocationRecord>> invocations_;
+  std::optional<transport::Reader<msg::JobStatistics>> windows_;
+  std::optional<transport::Reader<msg::JobEventBatch>> jobs_;
+  std::optional<transport::Reader<msg::TimeControl>> time_;
+  std::optional<transport::Reader<msg::ComponentStatus>> statuses_;
+  std::optional<transport::Reader<msg::Heartbeat>> heartbeats_;
+  // Liveliness and deadline events arrive on middleware threads.
+  std::mutex events_mutex_;
+  std::vector<std::string> events_;
+  std::int64_t t0_ = 0, end_seen_ = 0;
+  bool listening_ = false, started_ = false;
+  struct Seen {
+    std::int64_t last = 0;
+    double virtual_time = 0.0;
+    bool lost = false;
+  };
+  std::map<std::string, Seen> seen_;
+  std::optional<sim::RunResult> result_;
+  node::Clock* clock_ = nullptr;
+};
+
+}  // namespace fbsched::nodes

@@ -1,0 +1,170 @@
+#pragma once
+// The executor's plant and scheduler ports over the transport, for both time
+// models. Lockstep ports are request/reply and wait through the node
+// context (so a composed process keeps stepping its other nodes); real-time
+// ports never wait.
+
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"
+#include "fbsched/core/lti.hpp"
+#include "fbsched/node/node.hpp"
+#include "fbsched/sim/acceptance.hpp"
+#include "fbsched/sim/ports.hpp"
+
+namespace fbsched::nodes {
+
+/// Lockstep plant: each sample is a request answered before virtual time
+/// moves on. A request names the last actuation sent on its loop, so the
+/// plant applies them in order although no topic is ordered with another.
+class LockstepPlantPort final : public sim::PlantPort {
+ public:
+  LockstepPlantPort(node::NodeContext& ctx, std::uint32_t executor_id, double timeout_s);
+  /// Throws NodeError if the plant does not answer within the timeout.
+  double sample(std::size_t loop, sim::Time t) override;
+  void actuate(std::size_t loop, sim::Time t, double u) override;
+  void finish(sim::Time) override {}
+  [[nodiscard]] bool connected() const;
+  /// Proves both directions carry data before the run: sends probes until
+  /// the plant answers one.
+  [[nodiscard]] bool handshake(double timeout_s);
+  [[nodiscard]] std::uint64_t round_trips() const noexcept { return round_trips_; }
+
+ private:
+  node::NodeContext& ctx_;
+  std::uint32_t id_;
+  double timeout_s_;
+  transport::Writer<msg::PlantSampleRequest> requests_;
+  transport::Writer<msg::ActuatorCommand> actuations_;
+  transport::Reader<msg::PlantOutput> outputs_;
+  std::vector<std::uint64_t> request_seq_, actuation_seq_;
+  std::vector<transport::Sample<msg::PlantOutput>> buf_;
+  std::uint64_t round_trips_ = 0;
+};
+
+/// Lockstep scheduler: waits a bounded time for the command answering the
+/// report, offering every candidate to the acceptance policy once; stops
+/// waiting while the scheduler is known to be gone, until it is back.
+class LockstepSchedulerPort final : public sim::SchedulerPort {
+ public:
+  LockstepSchedulerPort(node::NodeContext& ctx, std::uint32_t executor_id, double timeout_s,
+                        bool send_truth);
+  sim::Answer decide(const sim::Report& report, sim::CommandAcceptance& accept) override;
+  [[nodiscard]] bool connected() const;
+  [[nodiscard]] bool handshake(double timeout_s);
+  /// A scheduler is matched and alive.
+  [[nodiscard]] bool alive() const;
+  /// True once each time alive() changed since the last call.
+  [[nodiscard]] bool alive_changed();
+  [[nodiscard]] std::uint64_t round_trips() const noexcept { return round_trips_; }
+
+ private:
+  node::NodeContext& ctx_;
+  std::uint32_t id_;
+  double timeout_s_;
+  transport::Writer<msg::UtilisationReport> reports_;
+  std::optional<transport::Writer<msg::TrueExecutionTimes>> truth_;
+  std::atomic<bool> lost_{false};
+  transport::Reader<msg::PeriodCommand> commands_;
+  std::vector<transport::Sample<msg::PeriodCommand>> buf_;
+  std::uint64_t round_trips_ = 0;
+  bool was_alive_ = true;
+};
+
+/// Commands for every executor of a fleet, taken by a thread of its own as
+/// they arrive, so their arrival time (hence the decision latency) is exact.
+class CommandDesk {
+ public:
+  explicit CommandDesk(node::NodeContext& ctx);
+  ~CommandDesk();
+  CommandDesk(const CommandDesk&) = delete;
+  CommandDesk& operator=(const CommandDesk&) = delete;
+  void add(std::uint32_t id);
+  /// The newest command for `id` newer than wire seq `after`, if any.
+  [[nodiscard]] std::optional<msg::PeriodCommand> newest(std::uint32_t id, std::uint64_t after);
+  /// When the command answering wire seq `seq` arrived, if it did.
+  [[nodiscard]] std::optional<std::int64_t> arrival(std::uint32_t id, std::uint64_t seq);
+  /// Decision latencies [s] since the last call: command arrival - report sent.
+  [[nodiscard]] std::vector<double> latencies();
+  [[nodiscard]] std::uint64_t foreign() const noexcept { return foreign_; }
+  [[nodiscard]] bool connected() const { return reader_.matched_count() > 0; }
+
+ private:
+  void drain();
+  struct Mailbox {
+    std::optional<msg::PeriodCommand> command;
+    std::uint64_t newest_seq = 0;
+    std::map<std::uint64_t, std::int64_t> arrivals;
+  };
+  node::Clock& clock_;
+  std::mutex mutex_;
+  std::map<std::uint32_t, Mailbox> boxes_;
+  std::vector<double> latencies_;
+  std::atomic<std::uint64_t> foreign_{0};
+  std::atomic<bool> done_{false};
+  const std::int64_t started_;
+  transport::Reader<msg::PeriodCommand> reader_;
+  std::thread thread_;
+};
+
+/// Real-time scheduler port: publishes the report and answers with the
+/// newest command already received (for an earlier report). Never waits.
+class RealtimeSchedulerPort final : public sim::SchedulerPort {
+ public:
+  /// `period_ns`: T_FS in wall time, the time each answer has.
+  RealtimeSchedulerPort(node::Clock& clock, std::uint32_t id,
+                        transport::Writer<msg::UtilisationReport>& reports,
+                        transport::Writer<msg::TrueExecutionTimes>* truth, CommandDesk& desk,
+                        std::int64_t period_ns);
+  sim::Answer decide(const sim::Report& r, sim::CommandAcceptance& accept) override;
+  /// A decision is missed when its command has not arrived one T_FS after
+  /// its report was sent, i.e. when the next report is due.
+  void judge(std::int64_t now);
+  [[nodiscard]] std::uint64_t missed() const noexcept { return missed_; }
+  [[nodiscard]] std::uint64_t reports() const noexcept { return reports_sent_; }
+  [[nodiscard]] std::uint64_t write_errors() const noexcept { return write_errors_; }
+
+ private:
+  node::Clock& clock_;
+  std::uint32_t id_;
+  transport::Writer<msg::UtilisationReport>& reports_;
+  transport::Writer<msg::TrueExecutionTimes>* truth_;
+  CommandDesk& desk_;
+  std::int64_t period_ns_;
+  std::deque<std::pair<std::uint64_t, std::int64_t>> sent_;  // wire seq, sent at
+  std::uint64_t applied_ = 0, missed_ = 0, reports_sent_ = 0, write_errors_ = 0;
+};
+
+/// Real-time plant: a sample is the newest state received, predicted to the
+/// sampling instant with the loop's model and the input last sent.
+class RealtimePlantPort final : public sim::PlantPort {
+ public:
+  RealtimePlantPort(node::NodeContext& ctx, std::uint32_t id,
+                    const std::vector<config::LoopSpec>& loops, const std::string& qos);
+  double sample(std::size_t loop, sim::Time t) override;
+  void actuate(std::size_t loop, sim::Time t, double u) override;
+  void finish(sim::Time) override {}
+  [[nodiscard]] bool connected() const;
+  [[nodiscard]] std::uint64_t write_errors() const noexcept { return write_errors_; }
+
+ private:
+  node::Clock& clock_;
+  std::uint32_t id_;
+  transport::Reader<msg::PlantOutput> outputs_;
+  transport::Writer<msg::ActuatorCommand> actuations_;
+  std::vector<std::optional<msg::PlantOutput>> newest_;
+  std::vector<core::LtiPlant> model_;
+  std::vector<double> u_;
+  std::vector<std::uint64_t> seq_;
+  std::vector<transport::Sample<msg::PlantOutput>> buf_;
+  std::uint64_t write_errors_ = 0;
+};
+
+}  // namespace fbsched::nodes

@@ -1,0 +1,111 @@
+#pragma once
+// Publishes what the logger needs to rebuild an executor's run: one
+// InvocationRecord per FS invocation and one JobStatistics per window as they
+// happen, then the job log, the totals and the counts for the run's end.
+// Over DDS the samples are written from their own threads, so a slow reader
+// never holds up the executor; in process they are written at once.
+
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"
+#include "fbsched/node/node.hpp"
+#include "fbsched/sim/executor.hpp"
+
+namespace fbsched::nodes {
+
+/// A writer whose samples are written by a thread of its own (threaded), or
+/// at once. flush() waits until every queued sample is written and returns
+/// the first error, then waits for the acknowledgments.
+template <class T>
+class AsyncWriter {
+ public:
+  AsyncWriter(transport::Writer<T> w, bool threaded) : writer_(std::move(w)) {
+    if (threaded) thread_ = std::thread([this] { loop(); });
+  }
+  ~AsyncWriter() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  AsyncWriter(const AsyncWriter&) = delete;
+  AsyncWriter& operator=(const AsyncWriter&) = delete;
+
+  void push(T sample) {
+    if (!thread_.joinable()) {
+      if (auto st = writer_.write(sample); !st && error_.ok()) error_ = st;
+      return;
+    }
+    {
+      const std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(sample));
+    }
+    wake_.notify_all();
+  }
+  transport::Status flush(transport::Duration ack_timeout) {
+    std::unique_lock lock(mutex_);
+    idle_.wait(lock, [this] { return queue_.empty() && !busy_; });
+    if (!error_.ok()) return error_;
+    lock.unlock();
+    return writer_.wait_for_acknowledgments(ack_timeout);
+  }
+  [[nodiscard]] std::int32_t matched_count() const noexcept { return writer_.matched_count(); }
+
+ private:
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      wake_.wait(lock, [this] { return done_ || !queue_.empty(); });
+      if (queue_.empty() && done_) return;
+      std::vector<T> batch;
+      batch.swap(queue_);
+      busy_ = true;
+      lock.unlock();
+      for (const auto& s : batch)
+        if (auto st = writer_.write(s); !st) {
+          const std::lock_guard l(mutex_);
+          if (error_.ok()) error_ = st;
+        }
+      lock.lock();
+      busy_ = false;
+      idle_.notify_all();
+    }
+  }
+  transport::Writer<T> writer_;
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::vector<T> queue_;
+  bool busy_ = false, done_ = false;
+  transport::Status error_;
+  std::thread thread_;
+};
+
+class TracePublisher {
+ public:
+  TracePublisher(node::NodeContext& ctx, std::uint32_t executor_id);
+
+  /// Hooks the executor's invocation and window callbacks; `on_invocation`
+  /// (optional) is called too, e.g. for status.
+  void attach(sim::Executor& ex, const config::Scenario& sc,
+              std::function<void(const sim::Invocation&)> on_invocation = {});
+  /// All trace writers matched at least one reader.
+  [[nodiscard]] bool connected() const;
+  /// After ex.finish(): sends the job log and the totals, waits until every
+  /// trace sample is out and acknowledged, and fills the counts of `end`.
+  /// Throws NodeError if publishing failed.
+  void finish(const sim::Executor& ex, const config::Scenario& sc, msg::TimeControl& end);
+
+ private:
+  std::uint32_t id_;
+  AsyncWriter<msg::InvocationRecord> invocations_;
+  AsyncWriter<msg::JobStatistics> windows_;
+  AsyncWriter<msg::JobEventBatch> jobs_;
+};
+
+}  // namespace fbsched::nodes

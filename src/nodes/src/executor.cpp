@@ -1,0 +1,446 @@
+#include "fbsched/nodes/executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "fbsched/nodes/scheduler.hpp"
+#include "fbsched/report/outputs.hpp"
+#include "fbsched/sim/simulate.hpp"
+#include "fbsched/wire/wire.hpp"
+
+namespace fbsched::nodes {
+
+struct ExecutorNode::Instance {
+  std::uint32_t id = 0;
+  config::Scenario sc;
+  bool fs = true, truth = false;
+  double offset = 0.0;  // wall seconds after the fleet's start at which its virtual time starts
+  std::unique_ptr<sim::PlantSim> local_plant;
+  std::unique_ptr<LockstepPlantPort> lock_plant;
+  std::unique_ptr<RealtimePlantPort> rt_plant;
+  std::unique_ptr<LockstepSchedulerPort> lock_sched;
+  std::unique_ptr<RealtimeSchedulerPort> rt_sched;
+  std::unique_ptr<sim::Executor> ex;
+  std::unique_ptr<TracePublisher> traces;
+};
+
+ExecutorNode::ExecutorNode(std::vector<config::Scenario> scenarios,
+                           const sched::PolicyRegistry& registry, ExecutorOptions options)
+    : scenarios_(std::move(scenarios)), registry_(registry), opt_(std::move(options)) {}
+
+ExecutorNode::~ExecutorNode() = default;
+
+const sim::ExecutorRecord& ExecutorNode::record(std::size_t k) const {
+  return fleet_.at(k)->ex->record();
+}
+
+void ExecutorNode::configure(node::NodeContext& ctx) {
+  ctx_ = &ctx;
+  const bool rt = opt_.time == TimeModel::realtime;
+  if (scenarios_.empty()) throw node::NodeError("executor: no scenario");
+  if (opt_.executors == 0) throw node::NodeError("executor: --executors must be at least 1");
+  if (opt_.plant != "local" && opt_.plant != "dds")
+    throw node::NodeError("executor: --plant must be 'local' or 'dds', got '" + opt_.plant + "'");
+  if (!rt && (opt_.executors != 1 || opt_.plant != "dds"))
+    throw node::NodeError("executor: lockstep runs one executor with a DDS plant");
+  if (rt && opt_.plant == "dds" && opt_.executors != 1)
+    throw node::NodeError("executor: --plant dds supports one executor per process");
+  if (rt && !(opt_.speed > 0.0)) throw node::NodeError("executor: real time needs a speed > 0");
+  const bool dds_plant = opt_.plant == "dds";
+
+  if (rt) {
+    reports_.emplace(ctx.writer<msg::UtilisationReport>(transport::topics::utilisation_report));
+    // Before anything else of ours is visible: a clashing executor must not
+    // disturb the live ones it clashes with.
+    if (opt_.collision_window > 0) check_collisions(ctx);
+    desk_ = std::make_unique<CommandDesk>(ctx);
+  }
+  if (!rt || dds_plant)
+    time_.emplace(ctx.writer<msg::TimeControl>(transport::topics::time_control));
+  // Only a run with a logger needs the peers' status (and each reader is one
+  // more endpoint for every participant on the domain to discover).
+  if (!rt || dds_plant) peers_ = std::make_unique<node::NodeContext::PeerTable>(ctx);
+  for (std::uint32_t k = 0; k < opt_.executors; ++k) {
+    auto in = std::make_unique<Instance>();
+    in->id = opt_.first_id + k;
+    in->sc = scenarios_[k % scenarios_.size()];
+    if (opt_.executors > 1) in->sc.seed += k;
+    if (in->sc.tasks.size() > msg::kMaxTasks)
+      throw node::NodeError("scenario has " + std::to_string(in->sc.tasks.size()) +
+                            " tasks; the wire limit is " + std::to_string(msg::kMaxTasks));
+    const auto policy = registry_.create(in->sc.scheduler.policy);  // validates the name
+    in->fs = policy->invoked();
+    in->truth = policy->needs_truth();
+    sim::ExecutorSettings settings;
+    settings.fs_task = in->fs;
+    settings.realtime = rt;
+    settings.fallback_after = opt_.fallback_after;
+    sim::PlantPort* plant = nullptr;
+    sim::SchedulerPort* scheduler = nullptr;
+    if (!rt) {
+      settings.log_jobs = opt_.log_jobs;
+      in->lock_plant = std::make_unique<LockstepPlantPort>(ctx, in->id, opt_.plant_timeout);
+      plant = in->lock_plant.get();
+      if (in->fs) {
+        in->lock_sched =
+            std::make_unique<LockstepSchedulerPort>(ctx, in->id, opt_.scheduler_timeout, in->truth);
+        scheduler = in->lock_sched.get();
+      }
+    } else {
+      settings.log_jobs = opt_.log_jobs && !opt_.out.empty() && opt_.executors <= 16;
+      if (in->truth && !truth_)
+        truth_.emplace(
+            ctx.writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
+      desk_->add(in->id);
+      in->rt_sched = std::make_unique<RealtimeSchedulerPort>(
+          ctx.clock(), in->id, *reports_, in->truth ? &*truth_ : nullptr, *desk_,
+          static_cast<std::int64_t>(in->sc.scheduler.period / opt_.speed * 1e9));
+      scheduler = in->rt_sched.get();
+      if (dds_plant) {
+        in->rt_plant =
+            std::make_unique<RealtimePlantPort>(ctx, in->id, in->sc.loops, opt_.plant_qos);
+        plant = in->rt_plant.get();
+      } else {
+        in->local_plant = std::make_unique<sim::PlantSim>(in->sc);
+        plant = in->local_plant.get();
+      }
+      // Golden-ratio spread: any number of ids covers the period evenly.
+      if (opt_.stagger && !dds_plant)
+        in->offset = in->sc.scheduler.period / opt_.speed *
+                     std::fmod(static_cast<double>(in->id - 1) * 0.6180339887, 1.0);
+    }
+    in->ex = std::make_unique<sim::Executor>(in->sc, *plant, scheduler, settings);
+    if (!rt || (dds_plant && k == 0)) {
+      in->traces = std::make_unique<TracePublisher>(ctx, in->id);
+      in->traces->attach(*in->ex, in->sc, [this, &ctx](const sim::Invocation& inv) {
+        if (opt_.time == TimeModel::lockstep && inv.outcome != sim::Invocation::Outcome::Applied)
+          ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
+                           "scheduler: no valid command, fallback");
+      });
+    }
+    horizon_ = std::max(horizon_, in->sc.duration);
+    fleet_.push_back(std::move(in));
+  }
+  if (rt)
+    pacer_ =
+        std::make_unique<node::WallPacer>(opt_.speed, static_cast<std::int64_t>(opt_.step * 1e9));
+  else if (opt_.speed > 0.0)
+    pacer_ = std::make_unique<node::WallPacer>(
+        opt_.speed, static_cast<std::int64_t>(fleet_.front()->sc.window / opt_.speed * 1e9));
+  else
+    pacer_ = std::make_unique<node::LockstepPacer>(kernel::from_seconds(fleet_.front()->sc.window));
+  ctx.status().set(msg::ComponentState::starting, 0.0,
+                   rt ? std::to_string(opt_.executors) + " executors"
+                      : "executor " + std::to_string(opt_.first_id));
+}
+
+void ExecutorNode::publish_time(msg::TimeControl tc, const char* what, bool must) {
+  if (!time_) return;
+  tc.wall_ns = tc.wall_ns != 0 ? tc.wall_ns : ctx_->now();
+  if (auto st = time_->write(tc); !st) {
+    if (must) throw node::NodeError(std::string("publishing ") + what + ": " + st.message());
+    std::fprintf(stderr, "%s: %s not published: %s\n", opt_.id.c_str(), what, st.message().c_str());
+  }
+}
+
+void ExecutorNode::activate(node::NodeContext& ctx) {
+  if (opt_.time == TimeModel::lockstep)
+    start_lockstep(ctx);
+  else
+    start_realtime(ctx);
+}
+
+void ExecutorNode::start_lockstep(node::NodeContext& ctx) {
+  Instance& in = *fleet_.front();
+  // Every peer must be there before virtual time starts, or the run is not the scenario's.
+  // The logger says `ready` once its own readers have matched every trace
+  // writer, so no trace sample can go to a half-discovered reader.
+  std::vector<node::NodeContext::Peer> peers{
+      {"plant (topics fbsched/plant_sample_request, fbsched/plant_output)",
+       [&] { return in.lock_plant->connected(); }}};
+  if (in.lock_sched)
+    peers.push_back({"scheduler (topics fbsched/utilisation_report, fbsched/period_command)",
+                     [&] { return in.lock_sched->connected(); }});
+  if (opt_.require_logger)
+    peers.push_back(
+        {"logger (topics fbsched/invocation_record, fbsched/job_statistics, fbsched/job_events)",
+         [&] {
+           return in.traces->connected() && time_->matched_count() > 0 &&
+                  peers_->any(msg::ComponentKind::logger,
+                              {msg::ComponentState::ready, msg::ComponentState::running});
+         }});
+  if (!ctx.await_peers(peers, opt_.peer_timeout)) return;
+  if (!in.lock_plant->handshake(opt_.peer_timeout) && !ctx.stop_requested())
+    ctx.missing_peer("answer from the plant to the start-up handshake", opt_.peer_timeout);
+  if (in.lock_sched && !in.lock_sched->handshake(opt_.peer_timeout) && !ctx.stop_requested())
+    ctx.missing_peer("answer from the scheduler to the start-up handshake", opt_.peer_timeout);
+  if (ctx.stop_requested()) return;
+  msg::TimeControl tc;
+  tc.executor_id = in.id;
+  tc.kind = msg::TimeControlKind::run_start;
+  tc.horizon = in.sc.duration;
+  tc.run_id = in.sc.name.substr(0, msg::kMaxName);
+  publish_time(tc, "run start", true);
+  start_wall_ = ctx.now();
+  pacer_->start(start_wall_);
+  ctx.status().set(msg::ComponentState::running, 0.0);
+}
+
+// Refuses ids that a live executor already uses: it reports every T_FS, so
+// two different reports for one id within the window mean a live one.
+void ExecutorNode::check_collisions(node::NodeContext& ctx) {
+  auto probe = ctx.reader<msg::UtilisationReport>(transport::topics::utilisation_report);
+  std::map<std::uint32_t, std::set<std::uint64_t>> seen;
+  std::vector<transport::Sample<msg::UtilisationReport>> buf;
+  (void)ctx.await(
+      [&] {
+        buf.clear();
+        probe.take(buf);
+        for (const auto& s : buf)
+          if (s.info.valid_data && s.data.executor_id >= opt_.first_id &&
+              s.data.executor_id - opt_.first_id < opt_.executors)
+            seen[s.data.executor_id].insert(s.data.seq);
+        return false;  // listen for the whole window
+      },
+      opt_.collision_window);
+  std::string taken;
+  for (const auto& [e, seqs] : seen)
+    if (seqs.size() >= 2) taken += (taken.empty() ? "" : ", ") + std::to_string(e);
+  if (!taken.empty()) {
+    ctx.status().set(msg::ComponentState::failed, 0.0, "executor id collision: " + taken);
+    throw node::NodeError(
+        "executor id " + taken + " is already used by a live executor on domain " +
+        std::to_string(ctx.participant().domain_id()) + " (choose other ids with --executor-id)");
+  }
+}
+
+void ExecutorNode::start_realtime(node::NodeContext& ctx) {
+  Instance& front = *fleet_.front();
+  std::vector<node::NodeContext::Peer> peers;
+  if (opt_.peer_timeout > 0 && front.fs)
+    peers.push_back({"scheduler (topics fbsched/utilisation_report, fbsched/period_command)",
+                     [&] { return reports_->matched_count() > 0 && desk_->connected(); }});
+  if (front.rt_plant) {
+    peers.push_back({"real-time plant (topics fbsched/plant_output, fbsched/actuator_command)",
+                     [&] { return front.rt_plant->connected() && time_->matched_count() > 0; }});
+    peers.push_back(
+        {"logger (topics fbsched/invocation_record, fbsched/job_statistics, "
+         "fbsched/job_events)",
+         [&] {
+           return front.traces->connected() &&
+                  peers_->any(msg::ComponentKind::logger, {msg::ComponentState::ready});
+         }});
+  }
+  if (!ctx.await_peers(peers, opt_.peer_timeout > 0 ? opt_.peer_timeout : 15.0)) return;
+  start_wall_ = ctx.now();
+  pacer_->start(start_wall_);
+  last_print_ = start_wall_;
+  msg::TimeControl tc;
+  tc.executor_id = front.id;
+  tc.kind = msg::TimeControlKind::run_start;
+  tc.horizon = front.sc.duration;
+  tc.run_id = front.sc.name.substr(0, msg::kMaxName);
+  tc.wall_ns = start_wall_;  // the plant paces its own clock from the same instant
+  tc.speed = opt_.speed;
+  publish_time(tc, "run start", true);
+  ctx.status().set(msg::ComponentState::running, 0.0,
+                   std::to_string(opt_.executors) + " executors");
+}
+
+node::StepResult ExecutorNode::step(node::NodeContext& ctx) {
+  const auto target = pacer_->next(ctx.now());
+  if (!target.due) return node::StepResult::idle(target.wake_at);
+  if (opt_.time == TimeModel::lockstep) {
+    Instance& in = *fleet_.front();
+    in.ex->run_until(target.virtual_ns);
+    if (in.lock_sched && in.lock_sched->alive_changed() && in.lock_sched->alive())
+      ctx.status().set(msg::ComponentState::running, kernel::to_seconds(in.ex->now()),
+                       "scheduler is back");
+    ctx.status().progress(kernel::to_seconds(in.ex->now()));
+    if (in.ex->now() >= in.ex->end()) return node::StepResult::done();
+    return target.wake_at > 0 ? node::StepResult::idle(target.wake_at) : node::StepResult::busy();
+  }
+  const auto* wall = static_cast<const node::WallPacer*>(pacer_.get());
+  const double wall_s = wall->elapsed_s();
+  double last_offset = 0.0;
+  for (auto& in : fleet_) {
+    last_offset = std::max(last_offset, in->offset);
+    const double v = std::clamp((wall_s - in->offset) * opt_.speed, 0.0, in->sc.duration);
+    if (v > 0.0) in->ex->run_until(kernel::from_seconds(v));
+  }
+  auto lat = desk_->latencies();
+  window_latencies_.insert(window_latencies_.end(), lat.begin(), lat.end());
+  const std::int64_t now = ctx.now();
+  const double virtual_s = std::min(horizon_, wall_s * opt_.speed);
+  if (now - last_print_ >= 1'000'000'000 || virtual_s >= horizon_) {
+    std::uint64_t decisions = 0, missed = 0;
+    for (const auto& in : fleet_) {
+      decisions += in->rt_sched->reports();
+      missed += in->rt_sched->missed();
+    }
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "%u executors, %.0f decisions/s, latency p50 %.0f us p99 %.0f us max %.0f us, "
+                  "missed %llu",
+                  opt_.executors,
+                  static_cast<double>(decisions - decisions_before_) /
+                      (static_cast<double>(now - last_print_) * 1e-9),
+                  percentile(window_latencies_, 50) * 1e6, percentile(window_latencies_, 99) * 1e6,
+                  percentile(window_latencies_, 100) * 1e6,
+                  static_cast<unsigned long long>(missed));
+    ctx.status().progress(virtual_s, text);
+    all_latencies_.insert(all_latencies_.end(), window_latencies_.begin(), window_latencies_.end());
+    window_latencies_.clear();
+    decisions_before_ = decisions;
+    last_print_ = now;
+  }
+  if ((wall_s - last_offset) * opt_.speed >= horizon_) return node::StepResult::done();
+  return node::StepResult::idle(target.wake_at);
+}
+
+void ExecutorNode::deactivate(node::NodeContext& ctx, bool aborted) {
+  if (fleet_.empty()) return;
+  if (opt_.time == TimeModel::lockstep)
+    end_lockstep(ctx, aborted);
+  else
+    end_realtime(ctx, aborted);
+}
+
+void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
+  Instance& in = *fleet_.front();
+  msg::TimeControl tc;
+  tc.executor_id = in.id;
+  tc.horizon = in.sc.duration;
+  tc.run_id = in.sc.name.substr(0, msg::kMaxName);
+  if (aborted) {
+    if (start_wall_ == 0) return;  // no run started: nothing to abort
+    tc.kind = msg::TimeControlKind::run_abort;
+    tc.virtual_time = kernel::to_seconds(in.ex->now());
+    tc.message = ctx.error().empty() ? "stopped by signal" : ctx.error().substr(0, msg::kMaxText);
+    publish_time(tc, "run abort", false);
+    if (ctx.error().empty())
+      ctx.status().set(msg::ComponentState::stopped, tc.virtual_time, "stopped by signal");
+    return;
+  }
+  in.ex->finish();
+  run_wall_ = ctx.now();
+  // The job log and the totals, then the end with the counts.
+  in.traces->finish(*in.ex, in.sc, tc);
+  tc.kind = msg::TimeControlKind::run_end;
+  tc.seq = 1;
+  tc.virtual_time = in.sc.duration;
+  publish_time(tc, "run end", true);
+  const double wall = static_cast<double>(ctx.now() - start_wall_) * 1e-9;
+  char text[200];
+  std::snprintf(
+      text, sizeof text,
+      "done: %.3f s virtual in %.3f s wall (%.3f s with the traces sent), %llu plant round trips, "
+      "%llu scheduler round trips",
+      in.sc.duration, static_cast<double>(run_wall_ - start_wall_) * 1e-9, wall,
+      static_cast<unsigned long long>(in.lock_plant->round_trips()),
+      static_cast<unsigned long long>(in.lock_sched ? in.lock_sched->round_trips() : 0));
+  ctx.status().set(msg::ComponentState::stopping, in.sc.duration, text);
+  // Leave only after the logger has its data (its status says stopped), so
+  // no reliable sample is dropped with our writers.
+  if (opt_.require_logger) (void)ctx.await_logger_done(*peers_, opt_.peer_timeout);
+  ctx.status().set(msg::ComponentState::stopped, in.sc.duration, text);
+}
+
+std::string ExecutorNode::fleet_text(const char* head) const {
+  std::uint64_t missed = 0, reports = 0, write_errors = 0;
+  for (const auto& in : fleet_) {
+    missed += in->rt_sched->missed();
+    reports += in->rt_sched->reports();
+    write_errors +=
+        in->rt_sched->write_errors() + (in->rt_plant ? in->rt_plant->write_errors() : 0);
+  }
+  char text[300];
+  std::snprintf(text, sizeof text,
+                "%s: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 "
+                "%.0f us max %.0f us, %llu report write errors, %llu commands for other executors",
+                head, opt_.executors, static_cast<unsigned long long>(reports),
+                static_cast<unsigned long long>(missed), percentile(all_latencies_, 50) * 1e6,
+                percentile(all_latencies_, 99) * 1e6, percentile(all_latencies_, 100) * 1e6,
+                static_cast<unsigned long long>(write_errors),
+                static_cast<unsigned long long>(desk_->foreign()));
+  return text;
+}
+
+void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
+  for (auto& in : fleet_) in->ex->finish();
+  const bool stopped = ctx.stop_requested() || aborted;
+  // The last reports get their full period too before they are judged.
+  if (!stopped && start_wall_ != 0) {
+    double period = 0.0;
+    for (const auto& in : fleet_) period = std::max(period, in->sc.scheduler.period / opt_.speed);
+    (void)ctx.await([] { return false; }, period);
+    const std::int64_t now = ctx.now();
+    for (auto& in : fleet_) in->rt_sched->judge(now);
+  }
+  if (time_ && start_wall_ != 0) {
+    Instance& front = *fleet_.front();
+    msg::TimeControl tc;
+    tc.executor_id = front.id;
+    tc.kind = stopped ? msg::TimeControlKind::run_abort : msg::TimeControlKind::run_end;
+    tc.virtual_time = horizon_;
+    if (!stopped) front.traces->finish(*front.ex, front.sc, tc);
+    publish_time(tc, stopped ? "run abort" : "run end", false);
+    if (!stopped) (void)ctx.await_logger_done(*peers_, 15.0);
+  }
+  if (!opt_.out.empty() && start_wall_ != 0) write_fleet_outputs();
+  if (ctx.error().empty())
+    ctx.status().set(msg::ComponentState::stopped, horizon_, fleet_text("done"));
+}
+
+void ExecutorNode::write_fleet_outputs() {
+  std::filesystem::create_directories(opt_.out);
+  std::ofstream csv(opt_.out / "fleet.csv");
+  csv << "executor_id,scenario,seed,mean_error,reports,missed_decisions,applied,held,fallback,"
+         "deadline_misses\n";
+  for (const auto& in : fleet_) {
+    std::uint64_t applied = 0, held = 0, fallback = 0, dmiss = 0;
+    for (const auto& inv : in->ex->record().invocations) {
+      if (inv.outcome == sim::Invocation::Outcome::Applied)
+        ++applied;
+      else if (inv.outcome == sim::Invocation::Outcome::Held)
+        ++held;
+      else
+        ++fallback;
+    }
+    for (const auto& t : in->ex->record().totals) dmiss += t.deadline_misses;
+    double mean_error = std::numeric_limits<double>::quiet_NaN();
+    if (in->local_plant) {
+      std::vector<std::vector<double>> grid;
+      for (std::size_t l = 0; l < in->local_plant->loops(); ++l)
+        grid.push_back(in->local_plant->recorded(l));
+      const auto result =
+          sim::collect(in->sc, in->fs, in->ex->record(), grid, in->local_plant->grid_period());
+      report::write_outputs(result, opt_.out / ("executor-" + std::to_string(in->id)));
+      mean_error = result.summary.mean_error;
+    }
+    char row[256];
+    std::snprintf(row, sizeof row, "%u,%s,%llu,%.10g,%llu,%llu,%llu,%llu,%llu,%llu\n", in->id,
+                  in->sc.name.c_str(), static_cast<unsigned long long>(in->sc.seed), mean_error,
+                  static_cast<unsigned long long>(in->rt_sched->reports()),
+                  static_cast<unsigned long long>(in->rt_sched->missed()),
+                  static_cast<unsigned long long>(applied), static_cast<unsigned long long>(held),
+                  static_cast<unsigned long long>(fallback),
+                  static_cast<unsigned long long>(dmiss));
+    csv << row;
+  }
+  std::ofstream lat(opt_.out / "latency.csv");
+  lat << "latency_s\n";
+  for (double l : all_latencies_) lat << l << "\n";
+}
+
+void ExecutorNode::shutdown(node::NodeContext&) {
+  // The desk's thread and the middleware's listeners go before the ports they feed.
+  desk_.reset();
+}
+
+}  // namespace fbsched::nodes

@@ -1,0 +1,222 @@
+#include "fbsched/nodes/plant.hpp"
+
+#include <algorithm>
+
+#include "fbsched/wire/wire.hpp"
+
+namespace fbsched::nodes {
+
+PlantNode::PlantNode(const config::Scenario& sc, PlantOptions options)
+    : sc_(sc), opt_(std::move(options)) {}
+
+void PlantNode::configure(node::NodeContext& ctx) {
+  if (!opt_.realtime) {
+    requests_.emplace(ctx.reader<msg::PlantSampleRequest>(transport::topics::plant_sample_request));
+    outputs_.emplace(ctx.writer<msg::PlantOutput>(transport::topics::plant_output));
+    host_ = std::make_unique<sim::PlantHost>(sc_);
+  } else {
+    outputs_.emplace(ctx.writer<msg::PlantOutput>(transport::topics::plant_output,
+                                                  ctx.participant().qos().profile(opt_.qos)));
+  }
+  actuations_.emplace(ctx.reader<msg::ActuatorCommand>(transport::topics::actuator_command));
+  time_.emplace(ctx.reader<msg::TimeControl>(transport::topics::time_control));
+  trace_.emplace(ctx.writer<msg::PlantTrace>(transport::topics::plant_trace));
+  peers_ = std::make_unique<node::NodeContext::PeerTable>(ctx);
+}
+
+void PlantNode::activate(node::NodeContext& ctx) {
+  started_ = ctx.now();
+  if (opt_.realtime)
+    ctx.status().set(msg::ComponentState::ready, 0.0,
+                     "real time, " + std::to_string(opt_.rate) + " Hz, QoS " + opt_.qos);
+  else
+    ctx.status().set(msg::ComponentState::ready, 0.0, std::to_string(sc_.loops.size()) + " loops");
+}
+
+void PlantNode::check_start(node::NodeContext& ctx) const {
+  if (!any_run_ && static_cast<double>(ctx.now() - started_) * 1e-9 > opt_.start_timeout)
+    throw node::NodeError("no executor started a run within " + std::to_string(opt_.start_timeout) +
+                          " s");
+}
+
+// Lockstep: writes must succeed (a lost trace block fails the logger's run
+// anyway); real time: the block is tried again at the next tick.
+void PlantNode::publish_grid(bool all, bool must) {
+  blocks_.clear();
+  if (host_) {
+    host_->grid_blocks(msg::kMaxTrace, all, blocks_);
+  } else if (sim_) {
+    for (std::size_t l = 0; l < sim_->loops(); ++l) {
+      const auto& rec = sim_->recorded(l);
+      while (published_[l] < rec.size() && (all || rec.size() - published_[l] >= msg::kMaxTrace)) {
+        const std::size_t n = std::min(msg::kMaxTrace, rec.size() - published_[l]);
+        sim::GridBlock b{start_->executor_id,
+                         static_cast<std::uint32_t>(l),
+                         published_[l],
+                         sim_->grid_period(),
+                         {}};
+        b.values.assign(rec.begin() + static_cast<std::ptrdiff_t>(published_[l]),
+                        rec.begin() + static_cast<std::ptrdiff_t>(published_[l] + n));
+        if (auto st = trace_->write(wire::to_msg(b)); !st) return;
+        published_[l] += n;
+      }
+    }
+    return;
+  }
+  for (const auto& b : blocks_)
+    if (auto st = trace_->write(wire::to_msg(b)); !st && must)
+      throw node::NodeError("plant trace: " + st.message());
+}
+
+node::StepResult PlantNode::step(node::NodeContext& ctx) {
+  return opt_.realtime ? step_realtime(ctx) : step_lockstep(ctx);
+}
+
+node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
+  bool any = false;
+  act_buf_.clear();
+  actuations_->take(act_buf_);
+  for (auto& s : act_buf_) {
+    if (!s.info.valid_data || s.data.loop_id >= sc_.loops.size()) continue;
+    any = true;
+    if (s.data.seq == wire::kProbeSeq)
+      probes_[s.data.executor_id].actuation = true;
+    else
+      host_->on_actuation(wire::from_msg(s.data));
+  }
+  req_buf_.clear();
+  requests_->take(req_buf_);
+  for (auto& s : req_buf_) {
+    if (!s.info.valid_data || s.data.loop_id >= sc_.loops.size()) continue;
+    any = true;
+    if (s.data.seq == wire::kProbeSeq)
+      probes_[s.data.executor_id].request = true;
+    else
+      host_->on_request(wire::from_msg(s.data));
+  }
+  time_buf_.clear();
+  time_->take(time_buf_);
+  for (const auto& s : time_buf_) {
+    if (!s.info.valid_data) continue;
+    any = true;
+    const auto& m = s.data;
+    if (m.kind == msg::TimeControlKind::run_start) {
+      host_->add(m.executor_id);
+      any_run_ = true;
+    } else if (m.kind == msg::TimeControlKind::run_end ||
+               m.kind == msg::TimeControlKind::run_abort) {
+      // Every actuation is in by now: the executor sent them before the end.
+      host_->end(m.executor_id, kernel::from_seconds(m.virtual_time),
+                 m.kind == msg::TimeControlKind::run_end);
+      any_run_ = true;
+      publish_grid(true, true);
+    }
+  }
+  for (auto& [e, p] : probes_) {
+    // Answer the handshake once both topics have carried a probe, and once
+    // the logger listens to the grid trace (it must see every point).
+    if (p.request && p.actuation && (!opt_.require_logger || trace_->matched_count() > 0)) {
+      msg::PlantOutput m;
+      m.executor_id = e;
+      m.request_seq = wire::kProbeSeq;
+      m.wall_ns = ctx.now();
+      if (auto st = outputs_->write(m); !st) throw node::NodeError("plant output: " + st.message());
+      p.request = false;
+    }
+  }
+  answers_.clear();
+  host_->answer(answers_);
+  for (const auto& a : answers_) {
+    if (auto st = outputs_->write(wire::to_msg(a, ctx.now())); !st)
+      throw node::NodeError("plant output: " + st.message());
+    if (last_time_ == 0.0) ctx.status().set(msg::ComponentState::running, kernel::to_seconds(a.t));
+    last_time_ = kernel::to_seconds(a.t);
+  }
+  publish_grid(false, true);
+  ctx.status().progress(last_time_);
+  if (opt_.exit_after_run && host_->all_ended()) return node::StepResult::done();
+  check_start(ctx);
+  return any ? node::StepResult::busy() : node::StepResult::idle();
+}
+
+node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
+  if (!start_) {
+    // One executor in real time: its run start fixes the shared clock.
+    time_buf_.clear();
+    time_->take(time_buf_);
+    for (const auto& s : time_buf_)
+      if (s.info.valid_data && s.data.kind == msg::TimeControlKind::run_start) start_ = s.data;
+    if (!start_) {
+      check_start(ctx);
+      return node::StepResult::idle();
+    }
+    any_run_ = true;
+    speed_ = start_->speed > 0.0 ? start_->speed : 1.0;
+    sim_ = std::make_unique<sim::PlantSim>(sc_);
+    now_at_.assign(sc_.loops.size(), 0);
+    published_.assign(sc_.loops.size(), 0);
+    ctx.status().set(msg::ComponentState::running, 0.0);
+  }
+  const std::int64_t due =
+      start_->wall_ns + static_cast<std::int64_t>(static_cast<double>(tick_ + 1) * 1e9 / opt_.rate);
+  if (ctx.now() < due) return node::StepResult::idle(due);
+  ++tick_;
+  const std::uint32_t e = start_->executor_id;
+  const kernel::Time end = kernel::from_seconds(sc_.duration);
+  const kernel::Time v = std::min(
+      end, static_cast<kernel::Time>(static_cast<double>(ctx.now() - start_->wall_ns) * speed_));
+  // Actuations take effect at their own virtual time, or now if that has passed.
+  act_buf_.clear();
+  actuations_->take(act_buf_);
+  for (auto& s : act_buf_)
+    if (s.info.valid_data && s.data.executor_id == e && s.data.loop_id < sc_.loops.size())
+      pending_.emplace((static_cast<std::uint64_t>(s.data.loop_id) << 48) | s.data.seq,
+                       std::move(s.data));
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    const auto l = it->second.loop_id;
+    const kernel::Time at =
+        std::max(now_at_[l], std::min(v, kernel::from_seconds(it->second.virtual_time)));
+    sim_->actuate(l, at, it->second.u.empty() ? 0.0 : it->second.u[0]);
+    now_at_[l] = at;
+    it = pending_.erase(it);
+  }
+  for (std::size_t l = 0; l < sc_.loops.size(); ++l) {
+    msg::PlantOutput m;
+    m.executor_id = e;
+    m.loop_id = static_cast<std::uint32_t>(l);
+    const kernel::Time at = std::max(v, now_at_[l]);
+    m.virtual_time = kernel::to_seconds(at);
+    m.output = {sim_->sample(l, at)};
+    m.state = sim_->state(l);  // lets the executor predict to its sampling instant
+    now_at_[l] = at;
+    m.wall_ns = ctx.now();
+    // Best effort by design: the next tick carries a newer state.
+    (void)outputs_->write(m);
+  }
+  publish_grid(false, false);
+  last_time_ = kernel::to_seconds(v);
+  ctx.status().progress(last_time_);
+  time_buf_.clear();
+  time_->take(time_buf_);
+  for (const auto& s : time_buf_)
+    if (s.info.valid_data && (s.data.kind == msg::TimeControlKind::run_end ||
+                              s.data.kind == msg::TimeControlKind::run_abort))
+      ended_ = true;
+  return ended_ ? node::StepResult::done() : node::StepResult::busy();
+}
+
+void PlantNode::deactivate(node::NodeContext& ctx, bool aborted) {
+  if (sim_) {
+    sim_->finish(kernel::from_seconds(sc_.duration));
+    publish_grid(true, false);
+    last_time_ = sc_.duration;
+  }
+  // The trace must reach the logger before our writer goes. Its `stopped`
+  // status proves it; waiting for acknowledgments instead could stall on a
+  // logger that already left (until its participant lease expires).
+  if (opt_.require_logger && any_run_ && !aborted && !ctx.stop_requested())
+    (void)ctx.await_logger_done(*peers_, 15.0);
+  ctx.status().set(msg::ComponentState::stopped, last_time_);
+}
+
+}  // namespace fbsched::nodes

@@ -1,0 +1,60 @@
+#pragma once
+// Command acceptance: the one place that judges a scheduler's command. A
+// scheduler port offers each candidate it receives once; the executor then
+// resolves the invocation's outcome once. Lockstep accepts exactly the
+// answer to the report; real time accepts the newest answer to any report
+// up to this one, holds the periods while none comes, and falls back only
+// after `fallback_after` invocations in a row without one.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbsched/sim/ports.hpp"
+
+namespace fbsched::sim {
+
+struct AcceptanceSettings {
+  bool realtime = false;
+  std::uint32_t fallback_after = 5;
+};
+
+/// What a scheduler port found for one report.
+struct Answer {
+  /// An accepted command, if one came.
+  std::optional<Command> command;
+  /// Some candidate was offered and refused.
+  bool rejected = false;
+};
+
+class CommandAcceptance {
+ public:
+  /// `h_max`: each control task's upper period bound, in control order.
+  CommandAcceptance(std::vector<double> h_max, AcceptanceSettings settings);
+
+  /// Judges one candidate for report `report_seq`: nullopt if acceptable,
+  /// else why not. Counts every refusal.
+  [[nodiscard]] std::optional<std::string> offer(const Command& c, std::uint64_t report_seq);
+  /// A command addressed to another executor: never applied, only counted.
+  void count_foreign() noexcept { ++foreign_; }
+  /// A candidate refused without judging it (e.g. a second answer to one report).
+  void count_rejected() noexcept { ++rejected_; }
+
+  enum class Verdict : std::uint8_t { applied, no_answer, rejected, held };
+  /// The invocation's outcome for the port's answer (called once per invocation).
+  [[nodiscard]] Verdict resolve(const Answer& a);
+
+  [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
+  [[nodiscard]] std::uint64_t foreign() const noexcept { return foreign_; }
+  [[nodiscard]] const AcceptanceSettings& settings() const noexcept { return settings_; }
+
+ private:
+  std::vector<double> h_max_;
+  AcceptanceSettings settings_;
+  std::uint64_t last_applied_ = 0;  // real time: seq + 1 of the last command applied
+  std::uint32_t without_command_ = 0;
+  std::uint64_t rejected_ = 0, foreign_ = 0;
+};
+
+}  // namespace fbsched::sim

@@ -1,0 +1,52 @@
+#include "fbsched/sim/acceptance.hpp"
+
+#include <cmath>
+
+namespace fbsched::sim {
+
+CommandAcceptance::CommandAcceptance(std::vector<double> h_max, AcceptanceSettings settings)
+    : h_max_(std::move(h_max)), settings_(settings) {}
+
+std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint64_t report_seq) {
+  const auto refuse = [&](std::string why) {
+    ++rejected_;
+    return std::optional<std::string>(std::move(why));
+  };
+  if (settings_.realtime) {
+    // The newest answer to any report up to this one, newer than the last applied.
+    if (c.seq > report_seq || c.seq + 1 <= last_applied_)
+      return refuse("sequence number " + std::to_string(c.seq) +
+                    " is not newer than the last command applied");
+  } else if (c.seq != report_seq) {
+    return refuse("sequence number " + std::to_string(c.seq) + " does not match report " +
+                  std::to_string(report_seq));
+  }
+  if (c.periods.size() != h_max_.size())
+    return refuse("command has " + std::to_string(c.periods.size()) + " periods, expected " +
+                  std::to_string(h_max_.size()));
+  for (std::size_t k = 0; k < c.periods.size(); ++k) {
+    const double h = c.periods[k];
+    if (!std::isfinite(h)) return refuse("period " + std::to_string(k) + " is not finite");
+    // 1 ns is the kernel's resolution: anything shorter cannot be scheduled.
+    if (!(h >= 1e-9)) return refuse("period " + std::to_string(k) + " is not positive");
+    if (h > h_max_[k] * (1.0 + 1e-12))
+      return refuse("period " + std::to_string(k) + " exceeds h_max");
+  }
+  return std::nullopt;
+}
+
+CommandAcceptance::Verdict CommandAcceptance::resolve(const Answer& a) {
+  Verdict v = a.command ? Verdict::applied : a.rejected ? Verdict::rejected : Verdict::no_answer;
+  if (settings_.realtime) {
+    // Nothing new is normal in real time: hold, unless the silence is long.
+    if (v == Verdict::applied) {
+      without_command_ = 0;
+      last_applied_ = a.command->seq + 1;
+    } else if (++without_command_ < settings_.fallback_after) {
+      v = Verdict::held;
+    }
+  }
+  return v;
+}
+
+}  // namespace fbsched::sim

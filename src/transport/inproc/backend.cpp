@@ -1,0 +1,363 @@
+// The in-process backend: the same typed Writer/Reader API over in-memory
+// queues, with no DDS. Participants of one domain id in one process see each
+// other; nothing leaves the process. Composition (`fbsched simulate
+// --composed`) and the node tests run on it.
+//
+// Semantics, kept close to what the DDS backends give fbsched:
+// - delivery is synchronous and lossless: write() copies the sample into every
+//   matched reader's queue before it returns (best effort included);
+// - keep_last depth d keeps the newest d samples per instance (key fields, see
+//   instance_key) in a reader's queue; keep_all keeps everything;
+// - transient_local writers replay their newest `depth` samples per instance
+//   to readers that match later;
+// - matched/unmatched events fire when endpoints of one topic appear or go;
+//   data-available callbacks run on the writer's thread, after the lock is released.
+#include <algorithm>
+#include <array>
+#include <deque>
+#include <fbsched/transport/backend.hpp>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace fbsched::transport::detail {
+namespace {
+
+struct Owned {
+  void* p = nullptr;
+  const TypeOps* ops = nullptr;
+  std::uint64_t key = 0;
+  std::int64_t stamp = 0;
+  Owned() = default;
+  Owned(void* ptr, const TypeOps* o, std::uint64_t k, std::int64_t t)
+      : p(ptr), ops(o), key(k), stamp(t) {}
+  Owned(const Owned& o)
+      : p(o.p ? o.ops->clone(o.p) : nullptr), ops(o.ops), key(o.key), stamp(o.stamp) {}
+  Owned(Owned&& o) noexcept : p(o.p), ops(o.ops), key(o.key), stamp(o.stamp) { o.p = nullptr; }
+  Owned& operator=(Owned o) noexcept {
+    std::swap(p, o.p);
+    std::swap(ops, o.ops);
+    key = o.key;
+    stamp = o.stamp;
+    return *this;
+  }
+  ~Owned() {
+    if (p) ops->destroy(p);
+  }
+};
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Trims `q` to the newest `depth` samples of instance `key`.
+template <class Q>
+void trim(Q& q, std::uint64_t key, std::int32_t depth) {
+  std::int32_t n = 0;
+  for (auto it = q.rbegin(); it != q.rend(); ++it)
+    if (it->key == key) ++n;
+  for (auto it = q.begin(); n > depth && it != q.end();) {
+    if (it->key == key) {
+      it = q.erase(it);
+      --n;
+    } else {
+      ++it;
+    }
+  }
+}
+
+struct Bus;
+
+struct ReaderEnd {
+  std::string topic;
+  int topic_id = -1;
+  TypeId type;
+  QosProfile qos;
+  std::shared_ptr<EndpointState> state;
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::vector<Owned> queue;
+  std::atomic<std::size_t> size{0};  // queue.size(), readable without the lock
+
+  void push(Owned s) {
+    std::uint64_t key = s.key;
+    {
+      const std::lock_guard lock(mutex);
+      queue.push_back(std::move(s));
+      if (qos.history == History::keep_last) trim(queue, key, std::max(1, qos.depth));
+      size.store(queue.size(), std::memory_order_release);
+    }
+    ready.notify_all();
+  }
+};
+
+struct WriterEnd {
+  std::string topic;
+  int topic_id = -1;
+  TypeId type;
+  QosProfile qos;
+  std::shared_ptr<EndpointState> state;
+  std::deque<Owned> history;  // transient_local only; guarded by the bus
+};
+
+// Every endpoint of one domain id in this process.
+struct Bus {
+  std::mutex mutex;
+  std::vector<WriterEnd*> writers;
+  std::vector<ReaderEnd*> readers;
+  std::map<std::string, int, std::less<>> topics;  // topic name -> small id
+  std::vector<std::vector<ReaderEnd*>> by_topic;   // readers per topic id: what a write walks
+  int intern(const std::string& topic) {
+    const int id = topics.emplace(topic, static_cast<int>(topics.size())).first->second;
+    if (by_topic.size() <= static_cast<std::size_t>(id)) by_topic.resize(id + 1);
+    return id;
+  }
+};
+
+std::shared_ptr<Bus> bus_for(std::uint32_t domain) {
+  static std::mutex m;
+  static std::map<std::uint32_t, std::weak_ptr<Bus>> buses;
+  const std::lock_guard lock(m);
+  auto& w = buses[domain];
+  auto b = w.lock();
+  if (!b) {
+    b = std::make_shared<Bus>();
+    w = b;
+  }
+  return b;
+}
+
+std::int32_t count_writers(const Bus& bus, const std::string& topic) {
+  std::int32_t n = 0;
+  for (const auto* w : bus.writers) n += w->topic == topic ? 1 : 0;
+  return n;
+}
+std::int32_t count_readers(const Bus& bus, const std::string& topic) {
+  std::int32_t n = 0;
+  for (const auto* r : bus.readers) n += r->topic == topic ? 1 : 0;
+  return n;
+}
+
+using Pending = std::vector<std::pair<std::shared_ptr<EndpointState>, StatusEvent>>;
+
+void fire(Pending& events) {
+  for (auto& [state, e] : events) state->raise(e);
+  events.clear();
+}
+
+StatusEvent match_event(bool up, std::int32_t now) {
+  StatusEvent e;
+  e.kind = up ? EventKind::matched : EventKind::unmatched;
+  e.current_count = now;
+  e.total_count = now;
+  e.alive_count = now;
+  return e;
+}
+
+class InprocWriter final : public WriterImpl {
+ public:
+  InprocWriter(std::shared_ptr<Bus> bus, const EndpointSpec& spec) : bus_(std::move(bus)) {
+    if (spec.ops == nullptr) throw TransportError("inproc: endpoint without type operations");
+    end_.topic = spec.topic;
+    end_.type = spec.type;
+    end_.qos = spec.qos;
+    end_.state = spec.state;
+    ops_ = spec.ops;
+    Pending events;
+    {
+      const std::lock_guard lock(bus_->mutex);
+      check_type();
+      end_.topic_id = bus_->intern(end_.topic);
+      bus_->writers.push_back(&end_);
+      const auto writers = count_writers(*bus_, end_.topic);
+      const auto readers = count_readers(*bus_, end_.topic);
+      if (readers > 0) events.emplace_back(end_.state, match_event(true, readers));
+      for (auto* r : bus_->readers)
+        if (r->topic == end_.topic) {
+          events.emplace_back(r->state, match_event(true, writers));
+          auto le = StatusEvent{};
+          le.kind = EventKind::liveliness_changed;
+          le.alive_count = writers;
+          events.emplace_back(r->state, le);
+        }
+    }
+    fire(events);
+  }
+  ~InprocWriter() override {
+    Pending events;
+    {
+      const std::lock_guard lock(bus_->mutex);
+      std::erase(bus_->writers, &end_);
+      const auto writers = count_writers(*bus_, end_.topic);
+      for (auto* r : bus_->readers)
+        if (r->topic == end_.topic) {
+          events.emplace_back(r->state, match_event(false, writers));
+          auto le = StatusEvent{};
+          le.kind = EventKind::liveliness_changed;
+          le.alive_count = writers;
+          le.not_alive_count = 0;
+          events.emplace_back(r->state, le);
+        }
+    }
+    fire(events);
+  }
+  Status write(const void* sample) override {
+    // Callbacks run after the lock (a handler may take from the reader); the
+    // common case of a few readers needs no allocation.
+    constexpr std::size_t kInline = 4;
+    std::array<std::shared_ptr<EndpointState>, kInline> inline_targets;
+    std::vector<std::shared_ptr<EndpointState>> more;
+    std::size_t n = 0;
+    const std::uint64_t key = ops_->key(sample);
+    const std::int64_t stamp = now_ns();
+    {
+      const std::lock_guard lock(bus_->mutex);
+      if (end_.qos.durability == Durability::transient_local) {
+        end_.history.emplace_back(ops_->clone(sample), ops_, key, stamp);
+        trim(end_.history, key, std::max(1, end_.qos.depth));
+      }
+      for (auto* r : bus_->by_topic[static_cast<std::size_t>(end_.topic_id)]) {
+        r->push(Owned(ops_->clone(sample), ops_, key, stamp));
+        if (n < kInline)
+          inline_targets[n++] = r->state;
+        else
+          more.push_back(r->state);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) inline_targets[i]->data_available();
+    for (auto& st : more) st->data_available();
+    return {};
+  }
+  Status dispose(const void*) override { return {}; }
+  Status wait_for_acknowledgments(Duration) override { return {}; }
+
+ private:
+  void check_type() const {
+    for (const auto* w : bus_->writers)
+      if (w->topic == end_.topic && w->type != end_.type)
+        throw TransportError("inproc: topic " + end_.topic + " already has another type");
+  }
+  std::shared_ptr<Bus> bus_;
+  WriterEnd end_;
+  const TypeOps* ops_ = nullptr;
+};
+
+class InprocReader final : public ReaderImpl {
+ public:
+  InprocReader(std::shared_ptr<Bus> bus, const EndpointSpec& spec) : bus_(std::move(bus)) {
+    end_.topic = spec.topic;
+    end_.type = spec.type;
+    end_.qos = spec.qos;
+    end_.state = spec.state;
+    ops_ = spec.ops;
+    Pending events;
+    bool replayed = false;
+    {
+      const std::lock_guard lock(bus_->mutex);
+      end_.topic_id = bus_->intern(end_.topic);
+      bus_->readers.push_back(&end_);
+      bus_->by_topic[static_cast<std::size_t>(end_.topic_id)].push_back(&end_);
+      const auto writers = count_writers(*bus_, end_.topic);
+      const auto readers = count_readers(*bus_, end_.topic);
+      if (writers > 0) {
+        events.emplace_back(end_.state, match_event(true, writers));
+        auto le = StatusEvent{};
+        le.kind = EventKind::liveliness_changed;
+        le.alive_count = writers;
+        events.emplace_back(end_.state, le);
+      }
+      for (auto* w : bus_->writers)
+        if (w->topic == end_.topic) {
+          events.emplace_back(w->state, match_event(true, readers));
+          if (end_.qos.durability == Durability::transient_local)
+            for (const auto& s : w->history) {
+              end_.push(s);
+              replayed = true;
+            }
+        }
+    }
+    fire(events);
+    if (replayed) end_.state->data_available();
+  }
+  ~InprocReader() override {
+    Pending events;
+    {
+      const std::lock_guard lock(bus_->mutex);
+      std::erase(bus_->readers, &end_);
+      std::erase(bus_->by_topic[static_cast<std::size_t>(end_.topic_id)], &end_);
+      const auto readers = count_readers(*bus_, end_.topic);
+      for (auto* w : bus_->writers)
+        if (w->topic == end_.topic) events.emplace_back(w->state, match_event(false, readers));
+    }
+    fire(events);
+  }
+  std::size_t take(SampleSink& sink, std::size_t max) override {
+    // The hot path of a composed run: no allocation once the buffers have grown.
+    if (end_.size.load(std::memory_order_acquire) == 0) return 0;
+    got_.clear();
+    {
+      const std::lock_guard lock(end_.mutex);
+      if (end_.queue.empty()) return 0;
+      if (max >= end_.queue.size()) {
+        got_.swap(end_.queue);
+      } else {
+        std::move(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(max),
+                  std::back_inserter(got_));
+        end_.queue.erase(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(max));
+      }
+      end_.size.store(end_.queue.size(), std::memory_order_release);
+    }
+    for (auto& s : got_) {
+      SampleInfo info;
+      info.source_timestamp_ns = s.stamp;
+      ops_->move_into(s.p, sink.next(info));
+    }
+    const std::size_t n = got_.size();
+    got_.clear();
+    return n;
+  }
+  bool wait_for_data(Duration timeout) override {
+    std::unique_lock lock(end_.mutex);
+    return end_.ready.wait_for(lock, timeout, [&] { return !end_.queue.empty(); });
+  }
+
+ private:
+  std::shared_ptr<Bus> bus_;
+  ReaderEnd end_;
+  const TypeOps* ops_ = nullptr;
+  std::vector<Owned> got_;  // take()'s buffer; a reader is taken from by one thread at a time
+};
+
+class InprocParticipant final : public ParticipantImpl {
+ public:
+  explicit InprocParticipant(std::uint32_t domain) : bus_(bus_for(domain)) {}
+  std::unique_ptr<WriterImpl> create_writer(const EndpointSpec& spec) override {
+    return std::make_unique<InprocWriter>(bus_, spec);
+  }
+  std::unique_ptr<ReaderImpl> create_reader(const EndpointSpec& spec) override {
+    if (spec.ops == nullptr) throw TransportError("inproc: endpoint without type operations");
+    return std::make_unique<InprocReader>(bus_, spec);
+  }
+
+ private:
+  std::shared_ptr<Bus> bus_;
+};
+
+class InprocBackend final : public Backend {
+ public:
+  [[nodiscard]] std::string_view name() const override { return "inproc"; }
+  std::unique_ptr<ParticipantImpl> create_participant(const ParticipantSpec& spec) override {
+    return std::make_unique<InprocParticipant>(spec.domain_id);
+  }
+};
+
+}  // namespace
+
+void register_inproc_backend(BackendRegistry& registry) {
+  registry.add(std::make_unique<InprocBackend>());
+}
+
+}  // namespace fbsched::transport::detail

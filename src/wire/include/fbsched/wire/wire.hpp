@@ -1,0 +1,85 @@
+#pragma once
+// The one mapping between the simulation's types and the wire messages
+// (fbsched::msg). Every component converts here, so the wire's sequence
+// numbering is decided in one place:
+//   - reports and commands carry j + kSeqOffset on the wire (j from 0), and
+//     kProbeSeq (0) marks a start-up probe, never a real invocation;
+//   - invocation records, windows and job batches carry their own index.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbsched/config/scenario.hpp"
+#include "fbsched/kernel/kernel.hpp"
+#include "fbsched/msg/messages.hpp"
+#include "fbsched/sched/host.hpp"
+#include "fbsched/sim/executor.hpp"
+#include "fbsched/sim/plant_host.hpp"
+#include "fbsched/sim/ports.hpp"
+#include "fbsched/sim/trace.hpp"
+
+namespace fbsched::wire {
+
+/// Wire seq of report/command j is j + kSeqOffset.
+inline constexpr std::uint64_t kSeqOffset = 1;
+/// The seq of a start-up probe on the report, command, request and actuation topics.
+inline constexpr std::uint64_t kProbeSeq = 0;
+
+[[nodiscard]] constexpr std::uint64_t to_wire_seq(std::uint64_t j) noexcept {
+  return j + kSeqOffset;
+}
+/// j of a wire seq; nullopt for a probe.
+[[nodiscard]] constexpr std::optional<std::uint64_t> from_wire_seq(std::uint64_t seq) noexcept {
+  if (seq < kSeqOffset) return std::nullopt;
+  return seq - kSeqOffset;
+}
+
+// ---- executor <-> scheduler ----
+[[nodiscard]] msg::UtilisationReport to_msg(std::uint32_t executor_id, const sim::Report& r,
+                                            std::int64_t now_ns);
+[[nodiscard]] msg::TrueExecutionTimes truth_msg(std::uint32_t executor_id, const sim::Report& r);
+/// nullopt for a probe.
+[[nodiscard]] std::optional<sched::HostReport> from_msg(const msg::UtilisationReport& m);
+[[nodiscard]] std::optional<sched::HostTruth> from_msg(const msg::TrueExecutionTimes& m);
+[[nodiscard]] msg::PeriodCommand to_msg(const sched::Decision& d, const std::string& policy,
+                                        std::int64_t now_ns);
+/// The answer to a probe report: the same periods, probe seq.
+[[nodiscard]] msg::PeriodCommand probe_answer(const msg::UtilisationReport& probe,
+                                              const std::string& policy, std::int64_t now_ns);
+/// nullopt for a probe answer.
+[[nodiscard]] std::optional<sim::Command> from_msg(const msg::PeriodCommand& m);
+
+// ---- executor <-> plant ----
+[[nodiscard]] msg::PlantSampleRequest to_msg(const sim::SampleRequest& r);
+[[nodiscard]] sim::SampleRequest from_msg(const msg::PlantSampleRequest& m);
+[[nodiscard]] msg::ActuatorCommand to_msg(const sim::Actuation& a, std::int64_t now_ns);
+[[nodiscard]] sim::Actuation from_msg(const msg::ActuatorCommand& m);
+[[nodiscard]] msg::PlantOutput to_msg(const sim::SampleAnswer& a, std::int64_t now_ns);
+
+// ---- traces: executor and plant -> logger ----
+[[nodiscard]] msg::InvocationRecord to_msg(std::uint32_t executor_id, const sim::Invocation& inv);
+[[nodiscard]] sim::Invocation from_msg(const msg::InvocationRecord& m);
+/// Window k with the kernel's cumulative counts.
+[[nodiscard]] msg::JobStatistics window_msg(std::uint32_t executor_id, std::uint64_t k,
+                                            const sim::Window& w, const config::Scenario& sc,
+                                            const kernel::Kernel& kernel);
+/// The totals after the run, as window number record.windows.size().
+[[nodiscard]] msg::JobStatistics totals_msg(std::uint32_t executor_id,
+                                            const sim::ExecutorRecord& rec,
+                                            const config::Scenario& sc, double busy_fraction);
+[[nodiscard]] sim::WindowSample from_msg(const msg::JobStatistics& m);
+/// The job log in batches of at most msg::kMaxJobEvents.
+[[nodiscard]] std::vector<msg::JobEventBatch> job_batches(
+    std::uint32_t executor_id, const std::vector<kernel::JobEvent>& jobs);
+[[nodiscard]] sim::JobBatch from_msg(const msg::JobEventBatch& m);
+[[nodiscard]] msg::PlantTrace to_msg(const sim::GridBlock& g);
+[[nodiscard]] sim::GridBlock from_msg(const msg::PlantTrace& m);
+
+// ---- run control ----
+/// Fills the counts a run end carries.
+void set_counts(msg::TimeControl& end, const sim::ExecutorRecord& rec);
+[[nodiscard]] sim::RunEnd run_end(const msg::TimeControl& m);
+
+}  // namespace fbsched::wire

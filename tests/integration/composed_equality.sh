@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Issue 9: a composed run (the component nodes on one runtime over the
+# in-process transport) writes the same bytes as `fbsched simulate`.
+# usage: composed_equality.sh BIN_DIR SOURCE_DIR POLICY NOISE
+set -u
+bin=$1 src=$2 policy=$3 noise=$4
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+scenario="$src/deploy/scenarios/paper.yaml"
+timeout -s KILL 60 "$bin/fbsched" simulate "$scenario" --policy "$policy" --noise "$noise" \
+  --out "$tmp/ref" --quiet || { echo "FAIL: fbsched simulate"; exit 1; }
+timeout -s KILL 60 "$bin/fbsched" simulate "$scenario" --policy "$policy" --noise "$noise" \
+  --out "$tmp/composed" --composed > "$tmp/composed.out" 2>&1 || {
+  echo "FAIL: fbsched simulate --composed"; cat "$tmp/composed.out"; exit 1; }
+fail=0
+for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv summary.json; do
+  if cmp -s "$tmp/ref/$f" "$tmp/composed/$f"; then
+    echo "same bytes: $f ($(wc -c < "$tmp/ref/$f") bytes)"
+  else
+    echo "FAIL: $f differs"; diff "$tmp/ref/$f" "$tmp/composed/$f" | head -n 5; fail=1
+  fi
+done
+# The composed logger also writes events.csv, as a distributed one does.
+[ -s "$tmp/composed/events.csv" ] || { echo "FAIL: no events.csv"; fail=1; }
+grep -E "mean tracking error" "$tmp/composed.out"
+exit $fail
