@@ -64,10 +64,11 @@ bool NodeContext::await_impl(bool (*pred_fn)(void*), void* pred_ctx, double time
   for (std::uint32_t round = 0;; ++round) {
     const std::uint64_t seen = runtime_.waker().generation();
     if (pred()) return true;
-    // Heartbeats and the stop flag: not on every round of a busy wait, which
-    // in a composed run is one plant round trip.
+    // Heartbeats: not on every round of a busy wait, which in a composed run
+    // is one plant round trip. The stop flag (one atomic load) is: a stop
+    // must end the other nodes within one step.
     if ((round & 63) == 63) runtime_.service();
-    if (stop_requested()) return pred();
+    if (runtime_.stop_seen() || stop_requested()) return pred();
     const bool busy = runtime_.pump(this);
     if (pred()) return true;
     const std::int64_t now = clock.now();

@@ -204,6 +204,7 @@ sim::Answer LockstepSchedulerPort::decide(const sim::Report& r, sim::CommandAcce
             continue;
           }
           if (answer.command) accept.count_rejected();
+          answer.rejected = true;
           std::fprintf(stderr, "fbsched-executor: rejected a command (seq %llu): %s\n",
                        static_cast<unsigned long long>(c.seq), why->c_str());
         }
