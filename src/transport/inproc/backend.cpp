@@ -71,12 +71,22 @@ void trim(Q& q, std::uint64_t key, std::int32_t depth) {
 
 struct Bus;
 
-struct ReaderEnd {
+// What both ends of a topic know about themselves.
+struct End {
   std::string topic;
   int topic_id = -1;
-  TypeId type;
+  TypeId type{};
   QosProfile qos;
   std::shared_ptr<EndpointState> state;
+  void set(const EndpointSpec& spec) {
+    topic = spec.topic;
+    type = spec.type;
+    qos = spec.qos;
+    state = spec.state;
+  }
+};
+
+struct ReaderEnd : End {
   std::mutex mutex;
   std::condition_variable ready;
   std::vector<Owned> queue;
@@ -94,12 +104,7 @@ struct ReaderEnd {
   }
 };
 
-struct WriterEnd {
-  std::string topic;
-  int topic_id = -1;
-  TypeId type;
-  QosProfile qos;
-  std::shared_ptr<EndpointState> state;
+struct WriterEnd : End {
   std::deque<Owned> history;  // transient_local only; guarded by the bus
 };
 
@@ -143,6 +148,19 @@ std::int32_t count_readers(const Bus& bus, const std::string& topic) {
 
 using Pending = std::vector<std::pair<std::shared_ptr<EndpointState>, StatusEvent>>;
 
+StatusEvent match_event(bool up, std::int32_t now);
+
+// A reader learns of a writer coming or going twice, as over DDS: its match
+// count and its writers' liveliness.
+void reader_events(Pending& events, const std::shared_ptr<EndpointState>& reader, bool up,
+                   std::int32_t writers) {
+  events.emplace_back(reader, match_event(up, writers));
+  StatusEvent le;
+  le.kind = EventKind::liveliness_changed;
+  le.alive_count = writers;
+  events.emplace_back(reader, le);
+}
+
 void fire(Pending& events) {
   for (auto& [state, e] : events) state->raise(e);
   events.clear();
@@ -161,10 +179,7 @@ class InprocWriter final : public WriterImpl {
  public:
   InprocWriter(std::shared_ptr<Bus> bus, const EndpointSpec& spec) : bus_(std::move(bus)) {
     if (spec.ops == nullptr) throw TransportError("inproc: endpoint without type operations");
-    end_.topic = spec.topic;
-    end_.type = spec.type;
-    end_.qos = spec.qos;
-    end_.state = spec.state;
+    end_.set(spec);
     ops_ = spec.ops;
     Pending events;
     {
@@ -176,13 +191,7 @@ class InprocWriter final : public WriterImpl {
       const auto readers = count_readers(*bus_, end_.topic);
       if (readers > 0) events.emplace_back(end_.state, match_event(true, readers));
       for (auto* r : bus_->readers)
-        if (r->topic == end_.topic) {
-          events.emplace_back(r->state, match_event(true, writers));
-          auto le = StatusEvent{};
-          le.kind = EventKind::liveliness_changed;
-          le.alive_count = writers;
-          events.emplace_back(r->state, le);
-        }
+        if (r->topic == end_.topic) reader_events(events, r->state, true, writers);
     }
     fire(events);
   }
@@ -193,14 +202,7 @@ class InprocWriter final : public WriterImpl {
       std::erase(bus_->writers, &end_);
       const auto writers = count_writers(*bus_, end_.topic);
       for (auto* r : bus_->readers)
-        if (r->topic == end_.topic) {
-          events.emplace_back(r->state, match_event(false, writers));
-          auto le = StatusEvent{};
-          le.kind = EventKind::liveliness_changed;
-          le.alive_count = writers;
-          le.not_alive_count = 0;
-          events.emplace_back(r->state, le);
-        }
+        if (r->topic == end_.topic) reader_events(events, r->state, false, writers);
     }
     fire(events);
   }
@@ -248,10 +250,7 @@ class InprocWriter final : public WriterImpl {
 class InprocReader final : public ReaderImpl {
  public:
   InprocReader(std::shared_ptr<Bus> bus, const EndpointSpec& spec) : bus_(std::move(bus)) {
-    end_.topic = spec.topic;
-    end_.type = spec.type;
-    end_.qos = spec.qos;
-    end_.state = spec.state;
+    end_.set(spec);
     ops_ = spec.ops;
     Pending events;
     bool replayed = false;
@@ -262,13 +261,7 @@ class InprocReader final : public ReaderImpl {
       bus_->by_topic[static_cast<std::size_t>(end_.topic_id)].push_back(&end_);
       const auto writers = count_writers(*bus_, end_.topic);
       const auto readers = count_readers(*bus_, end_.topic);
-      if (writers > 0) {
-        events.emplace_back(end_.state, match_event(true, writers));
-        auto le = StatusEvent{};
-        le.kind = EventKind::liveliness_changed;
-        le.alive_count = writers;
-        events.emplace_back(end_.state, le);
-      }
+      if (writers > 0) reader_events(events, end_.state, true, writers);
       for (auto* w : bus_->writers)
         if (w->topic == end_.topic) {
           events.emplace_back(w->state, match_event(true, readers));

@@ -49,13 +49,10 @@ msg::PeriodCommand to_msg(const sched::Decision& d, const std::string& policy,
 
 msg::PeriodCommand probe_answer(const msg::UtilisationReport& probe, const std::string& policy,
                                 std::int64_t now_ns) {
-  msg::PeriodCommand c;
-  c.executor_id = probe.executor_id;
+  // The same periods back, under the probe's seq: proof both directions carry data.
+  msg::PeriodCommand c = to_msg(
+      sched::Decision{probe.executor_id, 0, probe.periods, 1.0, probe.wall_ns}, policy, now_ns);
   c.seq = kProbeSeq;
-  c.periods = probe.periods;
-  c.report_wall_ns = probe.wall_ns;
-  c.wall_ns = now_ns;
-  c.policy = policy.substr(0, msg::kMaxName);
   return c;
 }
 
@@ -74,14 +71,7 @@ sim::SampleRequest from_msg(const msg::PlantSampleRequest& m) {
 }
 
 msg::ActuatorCommand to_msg(const sim::Actuation& a, std::int64_t now_ns) {
-  msg::ActuatorCommand m;
-  m.executor_id = a.executor_id;
-  m.loop_id = a.loop;
-  m.seq = a.seq;
-  m.virtual_time = kernel::to_seconds(a.t);
-  m.u = {a.u};
-  m.wall_ns = now_ns;
-  return m;
+  return {a.executor_id, a.loop, a.seq, kernel::to_seconds(a.t), {a.u}, now_ns};
 }
 
 sim::Actuation from_msg(const msg::ActuatorCommand& m) {
@@ -90,14 +80,8 @@ sim::Actuation from_msg(const msg::ActuatorCommand& m) {
 }
 
 msg::PlantOutput to_msg(const sim::SampleAnswer& a, std::int64_t now_ns) {
-  msg::PlantOutput m;
-  m.executor_id = a.executor_id;
-  m.loop_id = a.loop;
-  m.request_seq = a.request_seq;
-  m.virtual_time = kernel::to_seconds(a.t);
-  m.output = {a.y};
-  m.wall_ns = now_ns;
-  return m;
+  // No state: a lockstep answer is the output at the requested instant.
+  return {a.executor_id, a.loop, a.request_seq, kernel::to_seconds(a.t), {}, {a.y}, now_ns};
 }
 
 msg::InvocationRecord to_msg(std::uint32_t executor_id, const sim::Invocation& inv) {
