@@ -6,11 +6,10 @@
 //   transport_pingpong --mode ping --dds-vendor V --dds-domain D [--samples N] [--warmup N]
 // ping prints: "fbsched <ping-vendor>-><pong-vendor> n=N median_us=X p99_us=Y".
 
-#include <fbsched/transport/transport.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fbsched/transport/transport.hpp>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -35,10 +34,14 @@ int run(std::vector<std::string> args) {
   std::string mode = "ping";
   int samples = 20000, warmup = 2000;
   for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
-    if (args[i] == "--mode") mode = args[i + 1];
-    else if (args[i] == "--samples") samples = std::stoi(args[i + 1]);
-    else if (args[i] == "--warmup") warmup = std::stoi(args[i + 1]);
-    else throw tr::TransportError("unknown option " + args[i]);
+    if (args[i] == "--mode")
+      mode = args[i + 1];
+    else if (args[i] == "--samples")
+      samples = std::stoi(args[i + 1]);
+    else if (args[i] == "--warmup")
+      warmup = std::stoi(args[i + 1]);
+    else
+      throw tr::TransportError("unknown option " + args[i]);
   }
   tr::Participant p(tr::participant_options(targs, std::nullopt, "fbsched-bench-" + mode));
   if (mode == "pong") {
@@ -80,7 +83,8 @@ int run(std::vector<std::string> args) {
     if (auto s = reports.write(r); !s) throw tr::TransportError(s.message());
     bool answered = false;
     while (!answered) {
-      if (!commands.wait_for_data(2s)) throw tr::TransportError("no answer to seq " + std::to_string(i));
+      if (!commands.wait_for_data(2s))
+        throw tr::TransportError("no answer to seq " + std::to_string(i));
       in.clear();
       commands.take(in);
       for (const auto& c : in) answered = answered || c.data.seq == r.seq;
@@ -91,8 +95,8 @@ int run(std::vector<std::string> args) {
   std::sort(rtt_us.begin(), rtt_us.end());
   const double median = rtt_us[rtt_us.size() / 2];
   const double p99 = rtt_us[rtt_us.size() * 99 / 100];
-  std::printf("fbsched vendor=%s n=%zu median_us=%.1f p99_us=%.1f\n", p.vendor().c_str(), rtt_us.size(), median,
-              p99);
+  std::printf("fbsched vendor=%s n=%zu median_us=%.1f p99_us=%.1f\n", p.vendor().c_str(),
+              rtt_us.size(), median, p99);
   return 0;
 }
 

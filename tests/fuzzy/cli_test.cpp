@@ -1,5 +1,7 @@
 // The `fbsched fuzzy-table` subcommand.
 
+#include "fbsched/fuzzy/cli.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "fbsched/fuzzy/cli.hpp"
 #include "fbsched/sched/fuzzy_table.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "test_support.hpp"
@@ -41,7 +42,8 @@ TEST(FuzzyTableCli, PrintsTheMatchCountAndEveryMismatchWithItsRawCentroid) {
 }
 
 TEST(FuzzyTableCli, WritesATableThatTheFfsPolicyCanLoad) {
-  const auto file = std::filesystem::temp_directory_path() / ("fbsched-fuzzy-cli-test-" + std::to_string(::getpid()) + ".txt");
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("fbsched-fuzzy-cli-test-" + std::to_string(::getpid()) + ".txt");
   const CliRun r = run({"paper", "--out", file.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   sched::PolicySpec spec;
@@ -51,7 +53,8 @@ TEST(FuzzyTableCli, WritesATableThatTheFfsPolicyCanLoad) {
 }
 
 TEST(FuzzyTableCli, ComparesAgainstAnotherReferenceTable) {
-  const auto file = std::filesystem::temp_directory_path() / ("fbsched-fuzzy-cli-ref-" + std::to_string(::getpid()) + ".txt");
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("fbsched-fuzzy-cli-ref-" + std::to_string(::getpid()) + ".txt");
   test::expected_generated_table().save(file);
   const CliRun r = run({"paper", "--reference", file.string()});
   EXPECT_EQ(r.code, 0);

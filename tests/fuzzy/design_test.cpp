@@ -1,5 +1,7 @@
 // Loading and validating fuzzy designs (FLL and MATLAB FIS).
 
+#include "fbsched/fuzzy/design.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "fbsched/fuzzy/design.hpp"
 #include "test_support.hpp"
 
 namespace fbsched::fuzzy {

@@ -1,5 +1,7 @@
 // Policy ffs-online: Mamdani inference at every invocation.
 
+#include "fbsched/fuzzy/online_policy.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <random>
 #include <string>
 
-#include "fbsched/fuzzy/online_policy.hpp"
 #include "fbsched/fuzzy/table_gen.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "test_support.hpp"
@@ -76,8 +77,7 @@ TEST(FfsOnline, SaturatesBeyondTheInputUniverse) {
   FuzzyOnlinePolicy a(online_spec(), Design::paper());
   FuzzyOnlinePolicy b(online_spec(), Design::paper());
   // e = 0.85 (idle CPU) behaves as e = 0.3.
-  EXPECT_DOUBLE_EQ(a.rescale(test::obs(0.0)),
-                   b.rescale(test::obs(0.55)));
+  EXPECT_DOUBLE_EQ(a.rescale(test::obs(0.0)), b.rescale(test::obs(0.55)));
 }
 
 TEST(FfsOnline, RescalesPeriodsCappedAtHmax) {

@@ -26,8 +26,9 @@ namespace {
 class PaperScenario : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    table_file_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                            ("fbsched-fuzzy-scenario-table-" + std::to_string(::getpid()) + ".txt"));
+    table_file_ = new std::filesystem::path(
+        std::filesystem::temp_directory_path() /
+        ("fbsched-fuzzy-scenario-table-" + std::to_string(::getpid()) + ".txt"));
     Design d = Design::paper();
     generate_table(d).table.save(*table_file_, "generated for paper_scenario_test");
   }

@@ -1,5 +1,7 @@
 // Compiling the design into the look-up table, and what the table satisfies.
 
+#include "fbsched/fuzzy/table_gen.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <utility>
 
 #include "fbsched/fuzzy/design.hpp"
-#include "fbsched/fuzzy/table_gen.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "test_support.hpp"
 
@@ -38,9 +39,9 @@ class GeneratedPaperTable : public ::testing::Test {
 TEST(RoundOutput, RoundsHalfUpAfterSnappingNearTies) {
   EXPECT_EQ(round_output(0.5), 1);
   EXPECT_EQ(round_output(-0.5), 0);
-  EXPECT_EQ(round_output(0.4999998), 1);   // a tie as fuzzylite integrates it
+  EXPECT_EQ(round_output(0.4999998), 1);  // a tie as fuzzylite integrates it
   EXPECT_EQ(round_output(-0.4999998), 0);
-  EXPECT_EQ(round_output(0.4985), 0);      // beyond the tolerance: not a tie
+  EXPECT_EQ(round_output(0.4985), 0);  // beyond the tolerance: not a tie
   EXPECT_EQ(round_output(1.484852), 1);
   EXPECT_EQ(round_output(2.5), 3);
   EXPECT_EQ(round_output(-2.5), -2);
@@ -93,8 +94,8 @@ TEST_F(GeneratedPaperTable, CornersAreTheSingleRuleCentroids) {
   // Only one rule fires at a corner, so the output is one clipped term.
   EXPECT_NEAR(g().raw_at(-6, -6), 7.0 - 7.0 / 9.0, 1e-4);  // PB, half a triangle
   EXPECT_NEAR(g().raw_at(6, 6), -(7.0 - 7.0 / 9.0), 1e-4);
-  EXPECT_NEAR(g().raw_at(-6, 6), 14.0 / 3.0, 1e-4);        // PM
-  EXPECT_NEAR(g().raw_at(6, -6), 0.0, 1e-9);               // ZE
+  EXPECT_NEAR(g().raw_at(-6, 6), 14.0 / 3.0, 1e-4);  // PM
+  EXPECT_NEAR(g().raw_at(6, -6), 0.0, 1e-9);         // ZE
   EXPECT_NEAR(g().raw_at(0, 0), 0.0, 1e-9);
 }
 
@@ -117,8 +118,8 @@ TEST(PaperRuleBase, IsNotAntisymmetricInTenOfItsTwelveMirrorPairs) {
     if (rules.at({-cell.first, -cell.second}) != -rf) broken.insert(cell);
   // Written (E, EC) with NB = -2 ... PB = 2; each pair appears with its mirror.
   const std::set<std::pair<int, int>> expected{
-      {-2, 0},  {2, 0},  {-2, 1}, {2, -1}, {-2, 2}, {2, -2}, {-1, -2}, {1, 2},  {-1, -1}, {1, 1},
-      {-1, 0},  {1, 0},  {-1, 1}, {1, -1}, {-1, 2}, {1, -2}, {0, -2},  {0, 2},  {0, -1},  {0, 1}};
+      {-2, 0}, {2, 0}, {-2, 1}, {2, -1}, {-2, 2}, {2, -2}, {-1, -2}, {1, 2}, {-1, -1}, {1, 1},
+      {-1, 0}, {1, 0}, {-1, 1}, {1, -1}, {-1, 2}, {1, -2}, {0, -2},  {0, 2}, {0, -1},  {0, 1}};
   EXPECT_EQ(broken, expected);
 }
 
@@ -177,7 +178,8 @@ TEST_F(GeneratedPaperTable, TableLookupEqualsEvaluatingTheDesignAndRoundingAtAll
 }
 
 TEST_F(GeneratedPaperTable, SavedTableLoadsBackIdentically) {
-  const auto file = std::filesystem::temp_directory_path() / ("fbsched-fuzzy-generated-test-" + std::to_string(::getpid()) + ".txt");
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("fbsched-fuzzy-generated-test-" + std::to_string(::getpid()) + ".txt");
   g().table.save(file, "test");
   EXPECT_EQ(LookupTable::load(file), g().table);
   std::filesystem::remove(file);
@@ -234,8 +236,7 @@ TEST(TableFileErrors, WrongShapeOrValueGivesAnErrorNamingFileAndLine) {
   const std::string dir = test::fixture("").string();
   EXPECT_EQ(message("table-12-rows.txt"),
             dir + "table-12-rows.txt: table has 12 rows, expected 13");
-  EXPECT_EQ(message("table-14-columns.txt"),
-            dir + "table-14-columns.txt:2: more than 13 columns");
+  EXPECT_EQ(message("table-14-columns.txt"), dir + "table-14-columns.txt:2: more than 13 columns");
   EXPECT_EQ(message("table-out-of-range.txt"),
             dir + "table-out-of-range.txt:2: entry 8 outside -7..7");
 }

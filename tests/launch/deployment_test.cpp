@@ -94,10 +94,10 @@ processes:
   - {name: tool, command: [sh, -c, "true"]}
   - {name: tool2, command: [sh], fbsched_args: true}
 )");
-  EXPECT_EQ(
-      command_line(d, d.processes[0]),
-      (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs",
-                                "--dds-vendor", "cyclonedds", "--dds-domain", "3", "--id", "sched"}));
+  EXPECT_EQ(command_line(d, d.processes[0]),
+            (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs",
+                                      "--dds-vendor", "cyclonedds", "--dds-domain", "3", "--id",
+                                      "sched"}));
   EXPECT_EQ(d.processes[0].until, Until::Stop);
   EXPECT_DOUBLE_EQ(d.processes[0].start_delay, 0.5);
   EXPECT_EQ(command_line(d, d.processes[1]), (std::vector<std::string>{"sh", "-c", "true"}));

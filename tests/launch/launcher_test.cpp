@@ -209,10 +209,10 @@ TEST_F(LauncherTest, ArgumentsEnvironmentAndCommands) {
   ASSERT_EQ(l->wait(), 0) << l->err();
   const auto dump = lines_of(slurp(out() / "dump.txt"));
   ASSERT_EQ(dump.size(), 10u) << slurp(out() / "dump.txt");
-  EXPECT_EQ(
-      std::vector<std::string>(dump.begin() + 1, dump.end()),
-      (std::vector<std::string>{"dump", (out() / "dump.txt").string(), "--dds-vendor", "cyclonedds",
-                                "--dds-domain", "42", "--id", "dumper", "FBSCHED_TEST_VAR=env-42"}));
+  EXPECT_EQ(std::vector<std::string>(dump.begin() + 1, dump.end()),
+            (std::vector<std::string>{"dump", (out() / "dump.txt").string(), "--dds-vendor",
+                                      "cyclonedds", "--dds-domain", "42", "--id", "dumper",
+                                      "FBSCHED_TEST_VAR=env-42"}));
   // fbsched_args: false, so nothing appended.
   const auto late = lines_of(slurp(out() / "late.txt"));
   ASSERT_EQ(late.size(), 4u);

@@ -1,24 +1,24 @@
 #include "child_process.hpp"
 
-#include <cerrno>
-#include <csignal>
-#include <string>
-#include <cstring>
-#include <stdexcept>
-#include <thread>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
 extern char** environ;
 
 namespace fbsched::test {
 
-ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-                           bool merge_stderr) {
+ChildProcess::ChildProcess(const std::vector<std::string>& argv,
+                           const std::vector<std::string>& env, bool merge_stderr) {
   // Build everything before fork: only async-signal-safe calls are allowed in
   // the child of a multi-threaded process.
   std::vector<char*> args;
@@ -108,7 +108,8 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
       transcript_ += line + '\n';
       return line;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
     if (left.count() <= 0 || out_fd_ < 0) return std::nullopt;
     pollfd p{out_fd_, POLLIN, 0};
     const int r = poll(&p, 1, static_cast<int>(left.count()));
@@ -137,7 +138,8 @@ std::optional<std::string> ChildProcess::wait_for_line(const std::string& prefix
     }
   const auto end = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;
     auto line = read_line(left);
     if (!line) return std::nullopt;

@@ -3,12 +3,12 @@
 // pipe, and always killed (SIGKILL to the group) and reaped when the guard
 // goes out of scope, whatever path the test takes.
 
+#include <sys/types.h>
+
 #include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <sys/types.h>
 
 namespace fbsched::test {
 
@@ -25,7 +25,8 @@ class ChildProcess {
   /// Next stdout line, or nullopt on timeout or end of output.
   std::optional<std::string> read_line(std::chrono::milliseconds timeout);
   /// Reads lines until one starts with `prefix`; returns it, or nullopt.
-  std::optional<std::string> wait_for_line(const std::string& prefix, std::chrono::milliseconds timeout);
+  std::optional<std::string> wait_for_line(const std::string& prefix,
+                                           std::chrono::milliseconds timeout);
   /// Writes `line` and a newline to the child's stdin.
   void write_line(const std::string& line);
   /// Everything read so far, for failure messages.

@@ -3,20 +3,19 @@
 // in this test process. CMake sets FBSCHED_TEST_WRITER, FBSCHED_TEST_READER
 // and FBSCHED_TEST_DOMAIN (a domain id of its own for each ctest test).
 
-#include "child_process.hpp"
-
-#include <fbsched/transport/transport.hpp>
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <fbsched/transport/transport.hpp>
 #include <map>
 #include <mutex>
 #include <thread>
-#include <unistd.h>
+
+#include "child_process.hpp"
 
 namespace tr = fbsched::transport;
 namespace msg = fbsched::msg;
@@ -42,8 +41,8 @@ class EventLog {
   }
   /// First event after `after` that satisfies `pred`, waiting up to `timeout`.
   template <class Pred>
-  std::optional<Clock::time_point> wait_for(Clock::time_point after, std::chrono::milliseconds timeout,
-                                            Pred pred) {
+  std::optional<Clock::time_point> wait_for(Clock::time_point after,
+                                            std::chrono::milliseconds timeout, Pred pred) {
     std::unique_lock lock(mutex_);
     std::optional<Clock::time_point> found;
     changed_.wait_for(lock, timeout, [&] {
@@ -73,7 +72,8 @@ void drop_probes(std::vector<tr::Sample<T>>& v) {
 }
 
 template <class T>
-std::vector<tr::Sample<T>> take_until(tr::Reader<T>& reader, std::size_t n, std::chrono::milliseconds timeout) {
+std::vector<tr::Sample<T>> take_until(tr::Reader<T>& reader, std::size_t n,
+                                      std::chrono::milliseconds timeout) {
   std::vector<tr::Sample<T>> out;
   const auto end = Clock::now() + timeout;
   while (out.size() < n && Clock::now() < end) {
@@ -101,10 +101,12 @@ class Contract : public ::testing::Test {
     return "fbsched/test/" + name + "/" + std::to_string(getpid());
   }
 
-  std::unique_ptr<fbsched::test::ChildProcess> spawn(const std::string& role, const std::string& topic_name,
+  std::unique_ptr<fbsched::test::ChildProcess> spawn(const std::string& role,
+                                                     const std::string& topic_name,
                                                      std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv = {FBSCHED_TEST_PEER, "--dds-vendor", writer_, "--dds-domain",
-                                     std::to_string(domain_), "--role", role, "--topic", topic_name};
+    std::vector<std::string> argv = {
+        FBSCHED_TEST_PEER, "--dds-vendor", writer_,   "--dds-domain", std::to_string(domain_),
+        "--role",          role,           "--topic", topic_name};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<fbsched::test::ChildProcess>(argv);
   }
@@ -163,7 +165,8 @@ TEST_F(Contract, LateJoiningReaderGetsLastSamplePerKeyWithin500ms) {
   std::this_thread::sleep_for(300ms);  // the reader is late: the samples are history now
 
   const auto start = Clock::now();
-  auto reader = participant_->create_reader<msg::PeriodCommand>(name, participant_->qos().profile("command"));
+  auto reader =
+      participant_->create_reader<msg::PeriodCommand>(name, participant_->qos().profile("command"));
   auto got = take_until(reader, 20, 2s);
   const auto elapsed = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
 
@@ -185,10 +188,11 @@ TEST_F(Contract, LateJoiningReaderGetsLastSamplePerKeyWithin500ms) {
 }
 
 TEST_F(Contract, TenThousandReliableSamplesArriveInOrderWithoutLossOrDuplicates) {
-  auto reader = participant_->create_reader<msg::UtilisationReport>(topic("stream"),
-                                                                    participant_->qos().profile("lockstep"));
+  auto reader = participant_->create_reader<msg::UtilisationReport>(
+      topic("stream"), participant_->qos().profile("lockstep"));
   constexpr int kCount = 10000, kKeys = 4;
-  auto peer = spawn("stream", reader.topic(), {"--count", std::to_string(kCount), "--keys", std::to_string(kKeys)});
+  auto peer = spawn("stream", reader.topic(),
+                    {"--count", std::to_string(kCount), "--keys", std::to_string(kKeys)});
   ASSERT_NO_FATAL_FAILURE(handshake(reader, *peer));
   auto got = take_until(reader, kCount, 60s);
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kCount)) << peer->transcript();
@@ -200,7 +204,8 @@ TEST_F(Contract, TenThousandReliableSamplesArriveInOrderWithoutLossOrDuplicates)
   std::map<std::uint32_t, std::uint64_t> last;
   for (const auto& s : got) {
     auto& prev = last[s.data.executor_id];
-    ASSERT_EQ(s.data.seq, prev + 1) << "executor " << s.data.executor_id << ": gap, duplicate or reorder";
+    ASSERT_EQ(s.data.seq, prev + 1)
+        << "executor " << s.data.executor_id << ": gap, duplicate or reorder";
     prev = s.data.seq;
   }
   ASSERT_EQ(last.size(), static_cast<std::size_t>(kKeys));
@@ -215,11 +220,14 @@ TEST_F(Contract, ValuesOverAnIdlBoundAreRejectedWithAnError) {
   ASSERT_NO_FATAL_FAILURE(handshake(reader, *peer));
   auto seq = peer->wait_for_line("SEQUENCE", 15s);
   ASSERT_TRUE(seq) << peer->transcript();
-  EXPECT_NE(seq->find("rejected PeriodCommand.periods has 17 elements, IDL bound is 16"), std::string::npos)
+  EXPECT_NE(seq->find("rejected PeriodCommand.periods has 17 elements, IDL bound is 16"),
+            std::string::npos)
       << *seq;
   auto str = peer->wait_for_line("STRING", 5s);
   ASSERT_TRUE(str) << peer->transcript();
-  EXPECT_NE(str->find("rejected PeriodCommand.policy is 33 bytes, IDL bound is 32"), std::string::npos) << *str;
+  EXPECT_NE(str->find("rejected PeriodCommand.policy is 33 bytes, IDL bound is 32"),
+            std::string::npos)
+      << *str;
   auto at = peer->wait_for_line("AT_BOUND", 5s);
   ASSERT_TRUE(at);
   EXPECT_EQ(*at, "AT_BOUND accepted");
@@ -242,7 +250,8 @@ TEST_F(Contract, DeadlineAndLivelinessLossAreReportedWithinTwicePeriodAfterKill9
   q.deadline = kDeadline;
   q.liveliness_lease = kLease;
   EventLog log;
-  auto reader = participant_->create_reader<msg::Heartbeat>(topic("kill"), q, {.on_event = log.handler()});
+  auto reader =
+      participant_->create_reader<msg::Heartbeat>(topic("kill"), q, {.on_event = log.handler()});
   auto peer = spawn("heartbeat", reader.topic());
   ASSERT_TRUE(peer->wait_for_line("BEATING", 15s)) << peer->transcript();
   ASSERT_TRUE(log.wait_for(Clock::time_point{}, 5s, [](const tr::StatusEvent& e) {
@@ -256,17 +265,21 @@ TEST_F(Contract, DeadlineAndLivelinessLossAreReportedWithinTwicePeriodAfterKill9
     return e.kind == tr::EventKind::deadline_missed;
   });
   auto dead = log.wait_for(killed, 2 * kLease + 1s, [](const tr::StatusEvent& e) {
-    return e.kind == tr::EventKind::liveliness_changed && e.alive_count == 0 && e.not_alive_count >= 1;
+    return e.kind == tr::EventKind::liveliness_changed && e.alive_count == 0 &&
+           e.not_alive_count >= 1;
   });
   ASSERT_TRUE(deadline) << "no deadline_missed after kill -9";
   ASSERT_TRUE(dead) << "no liveliness_changed (not alive) after kill -9";
-  const auto deadline_ms = std::chrono::duration_cast<std::chrono::milliseconds>(*deadline - killed).count();
-  const auto dead_ms = std::chrono::duration_cast<std::chrono::milliseconds>(*dead - killed).count();
+  const auto deadline_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(*deadline - killed).count();
+  const auto dead_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(*dead - killed).count();
   EXPECT_LE(deadline_ms, 2 * kDeadline.count());
   EXPECT_LE(dead_ms, 2 * kLease.count());
   RecordProperty("deadline_missed_ms", static_cast<int>(deadline_ms));
   RecordProperty("liveliness_lost_ms", static_cast<int>(dead_ms));
-  std::cout << "deadline_missed after " << deadline_ms << " ms, not alive after " << dead_ms << " ms\n";
+  std::cout << "deadline_missed after " << deadline_ms << " ms, not alive after " << dead_ms
+            << " ms\n";
 }
 
 struct IncompatibleCase {
@@ -281,7 +294,8 @@ TEST_P(IncompatibleQos, IsReportedOnBothSidesWithThePolicyNamed) {
   const auto& c = GetParam();
   EventLog log;
   auto reader = participant_->create_reader<msg::Heartbeat>(
-      topic(std::string("qos_") + c.requested), participant_->qos().profile(c.requested), {.on_event = log.handler()});
+      topic(std::string("qos_") + c.requested), participant_->qos().profile(c.requested),
+      {.on_event = log.handler()});
   auto peer = spawn("offer", reader.topic(), {"--qos-profile", c.offered});
   ASSERT_TRUE(peer->wait_for_line("OFFERING", 15s)) << peer->transcript();
   auto seen = log.wait_for(Clock::time_point{}, 10s, [&](const tr::StatusEvent& e) {
@@ -293,7 +307,8 @@ TEST_P(IncompatibleQos, IsReportedOnBothSidesWithThePolicyNamed) {
     if (e.kind == tr::EventKind::incompatible_qos) policy = e.policy;
     return e.kind == tr::EventKind::incompatible_qos;
   });
-  EXPECT_EQ(policy, c.policy) << "reader named " << tr::to_string(policy.value_or(tr::QosPolicy::none));
+  EXPECT_EQ(policy, c.policy) << "reader named "
+                              << tr::to_string(policy.value_or(tr::QosPolicy::none));
   const std::string expected = "EVENT incompatible_qos " + std::string(tr::to_string(c.policy));
   EXPECT_TRUE(peer->wait_for_line(expected, 10s)) << "writer side: " << peer->transcript();
   EXPECT_EQ(reader.matched_count(), 0);

@@ -4,17 +4,17 @@
 //
 //   fbsched_transport_peer --dds-vendor V --dds-domain D --role ROLE --topic T [options]
 
-#include <fbsched/transport/transport.hpp>
+#include <poll.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fbsched/transport/transport.hpp>
 #include <iostream>
 #include <map>
 #include <string>
 #include <thread>
-#include <poll.h>
-#include <unistd.h>
 
 namespace tr = fbsched::transport;
 namespace msg = fbsched::msg;
@@ -44,7 +44,8 @@ void probe_until_go(W& writer, T probe) {
     if (poll(&p, 1, 50) > 0) break;
   }
   std::string line;
-  if (!std::getline(std::cin, line) || line != "GO") throw tr::TransportError("no GO from the test");
+  if (!std::getline(std::cin, line) || line != "GO")
+    throw tr::TransportError("no GO from the test");
 }
 
 [[noreturn]] void idle() {
@@ -64,12 +65,18 @@ int run(std::vector<std::string> argv) {
   for (std::size_t i = 0; i + 1 < argv.size(); i += 2) {
     const std::string& k = argv[i];
     const std::string& v = argv[i + 1];
-    if (k == "--role") a.role = v;
-    else if (k == "--topic") a.topic = v;
-    else if (k == "--count") a.count = std::stoi(v);
-    else if (k == "--keys") a.keys = std::stoi(v);
-    else if (k == "--qos-profile") a.qos_profile = v;
-    else throw tr::TransportError("unknown option " + k);
+    if (k == "--role")
+      a.role = v;
+    else if (k == "--topic")
+      a.topic = v;
+    else if (k == "--count")
+      a.count = std::stoi(v);
+    else if (k == "--keys")
+      a.keys = std::stoi(v);
+    else if (k == "--qos-profile")
+      a.qos_profile = v;
+    else
+      throw tr::TransportError("unknown option " + k);
   }
   auto opts = tr::participant_options(targs, std::nullopt, "fbsched-test-peer");
   // Resolve the profile before any DDS entity exists: a bad name fails fast.
@@ -140,14 +147,14 @@ int run(std::vector<std::string> argv) {
     c.seq = 1;
     c.periods.assign(msg::kMaxTasks + 1, 0.004);
     auto st = w.write(c);
-    say(std::string("SEQUENCE ") + (st.code() == tr::Errc::bound_exceeded ? "rejected " : "accepted ") +
-        st.message());
+    say(std::string("SEQUENCE ") +
+        (st.code() == tr::Errc::bound_exceeded ? "rejected " : "accepted ") + st.message());
     c.seq = 2;
     c.periods.assign(msg::kMaxTasks, 0.004);
     c.policy.assign(msg::kMaxName + 1, 'x');
     st = w.write(c);
-    say(std::string("STRING ") + (st.code() == tr::Errc::bound_exceeded ? "rejected " : "accepted ") +
-        st.message());
+    say(std::string("STRING ") +
+        (st.code() == tr::Errc::bound_exceeded ? "rejected " : "accepted ") + st.message());
     c.seq = 3;  // exactly at both bounds: must go through
     c.policy.assign(msg::kMaxName, 'x');
     st = w.write(c);

@@ -73,8 +73,8 @@ int fuzzy_table_main(const std::vector<std::string>& args, std::ostream& out, st
     } else if (opt.design.empty()) {
       opt.design = a;
     } else {
-      err << "fbsched fuzzy-table: more than one DESIGN ('" << opt.design << "', '" << a
-          << "')\n" << kUsage;
+      err << "fbsched fuzzy-table: more than one DESIGN ('" << opt.design << "', '" << a << "')\n"
+          << kUsage;
       return 2;
     }
   }

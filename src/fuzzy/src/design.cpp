@@ -113,7 +113,9 @@ Design Design::from_fis(const std::string& text, const std::string& source) {
   return validated(import(source, [&] { return fl::FisImporter().fromString(text); }), source);
 }
 
-Design Design::paper() { return load(sched::data_dir() / "fuzzy" / "paper.fll"); }
+Design Design::paper() {
+  return load(sched::data_dir() / "fuzzy" / "paper.fll");
+}
 
 Design Design::validated(std::unique_ptr<fl::Engine> engine, std::string source) {
   const auto fail = [&](const std::string& what) { throw DesignError(source + ": " + what); };
@@ -124,8 +126,7 @@ Design Design::validated(std::unique_ptr<fl::Engine> engine, std::string source)
   for (const auto* v : engine->outputVariables()) outputs.push_back(v->getName());
   for (const auto name : {kErrorVariable, kChangeVariable})
     if (!engine->hasInputVariable(std::string(name)))
-      fail("missing input variable '" + std::string(name) + "' (inputs: " + names_of(inputs) +
-           ")");
+      fail("missing input variable '" + std::string(name) + "' (inputs: " + names_of(inputs) + ")");
   if (!engine->hasOutputVariable(std::string(kOutputVariable)))
     fail("missing output variable '" + std::string(kOutputVariable) +
          "' (outputs: " + names_of(outputs) + ")");

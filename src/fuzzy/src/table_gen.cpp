@@ -78,9 +78,9 @@ void print_comparison(std::ostream& out, const GeneratedTable& generated,
     out << '\n';
   }
   const int cells = sched::kTableSize * sched::kTableSize;
-  out << "matches: " << comparison.matches << "/" << cells << ", mismatches: "
-      << comparison.mismatches.size() << ", largest difference: " << comparison.max_abs_diff
-      << '\n';
+  out << "matches: " << comparison.matches << "/" << cells
+      << ", mismatches: " << comparison.mismatches.size()
+      << ", largest difference: " << comparison.max_abs_diff << '\n';
   for (const auto& m : comparison.mismatches) {
     std::snprintf(buf, sizeof buf, "  e=%3d ec=%3d paper=%3d generated=%3d raw=%+.6f\n", m.qe,
                   m.qec, m.reference, m.generated, m.raw);

@@ -1,46 +1,66 @@
 // Cyclone DDS 0.10 (C API) backend.
-#include "convert.hpp"
-#include "embedded.hpp"
-#include "validate.hpp"
-
-#include <fbsched/transport/backend.hpp>
-
 #include <dds/dds.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
-#include <vector>
+#include <fbsched/transport/backend.hpp>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <vector>
+
+#include "convert.hpp"
+#include "embedded.hpp"
+#include "validate.hpp"
 
 namespace fbsched::transport::cyclonedds {
 namespace {
 
-dds_duration_t to_dds(Duration d) { return d == kInfinite ? DDS_INFINITY : d.count(); }
+dds_duration_t to_dds(Duration d) {
+  return d == kInfinite ? DDS_INFINITY : d.count();
+}
 
-std::string rc_text(dds_return_t rc) { return std::string(dds_strretcode(rc)); }
+std::string rc_text(dds_return_t rc) {
+  return std::string(dds_strretcode(rc));
+}
 
 QosPolicy to_policy(uint32_t id) {
   switch (id) {
-    case DDS_RELIABILITY_QOS_POLICY_ID: return QosPolicy::reliability;
-    case DDS_DURABILITY_QOS_POLICY_ID: return QosPolicy::durability;
-    case DDS_HISTORY_QOS_POLICY_ID: return QosPolicy::history;
-    case DDS_DEADLINE_QOS_POLICY_ID: return QosPolicy::deadline;
-    case DDS_LIVELINESS_QOS_POLICY_ID: return QosPolicy::liveliness;
-    case DDS_LIFESPAN_QOS_POLICY_ID: return QosPolicy::lifespan;
-    case DDS_OWNERSHIP_QOS_POLICY_ID: return QosPolicy::ownership;
-    case DDS_OWNERSHIPSTRENGTH_QOS_POLICY_ID: return QosPolicy::ownership_strength;
-    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return QosPolicy::destination_order;
-    case DDS_PRESENTATION_QOS_POLICY_ID: return QosPolicy::presentation;
-    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return QosPolicy::latency_budget;
-    case DDS_PARTITION_QOS_POLICY_ID: return QosPolicy::partition;
-    case DDS_RESOURCELIMITS_QOS_POLICY_ID: return QosPolicy::resource_limits;
-    case DDS_DURABILITYSERVICE_QOS_POLICY_ID: return QosPolicy::durability_service;
-    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return QosPolicy::data_representation;
-    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID: return QosPolicy::type_consistency;
-    default: return QosPolicy::other;
+    case DDS_RELIABILITY_QOS_POLICY_ID:
+      return QosPolicy::reliability;
+    case DDS_DURABILITY_QOS_POLICY_ID:
+      return QosPolicy::durability;
+    case DDS_HISTORY_QOS_POLICY_ID:
+      return QosPolicy::history;
+    case DDS_DEADLINE_QOS_POLICY_ID:
+      return QosPolicy::deadline;
+    case DDS_LIVELINESS_QOS_POLICY_ID:
+      return QosPolicy::liveliness;
+    case DDS_LIFESPAN_QOS_POLICY_ID:
+      return QosPolicy::lifespan;
+    case DDS_OWNERSHIP_QOS_POLICY_ID:
+      return QosPolicy::ownership;
+    case DDS_OWNERSHIPSTRENGTH_QOS_POLICY_ID:
+      return QosPolicy::ownership_strength;
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID:
+      return QosPolicy::destination_order;
+    case DDS_PRESENTATION_QOS_POLICY_ID:
+      return QosPolicy::presentation;
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID:
+      return QosPolicy::latency_budget;
+    case DDS_PARTITION_QOS_POLICY_ID:
+      return QosPolicy::partition;
+    case DDS_RESOURCELIMITS_QOS_POLICY_ID:
+      return QosPolicy::resource_limits;
+    case DDS_DURABILITYSERVICE_QOS_POLICY_ID:
+      return QosPolicy::durability_service;
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
+      return QosPolicy::data_representation;
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID:
+      return QosPolicy::type_consistency;
+    default:
+      return QosPolicy::other;
   }
 }
 
@@ -72,7 +92,7 @@ QosPtr make_qos(const QosProfile& p, bool writer) {
   dds_qset_liveliness(q.get(), lk, to_dds(p.liveliness_lease));
   dds_qset_lifespan(q.get(), to_dds(p.lifespan));
   dds_qset_ownership(q.get(), p.ownership == Ownership::exclusive ? DDS_OWNERSHIP_EXCLUSIVE
-                                                                   : DDS_OWNERSHIP_SHARED);
+                                                                  : DDS_OWNERSHIP_SHARED);
   if (writer) dds_qset_ownership_strength(q.get(), p.ownership_strength);
   return q;
 }
@@ -117,7 +137,9 @@ class Domains {
   std::map<std::uint32_t, std::pair<dds_entity_t, int>> domains_;
 };
 
-detail::EndpointState* state_of(void* arg) { return static_cast<detail::EndpointState*>(arg); }
+detail::EndpointState* state_of(void* arg) {
+  return static_cast<detail::EndpointState*>(arg);
+}
 
 void raise(void* arg, EventKind kind, std::int32_t total, std::int32_t current = 0) {
   StatusEvent e;
@@ -133,66 +155,76 @@ struct ListenerDeleter {
 
 std::unique_ptr<dds_listener_t, ListenerDeleter> writer_listener(detail::EndpointState* state) {
   std::unique_ptr<dds_listener_t, ListenerDeleter> l(dds_create_listener(state));
-  dds_lset_publication_matched(l.get(), [](dds_entity_t, const dds_publication_matched_status_t s, void* arg) {
-    raise(arg, s.current_count_change >= 0 ? EventKind::matched : EventKind::unmatched,
-          static_cast<std::int32_t>(s.total_count), static_cast<std::int32_t>(s.current_count));
-  });
-  dds_lset_offered_deadline_missed(l.get(), [](dds_entity_t, const dds_offered_deadline_missed_status_t s, void* arg) {
-    raise(arg, EventKind::deadline_missed, static_cast<std::int32_t>(s.total_count));
-  });
-  dds_lset_offered_incompatible_qos(l.get(), [](dds_entity_t, const dds_offered_incompatible_qos_status_t s, void* arg) {
-    StatusEvent e;
-    e.kind = EventKind::incompatible_qos;
-    e.total_count = static_cast<std::int32_t>(s.total_count);
-    e.policy = to_policy(s.last_policy_id);
-    state_of(arg)->raise(std::move(e));
-  });
-  dds_lset_liveliness_lost(l.get(), [](dds_entity_t, const dds_liveliness_lost_status_t s, void* arg) {
-    raise(arg, EventKind::liveliness_lost, static_cast<std::int32_t>(s.total_count));
-  });
+  dds_lset_publication_matched(
+      l.get(), [](dds_entity_t, const dds_publication_matched_status_t s, void* arg) {
+        raise(arg, s.current_count_change >= 0 ? EventKind::matched : EventKind::unmatched,
+              static_cast<std::int32_t>(s.total_count), static_cast<std::int32_t>(s.current_count));
+      });
+  dds_lset_offered_deadline_missed(
+      l.get(), [](dds_entity_t, const dds_offered_deadline_missed_status_t s, void* arg) {
+        raise(arg, EventKind::deadline_missed, static_cast<std::int32_t>(s.total_count));
+      });
+  dds_lset_offered_incompatible_qos(
+      l.get(), [](dds_entity_t, const dds_offered_incompatible_qos_status_t s, void* arg) {
+        StatusEvent e;
+        e.kind = EventKind::incompatible_qos;
+        e.total_count = static_cast<std::int32_t>(s.total_count);
+        e.policy = to_policy(s.last_policy_id);
+        state_of(arg)->raise(std::move(e));
+      });
+  dds_lset_liveliness_lost(
+      l.get(), [](dds_entity_t, const dds_liveliness_lost_status_t s, void* arg) {
+        raise(arg, EventKind::liveliness_lost, static_cast<std::int32_t>(s.total_count));
+      });
   return l;
 }
 
 std::unique_ptr<dds_listener_t, ListenerDeleter> reader_listener(detail::EndpointState* state) {
   std::unique_ptr<dds_listener_t, ListenerDeleter> l(dds_create_listener(state));
-  dds_lset_subscription_matched(l.get(), [](dds_entity_t, const dds_subscription_matched_status_t s, void* arg) {
-    raise(arg, s.current_count_change >= 0 ? EventKind::matched : EventKind::unmatched,
-          static_cast<std::int32_t>(s.total_count), static_cast<std::int32_t>(s.current_count));
-  });
-  dds_lset_requested_deadline_missed(l.get(), [](dds_entity_t, const dds_requested_deadline_missed_status_t s, void* arg) {
-    raise(arg, EventKind::deadline_missed, static_cast<std::int32_t>(s.total_count));
-  });
-  dds_lset_requested_incompatible_qos(l.get(), [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* arg) {
-    StatusEvent e;
-    e.kind = EventKind::incompatible_qos;
-    e.total_count = static_cast<std::int32_t>(s.total_count);
-    e.policy = to_policy(s.last_policy_id);
-    state_of(arg)->raise(std::move(e));
-  });
-  dds_lset_liveliness_changed(l.get(), [](dds_entity_t, const dds_liveliness_changed_status_t s, void* arg) {
-    StatusEvent e;
-    e.kind = EventKind::liveliness_changed;
-    e.alive_count = static_cast<std::int32_t>(s.alive_count);
-    e.not_alive_count = static_cast<std::int32_t>(s.not_alive_count);
-    state_of(arg)->raise(std::move(e));
-  });
+  dds_lset_subscription_matched(
+      l.get(), [](dds_entity_t, const dds_subscription_matched_status_t s, void* arg) {
+        raise(arg, s.current_count_change >= 0 ? EventKind::matched : EventKind::unmatched,
+              static_cast<std::int32_t>(s.total_count), static_cast<std::int32_t>(s.current_count));
+      });
+  dds_lset_requested_deadline_missed(
+      l.get(), [](dds_entity_t, const dds_requested_deadline_missed_status_t s, void* arg) {
+        raise(arg, EventKind::deadline_missed, static_cast<std::int32_t>(s.total_count));
+      });
+  dds_lset_requested_incompatible_qos(
+      l.get(), [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* arg) {
+        StatusEvent e;
+        e.kind = EventKind::incompatible_qos;
+        e.total_count = static_cast<std::int32_t>(s.total_count);
+        e.policy = to_policy(s.last_policy_id);
+        state_of(arg)->raise(std::move(e));
+      });
+  dds_lset_liveliness_changed(l.get(),
+                              [](dds_entity_t, const dds_liveliness_changed_status_t s, void* arg) {
+                                StatusEvent e;
+                                e.kind = EventKind::liveliness_changed;
+                                e.alive_count = static_cast<std::int32_t>(s.alive_count);
+                                e.not_alive_count = static_cast<std::int32_t>(s.not_alive_count);
+                                state_of(arg)->raise(std::move(e));
+                              });
   dds_lset_sample_lost(l.get(), [](dds_entity_t, const dds_sample_lost_status_t s, void* arg) {
     raise(arg, EventKind::sample_lost, static_cast<std::int32_t>(s.total_count));
   });
-  dds_lset_sample_rejected(l.get(), [](dds_entity_t, const dds_sample_rejected_status_t s, void* arg) {
-    StatusEvent e;
-    e.kind = EventKind::sample_rejected;
-    e.total_count = static_cast<std::int32_t>(s.total_count);
-    e.detail = "rejected by Cyclone DDS";
-    state_of(arg)->raise(std::move(e));
-  });
-  dds_lset_data_available(l.get(), [](dds_entity_t, void* arg) { state_of(arg)->data_available(); });
+  dds_lset_sample_rejected(l.get(),
+                           [](dds_entity_t, const dds_sample_rejected_status_t s, void* arg) {
+                             StatusEvent e;
+                             e.kind = EventKind::sample_rejected;
+                             e.total_count = static_cast<std::int32_t>(s.total_count);
+                             e.detail = "rejected by Cyclone DDS";
+                             state_of(arg)->raise(std::move(e));
+                           });
+  dds_lset_data_available(l.get(),
+                          [](dds_entity_t, void* arg) { state_of(arg)->data_available(); });
   return l;
 }
 
 dds_entity_t make_topic(dds_entity_t participant, const detail::EndpointSpec& spec) {
-  const dds_entity_t t =
-      dds_create_topic(participant, type_ops(spec.type).descriptor, spec.topic.c_str(), nullptr, nullptr);
+  const dds_entity_t t = dds_create_topic(participant, type_ops(spec.type).descriptor,
+                                          spec.topic.c_str(), nullptr, nullptr);
   if (t < 0) {
     throw TransportError("Cyclone DDS could not create topic '" + spec.topic + "' of type " +
                          std::string(spec.type_name) + ": " + rc_text(t));
@@ -203,7 +235,8 @@ dds_entity_t make_topic(dds_entity_t participant, const detail::EndpointSpec& sp
 // A zero-initialised, suitably aligned C struct of the topic type.
 class WireSample {
  public:
-  explicit WireSample(std::size_t size) : storage_((size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {}
+  explicit WireSample(std::size_t size)
+      : storage_((size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)) {}
   void* get() { return storage_.data(); }
   void clear() { std::fill(storage_.begin(), storage_.end(), std::max_align_t{}); }
 
@@ -214,15 +247,18 @@ class WireSample {
 class CycloneWriter final : public detail::WriterImpl {
  public:
   CycloneWriter(dds_entity_t participant, const detail::EndpointSpec& spec)
-      : type_(spec.type), ops_(type_ops(spec.type)), state_(spec.state), wire_(ops_.descriptor->m_size) {
+      : type_(spec.type),
+        ops_(type_ops(spec.type)),
+        state_(spec.state),
+        wire_(ops_.descriptor->m_size) {
     topic_ = make_topic(participant, spec);
     auto qos = make_qos(spec.qos, true);
     auto listener = writer_listener(state_.get());
     writer_ = dds_create_writer(participant, topic_, qos.get(), listener.get());
     if (writer_ < 0) {
       dds_delete(topic_);
-      throw TransportError("Cyclone DDS could not create a writer on '" + spec.topic + "' (QoS profile '" +
-                           spec.qos.name + "'): " + rc_text(writer_));
+      throw TransportError("Cyclone DDS could not create a writer on '" + spec.topic +
+                           "' (QoS profile '" + spec.qos.name + "'): " + rc_text(writer_));
     }
   }
   ~CycloneWriter() override {
@@ -234,7 +270,8 @@ class CycloneWriter final : public detail::WriterImpl {
   Status wait_for_acknowledgments(Duration timeout) override {
     const dds_return_t rc = dds_wait_for_acks(writer_, to_dds(timeout));
     if (rc == DDS_RETCODE_OK) return {};
-    if (rc == DDS_RETCODE_TIMEOUT) return {Errc::timeout, "acknowledgments on " + state_->topic() + ": timed out"};
+    if (rc == DDS_RETCODE_TIMEOUT)
+      return {Errc::timeout, "acknowledgments on " + state_->topic() + ": timed out"};
     return {Errc::middleware, "acknowledgments on " + state_->topic() + ": " + rc_text(rc)};
   }
 
@@ -244,11 +281,14 @@ class CycloneWriter final : public detail::WriterImpl {
     std::lock_guard lock(mutex_);
     wire_.clear();
     ops_.to_wire(sample, wire_.get(), scratch_);
-    const dds_return_t rc = dispose ? dds_dispose(writer_, wire_.get()) : dds_write(writer_, wire_.get());
+    const dds_return_t rc =
+        dispose ? dds_dispose(writer_, wire_.get()) : dds_write(writer_, wire_.get());
     if (rc == DDS_RETCODE_OK) return {};
     const std::string what = std::string(dispose ? "dispose" : "write") + " on " + state_->topic();
-    if (rc == DDS_RETCODE_TIMEOUT) return {Errc::timeout, what + ": timed out (reliable history full)"};
-    if (rc == DDS_RETCODE_OUT_OF_RESOURCES) return {Errc::out_of_resources, what + ": out of resources"};
+    if (rc == DDS_RETCODE_TIMEOUT)
+      return {Errc::timeout, what + ": timed out (reliable history full)"};
+    if (rc == DDS_RETCODE_OUT_OF_RESOURCES)
+      return {Errc::out_of_resources, what + ": out of resources"};
     return {Errc::middleware, what + ": " + rc_text(rc)};
   }
 
@@ -272,8 +312,8 @@ class CycloneReader final : public detail::ReaderImpl {
     reader_ = dds_create_reader(participant, topic_, qos.get(), listener.get());
     if (reader_ < 0) {
       dds_delete(topic_);
-      throw TransportError("Cyclone DDS could not create a reader on '" + spec.topic + "' (QoS profile '" +
-                           spec.qos.name + "'): " + rc_text(reader_));
+      throw TransportError("Cyclone DDS could not create a reader on '" + spec.topic +
+                           "' (QoS profile '" + spec.qos.name + "'): " + rc_text(reader_));
     }
     // We only ever take, so "any sample present" means "unread data".
     condition_ = dds_create_readcondition(reader_, DDS_ANY_STATE);
@@ -301,8 +341,9 @@ class CycloneReader final : public detail::ReaderImpl {
         SampleInfo si;
         si.valid_data = info.valid_data;
         si.instance_state = info.instance_state == DDS_IST_ALIVE ? InstanceState::alive
-                            : info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? InstanceState::disposed
-                                                                                : InstanceState::no_writers;
+                            : info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED
+                                ? InstanceState::disposed
+                                : InstanceState::no_writers;
         si.source_timestamp_ns = info.source_timestamp;
         void* slot = sink.next(si);
         if (info.valid_data) {
@@ -347,15 +388,17 @@ class CycloneParticipant final : public detail::ParticipantImpl {
     Domains::instance().acquire(domain_id_);
     QosPtr qos(dds_create_qos());
     dds_qset_entity_name(qos.get(), spec.name.c_str());
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos.get(), nullptr);
+    participant_ =
+        dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos.get(), nullptr);
     if (participant_ < 0) {
       Domains::instance().release(domain_id_);
       const char* uri = std::getenv("CYCLONEDDS_URI");
-      throw TransportError("Cyclone DDS could not create a participant on domain " +
-                           std::to_string(domain_id_) + ": " + rc_text(participant_) +
-                           (uri != nullptr && *uri != '\0'
-                                ? std::string(" (check the configuration in CYCLONEDDS_URI=") + uri + ")"
-                                : std::string()));
+      throw TransportError(
+          "Cyclone DDS could not create a participant on domain " + std::to_string(domain_id_) +
+          ": " + rc_text(participant_) +
+          (uri != nullptr && *uri != '\0'
+               ? std::string(" (check the configuration in CYCLONEDDS_URI=") + uri + ")"
+               : std::string()));
     }
   }
   ~CycloneParticipant() override {
@@ -377,7 +420,8 @@ class CycloneParticipant final : public detail::ParticipantImpl {
 class CycloneBackend final : public detail::Backend {
  public:
   std::string_view name() const override { return "cyclonedds"; }
-  std::unique_ptr<detail::ParticipantImpl> create_participant(const detail::ParticipantSpec& spec) override {
+  std::unique_ptr<detail::ParticipantImpl> create_participant(
+      const detail::ParticipantSpec& spec) override {
     return std::make_unique<CycloneParticipant>(spec);
   }
 };

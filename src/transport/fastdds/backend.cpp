@@ -1,10 +1,6 @@
 // Fast DDS 2.9 backend.
-#include "convert.hpp"
-#include "embedded.hpp"
-#include "validate.hpp"
-
-#include <fbsched/transport/backend.hpp>
-
+#include <algorithm>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -16,12 +12,14 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
-#include <algorithm>
-#include <cstdlib>
+#include <fbsched/transport/backend.hpp>
 #include <map>
 #include <mutex>
 #include <set>
+
+#include "convert.hpp"
+#include "embedded.hpp"
+#include "validate.hpp"
 
 namespace fbsched::transport::fastdds {
 namespace {
@@ -39,30 +37,49 @@ Duration_t to_fast(Duration d) {
 
 QosPolicy to_policy(dds::QosPolicyId_t id) {
   switch (id) {
-    case dds::RELIABILITY_QOS_POLICY_ID: return QosPolicy::reliability;
-    case dds::DURABILITY_QOS_POLICY_ID: return QosPolicy::durability;
-    case dds::HISTORY_QOS_POLICY_ID: return QosPolicy::history;
-    case dds::DEADLINE_QOS_POLICY_ID: return QosPolicy::deadline;
-    case dds::LIVELINESS_QOS_POLICY_ID: return QosPolicy::liveliness;
-    case dds::LIFESPAN_QOS_POLICY_ID: return QosPolicy::lifespan;
-    case dds::OWNERSHIP_QOS_POLICY_ID: return QosPolicy::ownership;
-    case dds::OWNERSHIPSTRENGTH_QOS_POLICY_ID: return QosPolicy::ownership_strength;
-    case dds::DESTINATIONORDER_QOS_POLICY_ID: return QosPolicy::destination_order;
-    case dds::PRESENTATION_QOS_POLICY_ID: return QosPolicy::presentation;
-    case dds::LATENCYBUDGET_QOS_POLICY_ID: return QosPolicy::latency_budget;
-    case dds::PARTITION_QOS_POLICY_ID: return QosPolicy::partition;
-    case dds::RESOURCELIMITS_QOS_POLICY_ID: return QosPolicy::resource_limits;
-    case dds::DURABILITYSERVICE_QOS_POLICY_ID: return QosPolicy::durability_service;
-    case dds::DATAREPRESENTATION_QOS_POLICY_ID: return QosPolicy::data_representation;
-    case dds::TYPECONSISTENCYENFORCEMENT_QOS_POLICY_ID: return QosPolicy::type_consistency;
-    default: return QosPolicy::other;
+    case dds::RELIABILITY_QOS_POLICY_ID:
+      return QosPolicy::reliability;
+    case dds::DURABILITY_QOS_POLICY_ID:
+      return QosPolicy::durability;
+    case dds::HISTORY_QOS_POLICY_ID:
+      return QosPolicy::history;
+    case dds::DEADLINE_QOS_POLICY_ID:
+      return QosPolicy::deadline;
+    case dds::LIVELINESS_QOS_POLICY_ID:
+      return QosPolicy::liveliness;
+    case dds::LIFESPAN_QOS_POLICY_ID:
+      return QosPolicy::lifespan;
+    case dds::OWNERSHIP_QOS_POLICY_ID:
+      return QosPolicy::ownership;
+    case dds::OWNERSHIPSTRENGTH_QOS_POLICY_ID:
+      return QosPolicy::ownership_strength;
+    case dds::DESTINATIONORDER_QOS_POLICY_ID:
+      return QosPolicy::destination_order;
+    case dds::PRESENTATION_QOS_POLICY_ID:
+      return QosPolicy::presentation;
+    case dds::LATENCYBUDGET_QOS_POLICY_ID:
+      return QosPolicy::latency_budget;
+    case dds::PARTITION_QOS_POLICY_ID:
+      return QosPolicy::partition;
+    case dds::RESOURCELIMITS_QOS_POLICY_ID:
+      return QosPolicy::resource_limits;
+    case dds::DURABILITYSERVICE_QOS_POLICY_ID:
+      return QosPolicy::durability_service;
+    case dds::DATAREPRESENTATION_QOS_POLICY_ID:
+      return QosPolicy::data_representation;
+    case dds::TYPECONSISTENCYENFORCEMENT_QOS_POLICY_ID:
+      return QosPolicy::type_consistency;
+    default:
+      return QosPolicy::other;
   }
 }
 
 Status from_rc(const RC& rc, const std::string& what) {
   if (rc == RC::RETCODE_OK) return {};
-  if (rc == RC::RETCODE_TIMEOUT) return {Errc::timeout, what + ": timed out (reliable history full)"};
-  if (rc == RC::RETCODE_OUT_OF_RESOURCES) return {Errc::out_of_resources, what + ": out of resources"};
+  if (rc == RC::RETCODE_TIMEOUT)
+    return {Errc::timeout, what + ": timed out (reliable history full)"};
+  if (rc == RC::RETCODE_OUT_OF_RESOURCES)
+    return {Errc::out_of_resources, what + ": out of resources"};
   return {Errc::middleware, what + ": Fast DDS error " + std::to_string(rc())};
 }
 
@@ -72,9 +89,11 @@ void apply_common(const QosProfile& p, Q& q) {
   q.reliability().kind = p.reliability == Reliability::reliable ? dds::RELIABLE_RELIABILITY_QOS
                                                                 : dds::BEST_EFFORT_RELIABILITY_QOS;
   q.reliability().max_blocking_time = to_fast(p.max_blocking);
-  q.durability().kind = p.durability == Durability::transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                    : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = p.history == History::keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  q.durability().kind = p.durability == Durability::transient_local
+                            ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                            : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind =
+      p.history == History::keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = p.depth;
   // Fast DDS's defaults (10 instances, 400 samples each) would cap a fleet of
   // keyed executors and the keep-all streams. LENGTH_UNLIMITED leaves Fast DDS
@@ -86,11 +105,15 @@ void apply_common(const QosProfile& p, Q& q) {
   q.resource_limits().max_samples = kMaxInstances * per_instance;
   q.deadline().period = to_fast(p.deadline);
   switch (p.liveliness) {
-    case Liveliness::automatic: q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS; break;
+    case Liveliness::automatic:
+      q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+      break;
     case Liveliness::manual_by_participant:
       q.liveliness().kind = dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS;
       break;
-    case Liveliness::manual_by_topic: q.liveliness().kind = dds::MANUAL_BY_TOPIC_LIVELINESS_QOS; break;
+    case Liveliness::manual_by_topic:
+      q.liveliness().kind = dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+      break;
   }
   q.liveliness().lease_duration = to_fast(p.liveliness_lease);
   q.lifespan().duration = to_fast(p.lifespan);
@@ -134,13 +157,15 @@ class FastWriter final : public detail::WriterImpl, private dds::DataWriterListe
     e.current_count = s.current_count;
     state_->raise(std::move(e));
   }
-  void on_offered_deadline_missed(dds::DataWriter*, const dds::OfferedDeadlineMissedStatus& s) override {
+  void on_offered_deadline_missed(dds::DataWriter*,
+                                  const dds::OfferedDeadlineMissedStatus& s) override {
     StatusEvent e;
     e.kind = EventKind::deadline_missed;
     e.total_count = s.total_count;
     state_->raise(std::move(e));
   }
-  void on_offered_incompatible_qos(dds::DataWriter*, const dds::OfferedIncompatibleQosStatus& s) override {
+  void on_offered_incompatible_qos(dds::DataWriter*,
+                                   const dds::OfferedIncompatibleQosStatus& s) override {
     StatusEvent e;
     e.kind = EventKind::incompatible_qos;
     e.total_count = static_cast<std::int32_t>(s.total_count);
@@ -180,8 +205,9 @@ class FastReader final : public detail::ReaderImpl, private dds::DataReaderListe
                           : info.instance_state == dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
                               ? InstanceState::disposed
                               : InstanceState::no_writers;
-      si.source_timestamp_ns = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1'000'000'000 +
-                               info.source_timestamp.nanosec();
+      si.source_timestamp_ns =
+          static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1'000'000'000 +
+          info.source_timestamp.nanosec();
       void* slot = sink.next(si);
       if (info.valid_data) {
         ops_.from_wire(wire_, slot);
@@ -212,7 +238,8 @@ class FastReader final : public detail::ReaderImpl, private dds::DataReaderListe
     e.current_count = s.current_count;
     state_->raise(std::move(e));
   }
-  void on_requested_deadline_missed(dds::DataReader*, const dds::RequestedDeadlineMissedStatus& s) override {
+  void on_requested_deadline_missed(dds::DataReader*,
+                                    const dds::RequestedDeadlineMissedStatus& s) override {
     StatusEvent e;
     e.kind = EventKind::deadline_missed;
     e.total_count = s.total_count;
@@ -225,7 +252,8 @@ class FastReader final : public detail::ReaderImpl, private dds::DataReaderListe
     e.not_alive_count = s.not_alive_count;
     state_->raise(std::move(e));
   }
-  void on_requested_incompatible_qos(dds::DataReader*, const dds::RequestedIncompatibleQosStatus& s) override {
+  void on_requested_incompatible_qos(dds::DataReader*,
+                                     const dds::RequestedIncompatibleQosStatus& s) override {
     StatusEvent e;
     e.kind = EventKind::incompatible_qos;
     e.total_count = static_cast<std::int32_t>(s.total_count);
@@ -268,12 +296,13 @@ class FastParticipant final : public detail::ParticipantImpl {
       // back to multicast on every interface: parse the file explicitly first.
       if (factory->load_XML_profiles_file(expert) != RC::RETCODE_OK) {
         throw TransportError(std::string("Fast DDS could not load the XML profiles in "
-                                         "FASTRTPS_DEFAULT_PROFILES_FILE=") + expert +
-                             " (malformed or unreadable; see Fast DDS's log above)");
+                                         "FASTRTPS_DEFAULT_PROFILES_FILE=") +
+                             expert + " (malformed or unreadable; see Fast DDS's log above)");
       }
       factory->load_profiles();
       qos = factory->get_default_participant_qos();
-      detail::log(std::string("Fast DDS: participant QoS from FASTRTPS_DEFAULT_PROFILES_FILE=") + expert);
+      detail::log(std::string("Fast DDS: participant QoS from FASTRTPS_DEFAULT_PROFILES_FILE=") +
+                  expert);
     } else {
       static std::once_flag once;
       static RC loaded = RC::RETCODE_ERROR;
@@ -282,8 +311,8 @@ class FastParticipant final : public detail::ParticipantImpl {
                                                    detail::fastdds_loopback_xml.size());
       });
       if (loaded != RC::RETCODE_OK ||
-          factory->get_participant_qos_from_profile(std::string(detail::fastdds_loopback_profile), qos) !=
-              RC::RETCODE_OK) {
+          factory->get_participant_qos_from_profile(std::string(detail::fastdds_loopback_profile),
+                                                    qos) != RC::RETCODE_OK) {
         throw TransportError("Fast DDS rejected fbsched's built-in loopback profile");
       }
     }
@@ -336,7 +365,8 @@ class FastParticipant final : public detail::ParticipantImpl {
       return it->second.first;
     }
     dds::Topic* topic = participant_->create_topic(spec.topic, type_name, dds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) throw TransportError("Fast DDS could not create topic '" + spec.topic + "'");
+    if (topic == nullptr)
+      throw TransportError("Fast DDS could not create topic '" + spec.topic + "'");
     topics_.emplace(spec.topic, std::make_pair(topic, 1));
     return topic;
   }
@@ -416,7 +446,8 @@ FastReader::~FastReader() {
 class FastBackend final : public detail::Backend {
  public:
   std::string_view name() const override { return "fastdds"; }
-  std::unique_ptr<detail::ParticipantImpl> create_participant(const detail::ParticipantSpec& spec) override {
+  std::unique_ptr<detail::ParticipantImpl> create_participant(
+      const detail::ParticipantSpec& spec) override {
     return std::make_unique<FastParticipant>(spec);
   }
 };

@@ -2,9 +2,8 @@
 // Domain struct <-> Fast DDS generated type, per TypeId. Bounds are checked
 // by detail::validate before to_wire and after from_wire.
 
-#include <fbsched/transport/topics.hpp>
-
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fbsched/transport/topics.hpp>
 
 namespace fbsched::transport::fastdds {
 

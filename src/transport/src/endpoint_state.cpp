@@ -1,6 +1,5 @@
-#include <fbsched/transport/backend.hpp>
-
 #include <chrono>
+#include <fbsched/transport/backend.hpp>
 
 namespace fbsched::transport::detail {
 

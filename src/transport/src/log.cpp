@@ -1,6 +1,5 @@
 #include <fbsched/transport/backend.hpp>
 #include <fbsched/transport/transport.hpp>
-
 #include <iostream>
 
 namespace fbsched::transport {
@@ -21,6 +20,8 @@ void log(std::string_view line) {
 }
 }  // namespace detail
 
-void set_log_sink(std::function<void(std::string_view)> sink) { detail::log_sink() = std::move(sink); }
+void set_log_sink(std::function<void(std::string_view)> sink) {
+  detail::log_sink() = std::move(sink);
+}
 
 }  // namespace fbsched::transport

@@ -5,10 +5,9 @@
 //
 //   fbsched_bench_raw_fastdds ping|pong DOMAIN [SAMPLES] [WARMUP]
 
-#include "embedded.hpp"
-#include "fbsched_msg.h"
-#include "fbsched_msgPubSubTypes.h"
-
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -17,13 +16,13 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "embedded.hpp"
+#include "fbsched_msg.h"
+#include "fbsched_msgPubSubTypes.h"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace w = fbsched_fastdds::msg;
@@ -56,8 +55,10 @@ int main(int argc, char** argv) {
   auto* f = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pq;
   using fbsched::transport::detail::fastdds_loopback_xml;
-  if (f->load_XML_profiles_string(fastdds_loopback_xml.data(), fastdds_loopback_xml.size()) != RC::RETCODE_OK ||
-      f->get_participant_qos_from_profile(std::string(fbsched::transport::detail::fastdds_loopback_profile), pq) !=
+  if (f->load_XML_profiles_string(fastdds_loopback_xml.data(), fastdds_loopback_xml.size()) !=
+          RC::RETCODE_OK ||
+      f->get_participant_qos_from_profile(
+          std::string(fbsched::transport::detail::fastdds_loopback_profile), pq) !=
           RC::RETCODE_OK) {
     std::fprintf(stderr, "cannot load the loopback profile\n");
     return 2;
@@ -72,8 +73,10 @@ int main(int argc, char** argv) {
     (*t)->auto_fill_type_object(false);
     t->register_type(p);
   }
-  auto* rep_topic = p->create_topic("fbsched/bench/report", rep->getName(), fdds::TOPIC_QOS_DEFAULT);
-  auto* cmd_topic = p->create_topic("fbsched/bench/command", cmd->getName(), fdds::TOPIC_QOS_DEFAULT);
+  auto* rep_topic =
+      p->create_topic("fbsched/bench/report", rep->getName(), fdds::TOPIC_QOS_DEFAULT);
+  auto* cmd_topic =
+      p->create_topic("fbsched/bench/command", cmd->getName(), fdds::TOPIC_QOS_DEFAULT);
   auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
@@ -133,7 +136,8 @@ int main(int argc, char** argv) {
         answered = answered || (info.valid_data && c.seq() == r.seq());
       }
     }
-    if (i > warmup) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (i > warmup)
+      rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
   std::sort(rtt.begin(), rtt.end());
   std::printf("raw-fastdds n=%zu median_us=%.1f p99_us=%.1f\n", rtt.size(), rtt[rtt.size() / 2],

@@ -74,8 +74,7 @@ class Design {
   /// Term names of variable E, EC or RF, in declaration order.
   [[nodiscard]] std::vector<std::string> terms(std::string_view variable) const;
   /// Membership of x in a term; throws DesignError for an unknown variable or term.
-  [[nodiscard]] double membership(std::string_view variable, std::string_view term,
-                                  double x) const;
+  [[nodiscard]] double membership(std::string_view variable, std::string_view term, double x) const;
   /// [min, max] of a variable's universe.
   [[nodiscard]] std::pair<double, double> range(std::string_view variable) const;
   /// fuzzylite class name and resolution of the defuzzifier, e.g. ("Centroid", 1000).

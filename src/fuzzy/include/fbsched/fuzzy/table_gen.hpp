@@ -57,7 +57,8 @@ struct Comparison {
   int max_abs_diff = 0;
 };
 
-[[nodiscard]] Comparison compare(const GeneratedTable& generated, const sched::LookupTable& reference);
+[[nodiscard]] Comparison compare(const GeneratedTable& generated,
+                                 const sched::LookupTable& reference);
 
 /// Prints the generated and reference tables side by side, then the match
 /// count and every mismatching cell with its raw centroid.

@@ -21,9 +21,24 @@ enum class EventKind {
 
 /// The QoS policy named in an incompatible_qos event.
 enum class QosPolicy {
-  none, reliability, durability, history, deadline, liveliness, lifespan, ownership,
-  ownership_strength, destination_order, presentation, latency_budget, partition,
-  resource_limits, durability_service, data_representation, type_consistency, other
+  none,
+  reliability,
+  durability,
+  history,
+  deadline,
+  liveliness,
+  lifespan,
+  ownership,
+  ownership_strength,
+  destination_order,
+  presentation,
+  latency_budget,
+  partition,
+  resource_limits,
+  durability_service,
+  data_representation,
+  type_consistency,
+  other
 };
 
 [[nodiscard]] std::string_view to_string(EventKind kind) noexcept;
@@ -32,13 +47,13 @@ enum class QosPolicy {
 struct StatusEvent {
   EventKind kind = EventKind::matched;
   std::string topic;
-  bool writer_side = false;      ///< true: a writer's event, false: a reader's
-  std::int32_t total_count = 0;  ///< cumulative count of this status
-  std::int32_t current_count = 0;   ///< matched: remote endpoints now matched
-  std::int32_t alive_count = 0;     ///< liveliness_changed: writers alive now
-  std::int32_t not_alive_count = 0; ///< liveliness_changed: writers not alive now
+  bool writer_side = false;            ///< true: a writer's event, false: a reader's
+  std::int32_t total_count = 0;        ///< cumulative count of this status
+  std::int32_t current_count = 0;      ///< matched: remote endpoints now matched
+  std::int32_t alive_count = 0;        ///< liveliness_changed: writers alive now
+  std::int32_t not_alive_count = 0;    ///< liveliness_changed: writers not alive now
   QosPolicy policy = QosPolicy::none;  ///< incompatible_qos only
-  std::string detail;            ///< free text, e.g. a rejected sample's reason
+  std::string detail;                  ///< free text, e.g. a rejected sample's reason
 };
 
 /// Called on a middleware thread: must not block and must not destroy the

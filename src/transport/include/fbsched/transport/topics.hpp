@@ -2,27 +2,36 @@
 // The wire type behind each domain struct, and fbsched's topic names.
 
 #include <fbsched/msg/messages.hpp>
-
 #include <string_view>
 
 namespace fbsched::transport {
 
 /// One entry per IDL struct that can be a topic type.
 enum class TypeId {
-  plant_sample_request, plant_output, actuator_command, utilisation_report, period_command,
-  true_execution_times, job_statistics, component_status, heartbeat, time_control,
-  invocation_record, job_event_batch, plant_trace
+  plant_sample_request,
+  plant_output,
+  actuator_command,
+  utilisation_report,
+  period_command,
+  true_execution_times,
+  job_statistics,
+  component_status,
+  heartbeat,
+  time_control,
+  invocation_record,
+  job_event_batch,
+  plant_trace
 };
 
 /// Maps a domain struct to its IDL type; specialised below for each message.
 template <class T>
 struct TopicType;
 
-#define FBSCHED_TOPIC_TYPE(T, id)                                         \
-  template <>                                                            \
-  struct TopicType<msg::T> {                                             \
-    static constexpr TypeId type_id = TypeId::id;                        \
-    static constexpr std::string_view type_name = "fbsched::msg::" #T;   \
+#define FBSCHED_TOPIC_TYPE(T, id)                                      \
+  template <>                                                          \
+  struct TopicType<msg::T> {                                           \
+    static constexpr TypeId type_id = TypeId::id;                      \
+    static constexpr std::string_view type_name = "fbsched::msg::" #T; \
   }
 FBSCHED_TOPIC_TYPE(PlantSampleRequest, plant_sample_request);
 FBSCHED_TOPIC_TYPE(PlantOutput, plant_output);
@@ -40,7 +49,9 @@ FBSCHED_TOPIC_TYPE(PlantTrace, plant_trace);
 #undef FBSCHED_TOPIC_TYPE
 
 template <class T>
-concept Message = requires { TopicType<T>::type_id; };
+concept Message = requires {
+  TopicType<T>::type_id;
+};
 
 /// fbsched's topics (docs/topics.md). Their QoS comes from QosLibrary::for_topic.
 namespace topics {

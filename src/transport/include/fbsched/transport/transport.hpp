@@ -12,13 +12,12 @@
 // threads; calls on one Writer (or Reader) are serialised internally.
 // Set-up throws TransportError; write/take report errors as values.
 
+#include <cstdint>
 #include <fbsched/transport/backend.hpp>
 #include <fbsched/transport/error.hpp>
 #include <fbsched/transport/events.hpp>
 #include <fbsched/transport/qos.hpp>
 #include <fbsched/transport/topics.hpp>
-
-#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -33,7 +32,7 @@ struct WriterOptions {
 };
 
 struct ReaderOptions {
-  EventHandler on_event{};                  ///< optional; middleware thread
+  EventHandler on_event{};                    ///< optional; middleware thread
   std::function<void()> on_data_available{};  ///< optional; middleware thread, must not block
 };
 
@@ -44,12 +43,17 @@ class Writer {
   /// (reliable history full for longer than max_blocking), middleware.
   /// Blocks at most QosProfile::max_blocking. Allocates only for conversion.
   Status write(const T& sample) { return impl_->write(&sample); }
+  /// The same, but the sample may be moved from (the in-process backend hands
+  /// it to its last reader instead of copying it).
+  Status write(T&& sample) { return impl_->write_owned(&sample); }
   /// Disposes the instance whose key fields `sample` carries.
   Status dispose(const T& sample) { return impl_->dispose(&sample); }
   /// Blocks until every matched reliable reader has acknowledged every
   /// sample written so far, or `timeout` passes (Errc::timeout). Call it
   /// before destroying a writer whose last samples must arrive.
-  Status wait_for_acknowledgments(Duration timeout) { return impl_->wait_for_acknowledgments(timeout); }
+  Status wait_for_acknowledgments(Duration timeout) {
+    return impl_->wait_for_acknowledgments(timeout);
+  }
   /// Remote readers matched now.
   [[nodiscard]] std::int32_t matched_count() const noexcept { return state_->matched(); }
   /// Blocks until at least `n` readers matched; false on timeout.
@@ -107,8 +111,8 @@ class Reader {
 struct ParticipantOptions {
   /// Backend name ("fastdds", "cyclonedds"); empty: select_vendor(nullopt, nullopt).
   std::string vendor;
-  std::uint32_t domain_id = 0;         ///< DDS domain; 0..232 keep ports valid
-  std::string name = "fbsched";        ///< shown by discovery tools
+  std::uint32_t domain_id = 0;   ///< DDS domain; 0..232 keep ports valid
+  std::string name = "fbsched";  ///< shown by discovery tools
   /// Named QoS profiles; null means QosLibrary::builtin().
   std::shared_ptr<const QosLibrary> qos;
 };
@@ -140,9 +144,9 @@ class Participant {
   template <Message T>
   Reader<T> create_reader(std::string_view topic, const QosProfile& qos,
                           ReaderOptions options = {}) {
-    auto state = std::make_shared<detail::EndpointState>(
-        std::string(topic), false, std::move(options.on_event),
-        std::move(options.on_data_available));
+    auto state = std::make_shared<detail::EndpointState>(std::string(topic), false,
+                                                         std::move(options.on_event),
+                                                         std::move(options.on_data_available));
     auto impl = impl_->create_reader(spec<T>(topic, qos, state));
     return Reader<T>(impl_, std::move(state), std::move(impl));
   }
@@ -156,7 +160,7 @@ class Participant {
   static detail::EndpointSpec spec(std::string_view topic, const QosProfile& qos,
                                    std::shared_ptr<detail::EndpointState> state) {
     return {TopicType<T>::type_id, TopicType<T>::type_name, std::string(topic), qos,
-            std::move(state), &detail::type_ops<T>};
+            std::move(state),      &detail::type_ops<T>};
   }
   std::string vendor_;
   std::uint32_t domain_id_ = 0;
@@ -191,9 +195,9 @@ VendorChoice select_vendor(std::optional<std::string_view> command_line,
 
 /// Transport settings found on a command line.
 struct TransportArgs {
-  std::optional<std::string> vendor;        ///< --dds-vendor NAME
-  std::optional<std::uint32_t> domain_id;   ///< --dds-domain N
-  std::optional<std::string> qos_file;      ///< --qos-file PATH
+  std::optional<std::string> vendor;       ///< --dds-vendor NAME
+  std::optional<std::uint32_t> domain_id;  ///< --dds-domain N
+  std::optional<std::string> qos_file;     ///< --qos-file PATH
 };
 
 /// Removes --dds-vendor, --dds-domain and --qos-file (also as --opt=value)
