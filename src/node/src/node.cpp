@@ -59,6 +59,7 @@ std::function<void()> NodeContext::wake_callback(std::function<void()> chained) 
 
 bool NodeContext::await_impl(bool (*pred_fn)(void*), void* pred_ctx, double timeout_s) {
   const auto pred = [&] { return pred_fn(pred_ctx); };
+  if (pred()) return true;  // the common case costs no clock read
   Clock& clock = runtime_.clock();
   const std::int64_t deadline = clock.now() + to_ns(timeout_s);
   for (std::uint32_t round = 0;; ++round) {

@@ -98,9 +98,11 @@ bool NodeRuntime::pump(const NodeContext* waiting) {
   const auto steppable = [&](const Slot& s) {
     return s.ctx.get() != waiting && !s.in_call && s.phase == Phase::active;
   };
-  const std::int64_t now = clock_->now();
+  // The clock only if some node waits for a time.
+  std::int64_t now = -1;
   for (auto& s : slots_) {
     if (!steppable(s)) continue;
+    if (s.wake_at > 0 && now < 0) now = clock_->now();
     const bool due = s.wake_at > 0 && now >= s.wake_at;
     if (s.ctx->pending_->exchange(false, std::memory_order_acq_rel) || due) run(s);
   }

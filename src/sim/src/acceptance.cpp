@@ -12,15 +12,6 @@ std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint6
     ++rejected_;
     return std::optional<std::string>(std::move(why));
   };
-  if (settings_.realtime) {
-    // The newest answer to any report up to this one, newer than the last applied.
-    if (c.seq > report_seq || c.seq + 1 <= last_applied_)
-      return refuse("sequence number " + std::to_string(c.seq) +
-                    " is not newer than the last command applied");
-  } else if (c.seq != report_seq) {
-    return refuse("sequence number " + std::to_string(c.seq) + " does not match report " +
-                  std::to_string(report_seq));
-  }
   if (c.periods.size() != h_max_.size())
     return refuse("command has " + std::to_string(c.periods.size()) + " periods, expected " +
                   std::to_string(h_max_.size()));
@@ -31,6 +22,17 @@ std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint6
     if (!(h >= 1e-9)) return refuse("period " + std::to_string(k) + " is not positive");
     if (h > h_max_[k] * (1.0 + 1e-12))
       return refuse("period " + std::to_string(k) + " exceeds h_max");
+  }
+  // The values first: a malformed command is named for what is wrong with it,
+  // whichever report it arrives during.
+  if (settings_.realtime) {
+    // The newest answer to any report up to this one, newer than the last applied.
+    if (c.seq > report_seq || c.seq + 1 <= last_applied_)
+      return refuse("sequence number " + std::to_string(c.seq) +
+                    " is not newer than the last command applied");
+  } else if (c.seq != report_seq) {
+    return refuse("sequence number " + std::to_string(c.seq) + " does not match report " +
+                  std::to_string(report_seq));
   }
   return std::nullopt;
 }

@@ -91,12 +91,42 @@ struct ReaderEnd : End {
   std::condition_variable ready;
   std::vector<Owned> queue;
   std::atomic<std::size_t> size{0};  // queue.size(), readable without the lock
+  // Taken samples' objects, reused by the next writes: no allocation per
+  // sample once a run is going (vector members still allocate).
+  std::vector<void*> spare;
+  const TypeOps* ops = nullptr;
+  static constexpr std::size_t kMaxSpare = 64;
 
+  ~ReaderEnd() {
+    for (void* p : spare) ops->destroy(p);
+  }
   void push(Owned s) {
     std::uint64_t key = s.key;
     {
       const std::lock_guard lock(mutex);
       queue.push_back(std::move(s));
+      if (qos.history == History::keep_last) trim(queue, key, std::max(1, qos.depth));
+      size.store(queue.size(), std::memory_order_release);
+    }
+    ready.notify_all();
+  }
+  /// Queues a copy of `sample` (or `sample` itself, moved, if `owned`), in a
+  /// recycled object when there is one.
+  void push_copy(const void* sample, std::uint64_t key, std::int64_t stamp, bool owned = false) {
+    {
+      const std::lock_guard lock(mutex);
+      void* p = nullptr;
+      if (spare.empty()) {
+        p = ops->clone(sample);
+      } else {
+        p = spare.back();
+        spare.pop_back();
+        if (owned)
+          ops->move_assign(const_cast<void*>(sample), p);
+        else
+          ops->copy_into(sample, p);
+      }
+      queue.emplace_back(p, ops, key, stamp);
       if (qos.history == History::keep_last) trim(queue, key, std::max(1, qos.depth));
       size.store(queue.size(), std::memory_order_release);
     }
@@ -206,7 +236,9 @@ class InprocWriter final : public WriterImpl {
     }
     fire(events);
   }
-  Status write(const void* sample) override {
+  Status write(const void* sample) override { return deliver(sample, false); }
+  Status write_owned(void* sample) override { return deliver(sample, true); }
+  Status deliver(const void* sample, bool owned) {
     // Callbacks run after the lock (a handler may take from the reader); the
     // common case of a few readers needs no allocation.
     constexpr std::size_t kInline = 4;
@@ -221,8 +253,11 @@ class InprocWriter final : public WriterImpl {
         end_.history.emplace_back(ops_->clone(sample), ops_, key, stamp);
         trim(end_.history, key, std::max(1, end_.qos.depth));
       }
-      for (auto* r : bus_->by_topic[static_cast<std::size_t>(end_.topic_id)]) {
-        r->push(Owned(ops_->clone(sample), ops_, key, stamp));
+      const auto& readers = bus_->by_topic[static_cast<std::size_t>(end_.topic_id)];
+      for (std::size_t i = 0; i < readers.size(); ++i) {
+        ReaderEnd* r = readers[i];
+        // An owned sample is moved into the last reader; the others get copies.
+        r->push_copy(sample, key, stamp, owned && i + 1 == readers.size());
         if (n < kInline)
           inline_targets[n++] = r->state;
         else
@@ -252,6 +287,7 @@ class InprocReader final : public ReaderImpl {
   InprocReader(std::shared_ptr<Bus> bus, const EndpointSpec& spec) : bus_(std::move(bus)) {
     end_.set(spec);
     ops_ = spec.ops;
+    end_.ops = spec.ops;
     Pending events;
     bool replayed = false;
     {
@@ -288,28 +324,23 @@ class InprocReader final : public ReaderImpl {
     fire(events);
   }
   std::size_t take(SampleSink& sink, std::size_t max) override {
-    // The hot path of a composed run: no allocation once the buffers have grown.
+    // The hot path of a composed run: one lock, and no allocation once the
+    // buffers have grown. The sink only moves into the caller's vector.
     if (end_.size.load(std::memory_order_acquire) == 0) return 0;
-    got_.clear();
-    {
-      const std::lock_guard lock(end_.mutex);
-      if (end_.queue.empty()) return 0;
-      if (max >= end_.queue.size()) {
-        got_.swap(end_.queue);
-      } else {
-        std::move(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(max),
-                  std::back_inserter(got_));
-        end_.queue.erase(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(max));
-      }
-      end_.size.store(end_.queue.size(), std::memory_order_release);
-    }
-    for (auto& s : got_) {
+    const std::lock_guard lock(end_.mutex);
+    const std::size_t n = std::min(max, end_.queue.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      Owned& s = end_.queue[i];
       SampleInfo info;
       info.source_timestamp_ns = s.stamp;
       ops_->move_into(s.p, sink.next(info));
+      if (end_.spare.size() < ReaderEnd::kMaxSpare) {
+        end_.spare.push_back(s.p);
+        s.p = nullptr;
+      }
     }
-    const std::size_t n = got_.size();
-    got_.clear();
+    end_.queue.erase(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(n));
+    end_.size.store(end_.queue.size(), std::memory_order_release);
     return n;
   }
   bool wait_for_data(Duration timeout) override {
@@ -321,7 +352,6 @@ class InprocReader final : public ReaderImpl {
   std::shared_ptr<Bus> bus_;
   ReaderEnd end_;
   const TypeOps* ops_ = nullptr;
-  std::vector<Owned> got_;  // take()'s buffer; a reader is taken from by one thread at a time
 };
 
 class InprocParticipant final : public ParticipantImpl {

@@ -55,17 +55,22 @@ class SteadyClock final : public Clock {
 class FakeClock final : public Clock {
  public:
   explicit FakeClock(std::int64_t start = 1'000'000'000) : now_(start) {}
-  [[nodiscard]] std::int64_t now() const noexcept override { return now_; }
+  [[nodiscard]] std::int64_t now() const noexcept override {
+    return now_.load(std::memory_order_acquire);
+  }
   void sleep_until(std::int64_t t) override {
-    if (t > now_) now_ = t;
+    // Atomic: a node's helper thread (the command desk) may read the time too.
+    std::int64_t cur = now_.load(std::memory_order_acquire);
+    while (t > cur && !now_.compare_exchange_weak(cur, t, std::memory_order_acq_rel)) {
+    }
   }
   void wait_until(std::int64_t t, Waker& waker, std::uint64_t seen) override {
     if (waker.generation() == seen) sleep_until(t);
   }
-  void advance(std::int64_t dt) { now_ += dt; }
+  void advance(std::int64_t dt) { now_.fetch_add(dt, std::memory_order_acq_rel); }
 
  private:
-  std::int64_t now_;
+  std::atomic<std::int64_t> now_;
 };
 
 }  // namespace fbsched::node

@@ -76,6 +76,8 @@ class WriterImpl {
   virtual ~WriterImpl() = default;
   /// `sample` points to the domain struct of the endpoint's TypeId.
   virtual Status write(const void* sample) = 0;
+  /// `sample` may be moved from; by default it is copied like write().
+  virtual Status write_owned(void* sample) { return write(sample); }
   virtual Status dispose(const void* sample) = 0;
   /// Blocks until every matched reliable reader acknowledged every sample.
   virtual Status wait_for_acknowledgments(Duration timeout) = 0;
@@ -95,6 +97,10 @@ class ReaderImpl {
 /// a backend that carries the structs themselves (inproc) needs.
 struct TypeOps {
   void* (*clone)(const void* sample);
+  /// Copy-assigns `from` into an existing object (recycling it).
+  void (*copy_into)(const void* from, void* to);
+  /// Move-assigns `from` into an existing object.
+  void (*move_assign)(void* from, void* to);
   void (*move_into)(void* from, void* to);
   void (*destroy)(void* sample) noexcept;
   /// The instance a sample belongs to (its key fields, hashed).
@@ -114,6 +120,8 @@ std::uint64_t instance_key(const T& s) {
 template <class T>
 inline constexpr TypeOps type_ops{
     [](const void* s) -> void* { return new T(*static_cast<const T*>(s)); },
+    [](const void* from, void* to) { *static_cast<T*>(to) = *static_cast<const T*>(from); },
+    [](void* from, void* to) { *static_cast<T*>(to) = std::move(*static_cast<T*>(from)); },
     [](void* from, void* to) { *static_cast<T*>(to) = std::move(*static_cast<T*>(from)); },
     [](void* s) noexcept { delete static_cast<T*>(s); },
     [](const void* s) { return instance_key(*static_cast<const T*>(s)); }};
