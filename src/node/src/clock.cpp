@@ -30,6 +30,12 @@ std::int64_t SteadyClock::now() const noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+std::int64_t SteadyClock::coarse_now() const noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC_COARSE, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 void SteadyClock::sleep_until(std::int64_t t) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t / 1'000'000'000);

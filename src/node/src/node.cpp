@@ -59,7 +59,13 @@ std::function<void()> NodeContext::wake_callback(std::function<void()> chained) 
 
 bool NodeContext::await_impl(bool (*pred_fn)(void*), void* pred_ctx, double timeout_s) {
   const auto pred = [&] { return pred_fn(pred_ctx); };
-  if (pred()) return true;  // the common case costs no clock read
+  if (pred()) return true;
+  // One round before the clock: in a composed run the answer is usually one
+  // step of another node away, and reading the clock costs more than that.
+  if (!runtime_.stop_seen() && !stop_requested()) {
+    runtime_.pump(this);
+    if (pred()) return true;
+  }
   Clock& clock = runtime_.clock();
   const std::int64_t deadline = clock.now() + to_ns(timeout_s);
   for (std::uint32_t round = 0;; ++round) {

@@ -55,7 +55,7 @@ void StatusReporter::set(msg::ComponentState state, double virtual_time, const s
 
 void StatusReporter::progress(double virtual_time, const std::string& text) {
   virtual_time_ = virtual_time;
-  const std::int64_t now = clock_.now();
+  const std::int64_t now = clock_.coarse_now();
   if (now - last_print_ < 100'000'000) return;
   last_print_ = now;
   if (print_) {

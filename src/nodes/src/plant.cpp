@@ -127,7 +127,7 @@ node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
   answers_.clear();
   host_->answer(answers_);
   for (const auto& a : answers_) {
-    if (auto st = outputs_->write(wire::to_msg(a, ctx.now())); !st)
+    if (auto st = outputs_->write(wire::to_msg(a, ctx.clock().coarse_now())); !st)
       throw node::NodeError("plant output: " + st.message());
     if (last_time_ == 0.0) ctx.status().set(msg::ComponentState::running, kernel::to_seconds(a.t));
     last_time_ = kernel::to_seconds(a.t);

@@ -101,7 +101,7 @@ void LockstepPlantPort::actuate(std::size_t loop, sim::Time t, double u) {
     actuation_seq_.resize(loop + 1, 0);
   }
   const sim::Actuation a{id_, static_cast<std::uint32_t>(loop), ++actuation_seq_[loop], t, u};
-  if (auto st = actuations_.write(wire::to_msg(a, ctx_.now())); !st)
+  if (auto st = actuations_.write(wire::to_msg(a, ctx_.clock().coarse_now())); !st)
     throw node::NodeError("actuation: " + st.message());
 }
 

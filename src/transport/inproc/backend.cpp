@@ -12,6 +12,8 @@
 //   to readers that match later;
 // - matched/unmatched events fire when endpoints of one topic appear or go;
 //   data-available callbacks run on the writer's thread, after the lock is released.
+#include <time.h>
+
 #include <algorithm>
 #include <array>
 #include <deque>
@@ -47,10 +49,12 @@ struct Owned {
   }
 };
 
+// The source timestamp: the real-time clock to within a tick (nothing in
+// fbsched orders by it; a full clock read per sample costs more than the copy).
 std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME_COARSE, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 // Trims `q` to the newest `depth` samples of instance `key`.

@@ -34,6 +34,9 @@ class Clock {
  public:
   virtual ~Clock() = default;
   [[nodiscard]] virtual std::int64_t now() const noexcept = 0;
+  /// now() to within a few milliseconds, cheaper: for stamps and rate limits
+  /// on the hot path (clock_gettime is not free on every machine).
+  [[nodiscard]] virtual std::int64_t coarse_now() const noexcept { return now(); }
   /// Sleeps until `t` (absolute).
   virtual void sleep_until(std::int64_t t) = 0;
   /// Sleeps until `t` or until `waker` moves past generation `seen`.
@@ -44,6 +47,8 @@ class Clock {
 class SteadyClock final : public Clock {
  public:
   [[nodiscard]] std::int64_t now() const noexcept override;
+  /// CLOCK_MONOTONIC_COARSE: the last tick, no hardware clock read.
+  [[nodiscard]] std::int64_t coarse_now() const noexcept override;
   void sleep_until(std::int64_t t) override;
   void wait_until(std::int64_t t, Waker& waker, std::uint64_t seen) override;
   /// The process-wide instance.
