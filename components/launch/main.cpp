@@ -71,7 +71,7 @@ Cli parse_cli(const std::vector<std::string>& argv) {
     if (a == "--help" || a == "-h") {
       cli.help = true;
     } else if (a == "--quiet") {
-      cli.supervisor.display = launch::DisplayMode::Quiet;
+      cli.supervisor.display = launch::DisplayMode::quiet;
     } else if (a == "--dry-run") {
       cli.dry_run = true;
     } else if (a == "--domain") {
@@ -144,7 +144,7 @@ void print_dry_run(const launch::Deployment& d,
   }
   for (const auto& p : d.processes) {
     std::cout << "# " << p.name << ": vendor " << p.vendor << ", until "
-              << (p.until == launch::Until::Exit ? "exit" : "stop") << ", start_delay "
+              << (p.until == launch::Until::exit ? "exit" : "stop") << ", start_delay "
               << p.start_delay << " s, log " << launch::log_file(d, p).string() << "\n";
     std::string line;
     if (!p.env.empty()) {

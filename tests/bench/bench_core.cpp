@@ -82,7 +82,7 @@ void BM_KernelEvents(benchmark::State& state) {
   std::uint64_t events = 0;
   for (auto _ : state) {
     Fixed hooks;
-    fbsched::kernel::Kernel k(params, fbsched::kernel::Scheduling::FixedPriority, hooks);
+    fbsched::kernel::Kernel k(params, fbsched::kernel::Scheduling::fixed_priority, hooks);
     k.run_until(1'000'000'000);  // 1 s of virtual time
     events += hooks.n;
     benchmark::DoNotOptimize(k.busy());

@@ -25,7 +25,7 @@ TEST(Deployment, DefaultsAreFilledIn) {
   ASSERT_EQ(d.processes.size(), 1u);
   const ProcessSpec& p = d.processes[0];
   EXPECT_EQ(p.executable, (kBin / "fbsched-test-child").string());
-  EXPECT_EQ(p.until, Until::Exit);
+  EXPECT_EQ(p.until, Until::exit);
   EXPECT_EQ(p.vendor, "fastdds");
   EXPECT_TRUE(p.fbsched_args);
   EXPECT_EQ(p.line, 2);
@@ -98,7 +98,7 @@ processes:
             (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--policy", "ffs",
                                       "--dds-vendor", "cyclonedds", "--dds-domain", "3", "--id",
                                       "sched"}));
-  EXPECT_EQ(d.processes[0].until, Until::Stop);
+  EXPECT_EQ(d.processes[0].until, Until::stop);
   EXPECT_DOUBLE_EQ(d.processes[0].start_delay, 0.5);
   EXPECT_EQ(command_line(d, d.processes[1]), (std::vector<std::string>{"sh", "-c", "true"}));
   EXPECT_EQ(command_line(d, d.processes[2]),

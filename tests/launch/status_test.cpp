@@ -13,7 +13,7 @@ namespace {
 TEST(StatusLine, ParsesStateTimeAndMessage) {
   const auto s = parse_status("@status running 1.25 FS invocation 62");
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->state, State::Running);
+  EXPECT_EQ(s->state, State::running);
   EXPECT_DOUBLE_EQ(s->virtual_time, 1.25);
   EXPECT_EQ(s->message, "FS invocation 62");
 }
@@ -21,14 +21,14 @@ TEST(StatusLine, ParsesStateTimeAndMessage) {
 TEST(StatusLine, MessageIsOptionalAndTrimmed) {
   const auto t = parse_status("@status  degraded\t2e-3   ");
   ASSERT_TRUE(t);
-  EXPECT_EQ(t->state, State::Degraded);
+  EXPECT_EQ(t->state, State::degraded);
   EXPECT_DOUBLE_EQ(t->virtual_time, 0.002);
   EXPECT_EQ(t->message, "");
 }
 
 TEST(StatusLine, EveryStateRoundTrips) {
-  for (const State st : {State::Starting, State::Ready, State::Running, State::Degraded,
-                         State::Stopping, State::Stopped, State::Failed}) {
+  for (const State st : {State::starting, State::ready, State::running, State::degraded,
+                         State::stopping, State::stopped, State::failed}) {
     const auto s = parse_status("@status " + std::string(to_string(st)) + " 0");
     ASSERT_TRUE(s) << to_string(st);
     EXPECT_EQ(s->state, st);

@@ -12,7 +12,7 @@ TEST(Pid, MeasurementDerivativeStepsMatchHandComputation) {
            .Td = 0.1,
            .beta = 0.5,
            .N = 10.0,
-           .derivative = DerivativeOn::Measurement});
+           .derivative = DerivativeOn::measurement});
   // h = 0.01: P = 0.6, a_d = 0.5, b_d = 10, D = -2, u = -1.4, then I = 0.032.
   EXPECT_NEAR(pid.step(1.0, 0.2, 0.01), -1.4, 1e-12);
   EXPECT_NEAR(pid.integral(), 0.032, 1e-12);
@@ -24,7 +24,7 @@ TEST(Pid, MeasurementDerivativeStepsMatchHandComputation) {
 
 TEST(Pid, ErrorDerivativeStepsMatchHandComputation) {
   Pid pid(
-      {.K = 1.0, .Ti = 0.0, .Td = 0.05, .beta = 1.0, .N = 5.0, .derivative = DerivativeOn::Error});
+      {.K = 1.0, .Ti = 0.0, .Td = 0.05, .beta = 1.0, .N = 5.0, .derivative = DerivativeOn::error});
   // e = 1: P = 1, a_d = 0.5, b_d = 2.5, D = 2.5.
   EXPECT_NEAR(pid.step(1.0, 0.0, 0.01), 3.5, 1e-12);
   // e = 0.5: P = 0.5, D = 1.25 - 1.25 = 0.

@@ -189,8 +189,8 @@ TEST(TraceAssembler, MissingNamesEachGapLikeTheLogger) {
   a.add(inv);
   inv.seq = 2;
   a.add(inv);
-  a.add(JobBatch{0, {{0, 0, 0, fbsched::kernel::EventKind::Arrival}, {0, 1, 0, {}}}});
-  a.add(JobBatch{0, {{0, 0, 0, fbsched::kernel::EventKind::Arrival}}});  // seen: ignored
+  a.add(JobBatch{0, {{0, 0, 0, fbsched::kernel::EventKind::arrival}, {0, 1, 0, {}}}});
+  a.add(JobBatch{0, {{0, 0, 0, fbsched::kernel::EventKind::arrival}}});  // seen: ignored
   a.add(WindowSample{1, 0.0, {}});
   a.end({3, 5, 0, 0});
 

@@ -75,7 +75,7 @@ class Parser {
     p.N = a["N"].number_or(p.N, positive, "must be > 0");
     if (const Node d = a["derivative"])
       p.derivative = d.choice<core::DerivativeOn>(
-          {{"measurement", core::DerivativeOn::Measurement}, {"error", core::DerivativeOn::Error}});
+          {{"measurement", core::DerivativeOn::measurement}, {"error", core::DerivativeOn::error}});
     return p;
   }
 
@@ -191,13 +191,13 @@ class Parser {
       ts.name = t["name"].text_or("task" + std::to_string(i + 1));
       if (!names.insert(ts.name).second) t["name"].fail("duplicate task name '" + ts.name + "'");
       if (const Node k = t["kind"])
-        ts.kind = k.choice<TaskKind>({{"control", TaskKind::Control}, {"other", TaskKind::Other}});
+        ts.kind = k.choice<TaskKind>({{"control", TaskKind::control}, {"other", TaskKind::other}});
       ts.period = t["period"].require().number([](double v) { return v > 0.0 && v <= 1e3; },
                                                "period must be > 0 (and at most 1000 s)");
       const Node prio = t["priority"];
       ts.priority = prio ? static_cast<int>(prio.integer()) : static_cast<int>(i + 1);
       ts.exec = exec(t["exec_time"].require(), variance);
-      if (ts.kind == TaskKind::Control) {
+      if (ts.kind == TaskKind::control) {
         const Node l = t["loop"].require("a control task needs a loop");
         const std::string ln = l.text();
         std::size_t idx = sc.loops.size();
@@ -274,8 +274,8 @@ class Parser {
     if (const Node s = top["seed"]) sc.seed = static_cast<std::uint64_t>(s.integer(0));
     if (const Node s = top["scheduling"])
       sc.scheduling =
-          s.choice<kernel::Scheduling>({{"fixed-priority", kernel::Scheduling::FixedPriority},
-                                        {"edf", kernel::Scheduling::Edf}});
+          s.choice<kernel::Scheduling>({{"fixed-priority", kernel::Scheduling::fixed_priority},
+                                        {"edf", kernel::Scheduling::edf}});
     sc.utilisation_noise = top["noise"].number_or(
         0.0, [](double v) { return v >= 0.0 && v <= 1.0; },
         "utilisation noise r must be in [0, 1]");
@@ -314,7 +314,7 @@ class Parser {
 std::vector<std::size_t> Scenario::control_tasks() const {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < tasks.size(); ++i)
-    if (tasks[i].kind == TaskKind::Control) out.push_back(i);
+    if (tasks[i].kind == TaskKind::control) out.push_back(i);
   return out;
 }
 

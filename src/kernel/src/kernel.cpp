@@ -12,19 +12,19 @@ Time from_seconds(double s) noexcept {
 
 const char* to_string(EventKind k) noexcept {
   switch (k) {
-    case EventKind::Arrival:
+    case EventKind::arrival:
       return "arrival";
-    case EventKind::Release:
+    case EventKind::release:
       return "release";
-    case EventKind::Start:
+    case EventKind::start:
       return "start";
-    case EventKind::Preempt:
+    case EventKind::preempt:
       return "preempt";
-    case EventKind::Resume:
+    case EventKind::resume:
       return "resume";
-    case EventKind::Finish:
+    case EventKind::finish:
       return "finish";
-    case EventKind::DeadlineMiss:
+    case EventKind::deadline_miss:
       return "deadline_miss";
   }
   return "?";
@@ -57,7 +57,7 @@ void Kernel::set_period(std::size_t task, Time period) {
 bool Kernel::before(std::size_t a, std::size_t b) const noexcept {
   const Task& ta = tasks_[a];
   const Task& tb = tasks_[b];
-  if (scheduling_ == Scheduling::Edf) {
+  if (scheduling_ == Scheduling::edf) {
     const Time da = ta.jobs.front().deadline, db = tb.jobs.front().deadline;
     if (da != db) return da < db;
   }
@@ -76,8 +76,8 @@ void Kernel::arrive(std::size_t i) {
   job.exec = exec < 0 ? 0 : exec;
   job.remaining = job.exec;
   t.jobs.push_back(job);
-  record(now_, i, index, EventKind::Arrival);
-  if (t.jobs.size() == 1) record(now_, i, index, EventKind::Release);
+  record(now_, i, index, EventKind::arrival);
+  if (t.jobs.size() == 1) record(now_, i, index, EventKind::release);
   t.next_arrival += t.params.period;
 }
 
@@ -87,13 +87,13 @@ void Kernel::finish(std::size_t i) {
   t.jobs.pop_front();
   running_ = kIdle;
   ++t.stats.completed;
-  record(now_, i, job.index, EventKind::Finish);
+  record(now_, i, job.index, EventKind::finish);
   if (now_ > job.deadline) {
     ++t.stats.deadline_misses;
-    record(now_, i, job.index, EventKind::DeadlineMiss);
+    record(now_, i, job.index, EventKind::deadline_miss);
   }
   hooks_.on_finish(i, job, now_);
-  if (!t.jobs.empty()) record(now_, i, t.jobs.front().index, EventKind::Release);
+  if (!t.jobs.empty()) record(now_, i, t.jobs.front().index, EventKind::release);
 }
 
 void Kernel::dispatch() {
@@ -102,16 +102,16 @@ void Kernel::dispatch() {
     if (!tasks_[i].jobs.empty() && (best == kIdle || before(i, best))) best = i;
   if (best == running_) return;
   if (running_ != kIdle)
-    record(now_, running_, tasks_[running_].jobs.front().index, EventKind::Preempt);
+    record(now_, running_, tasks_[running_].jobs.front().index, EventKind::preempt);
   running_ = best;
   if (best == kIdle) return;
   Job& job = tasks_[best].jobs.front();
   if (job.start < 0) {
     job.start = now_;
-    record(now_, best, job.index, EventKind::Start);
+    record(now_, best, job.index, EventKind::start);
     hooks_.on_start(best, job, now_);
   } else {
-    record(now_, best, job.index, EventKind::Resume);
+    record(now_, best, job.index, EventKind::resume);
   }
 }
 
@@ -144,7 +144,7 @@ void Kernel::finalize() {
     for (const Job& j : tasks_[i].jobs)
       if (j.deadline < now_) {
         ++tasks_[i].stats.deadline_misses;
-        record(now_, i, j.index, EventKind::DeadlineMiss);
+        record(now_, i, j.index, EventKind::deadline_miss);
       }
 }
 

@@ -274,7 +274,7 @@ class Parser {
     }
 
     if (const Node a = p["until"])
-      s.until = a.choice<Until>({{"exit", Until::Exit}, {"stop", Until::Stop}});
+      s.until = a.choice<Until>({{"exit", Until::exit}, {"stop", Until::stop}});
     if (const Node a = p["start_delay"])
       s.start_delay = a.number([](double v) { return v >= 0.0; }, "must be >= 0 seconds");
     if (const Node a = p["fbsched_args"]) s.fbsched_args = a.boolean();

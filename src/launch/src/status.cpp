@@ -9,13 +9,13 @@ namespace fbsched::launch {
 
 namespace {
 constexpr std::array<std::pair<State, std::string_view>, 7> kNames{{
-    {State::Starting, "starting"},
-    {State::Ready, "ready"},
-    {State::Running, "running"},
-    {State::Degraded, "degraded"},
-    {State::Stopping, "stopping"},
-    {State::Stopped, "stopped"},
-    {State::Failed, "failed"},
+    {State::starting, "starting"},
+    {State::ready, "ready"},
+    {State::running, "running"},
+    {State::degraded, "degraded"},
+    {State::stopping, "stopping"},
+    {State::stopped, "stopped"},
+    {State::failed, "failed"},
 }};
 
 bool is_space(char c) {

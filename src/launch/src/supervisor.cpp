@@ -148,16 +148,16 @@ struct Child {
 class Console {
  public:
   Console(DisplayMode mode, std::string name) : mode_(mode), name_(std::move(name)) {
-    if (mode_ == DisplayMode::Auto) {
+    if (mode_ == DisplayMode::automatic) {
       const char* term = std::getenv("TERM");
       const bool tty = ::isatty(STDOUT_FILENO) == 1 && !(term && std::string_view(term) == "dumb");
-      mode_ = tty ? DisplayMode::Live : DisplayMode::Lines;
+      mode_ = tty ? DisplayMode::live : DisplayMode::lines;
     }
   }
 
   // A launcher notice (run finished, stopping...): not in quiet mode.
   void info(const std::string& line) {
-    if (mode_ == DisplayMode::Quiet) return;
+    if (mode_ == DisplayMode::quiet) return;
     erase();
     write_all(STDOUT_FILENO, "fbsched-launch: " + line + "\n");
   }
@@ -169,7 +169,7 @@ class Console {
 
   // A process changed state: a line in Lines mode; the live table shows it anyway.
   void event(double wall, const Child& c) {
-    if (mode_ != DisplayMode::Lines) return;
+    if (mode_ != DisplayMode::lines) return;
     std::string s = "[" + fmt("%6.1f", wall) + "s] " + c.spec->name + " (pid " +
                     std::to_string(c.pid) + "): " + c.state;
     // After exit the last status message is stale; the exit status says it all.
@@ -180,7 +180,7 @@ class Console {
 
   void tick(Clock::time_point now, double wall, const std::vector<Child>& children,
             bool force = false) {
-    if (mode_ == DisplayMode::Live) {
+    if (mode_ == DisplayMode::live) {
       if (!force && now - last_draw_ < kLiveInterval) return;
       last_draw_ = now;
       erase();
@@ -193,7 +193,7 @@ class Console {
       for (const auto& l : lines) s += "\x1b[2K" + l + "\n";
       write_all(STDOUT_FILENO, s);
       drawn_ = lines.size();
-    } else if (mode_ == DisplayMode::Lines) {
+    } else if (mode_ == DisplayMode::lines) {
       if (now - last_draw_ < kProgressInterval) return;
       std::string s;
       bool moved = false;
@@ -347,17 +347,17 @@ class Supervisor {
     bool any_exit = false, exits_done = true, all_done = true;
     for (const Child& c : children_) {
       all_done = all_done && c.exited_ok();
-      if (c.spec->until != Until::Exit) continue;
+      if (c.spec->until != Until::exit) continue;
       any_exit = true;
       exits_done = exits_done && c.exited_ok();
     }
     if ((any_exit && exits_done) || all_done) {
-      begin_stop(Ending::Success, "", 0);
+      begin_stop(Ending::success, "", 0);
       console_.info("run finished; stopping the servers");
     } else if (d_.timeout && now >= t0_ + from_seconds(*d_.timeout)) {
       const std::string why =
           "timeout: the run did not finish within " + fmt("%g", *d_.timeout) + " s";
-      begin_stop(Ending::Timeout, why, 1);
+      begin_stop(Ending::timeout, why, 1);
       console_.error(why + "; stopping everything");
     }
   }
@@ -459,7 +459,7 @@ class Supervisor {
     const std::string msg = c.label() + ": " + why;
     write_log(c, "fbsched-launch: " + msg);
     console_.error(msg);
-    begin_stop(Ending::ProcessFailed, msg, 1);
+    begin_stop(Ending::process_failed, msg, 1);
   }
 
   void begin_stop(Ending ending, const std::string& reason, int code) {
@@ -550,12 +550,12 @@ class Supervisor {
         chld = true;
       } else if (!stopping_) {
         const std::string why = "got " + signal_name(sig);
-        begin_stop(Ending::Interrupted, why, 128 + sig);
+        begin_stop(Ending::interrupted, why, 128 + sig);
         console_.error(why + "; stopping everything (again to kill at once)");
       } else if (!killed_) {
         // A second Ctrl-C means "now": skip the rest of the grace period.
-        if (ending_ == Ending::Success || ending_ == Ending::UncleanStop) {
-          ending_ = Ending::Interrupted;
+        if (ending_ == Ending::success || ending_ == Ending::unclean_stop) {
+          ending_ = Ending::interrupted;
           exit_code_ = 128 + sig;
           reason_ = "got " + signal_name(sig);
         }
@@ -592,25 +592,25 @@ class Supervisor {
         c.label() + " (pid " + std::to_string(c.pid) + ") " + describe_wait_status(st);
     if (!stopping_) {
       if (ok) {
-        if (c.spec->until == Until::Stop)
+        if (c.spec->until == Until::stop)
           console_.info(c.label() + " exited 0 before the end of the run");
         return;
       }
       console_.error(what);
       report_tail(c);
-      begin_stop(Ending::ProcessFailed, what, 1);
+      begin_stop(Ending::process_failed, what, 1);
       std::size_t others = 0;
       for (const Child& o : children_) others += o.started && !o.reaped ? 1 : 0;
       if (others > 0)
         console_.info("stopping the " + std::to_string(others) + " other process(es)");
       return;
     }
-    if (ending_ == Ending::Success && !ok && !stopped_by_us) {
+    if (ending_ == Ending::success && !ok && !stopped_by_us) {
       const std::string why = c.label() + " did not stop cleanly: " + describe_wait_status(st) +
                               (c.killed ? " after the grace period" : "");
       console_.error(why);
       report_tail(c);
-      ending_ = Ending::UncleanStop;
+      ending_ = Ending::unclean_stop;
       exit_code_ = 1;
       reason_ = why;
     }
@@ -690,7 +690,7 @@ class Supervisor {
   std::vector<Child> children_;
   Clock::time_point t0_{}, kill_at_{};
   bool stopping_ = false, killed_ = false;
-  Ending ending_ = Ending::Success;
+  Ending ending_ = Ending::success;
   int exit_code_ = 0;
   std::string reason_;
 };

@@ -118,7 +118,7 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
     if (!rt || (dds_plant && k == 0)) {
       in->traces = std::make_unique<TracePublisher>(ctx, in->id);
       in->traces->attach(*in->ex, in->sc, [this, &ctx](const sim::Invocation& inv) {
-        if (opt_.time == TimeModel::lockstep && inv.outcome != sim::Invocation::Outcome::Applied)
+        if (opt_.time == TimeModel::lockstep && inv.outcome != sim::Invocation::Outcome::applied)
           ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
                            "scheduler: no valid command, fallback");
       });
@@ -405,9 +405,9 @@ void ExecutorNode::write_fleet_outputs() {
   for (const auto& in : fleet_) {
     std::uint64_t applied = 0, held = 0, fallback = 0, dmiss = 0;
     for (const auto& inv : in->ex->record().invocations) {
-      if (inv.outcome == sim::Invocation::Outcome::Applied)
+      if (inv.outcome == sim::Invocation::Outcome::applied)
         ++applied;
-      else if (inv.outcome == sim::Invocation::Outcome::Held)
+      else if (inv.outcome == sim::Invocation::Outcome::held)
         ++held;
       else
         ++fallback;

@@ -78,7 +78,7 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
     for (const auto& s : buf) {
       if (!s.info.valid_data || s.data.executor_id != e) continue;
       auto v = wire::from_msg(s.data);
-      if (v.outcome != sim::Invocation::Outcome::Applied)
+      if (v.outcome != sim::Invocation::Outcome::applied)
         event("executor", "fallback at invocation " + std::to_string(v.seq) + " (no valid command)",
               kernel::to_seconds(v.t));
       assembler_.add(std::move(v));

@@ -56,13 +56,13 @@ class Csv {
 
 const char* outcome(sim::Invocation::Outcome o) {
   switch (o) {
-    case sim::Invocation::Outcome::Applied:
+    case sim::Invocation::Outcome::applied:
       return "applied";
-    case sim::Invocation::Outcome::NoAnswer:
+    case sim::Invocation::Outcome::no_answer:
       return "no_answer";
-    case sim::Invocation::Outcome::Rejected:
+    case sim::Invocation::Outcome::rejected:
       return "rejected";
-    case sim::Invocation::Outcome::Held:
+    case sim::Invocation::Outcome::held:
       return "held";
   }
   return "?";

@@ -37,15 +37,15 @@ std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint6
   return std::nullopt;
 }
 
-CommandAcceptance::Verdict CommandAcceptance::resolve(const Answer& a) {
-  Verdict v = a.command ? Verdict::applied : a.rejected ? Verdict::rejected : Verdict::no_answer;
+Outcome CommandAcceptance::resolve(const Answer& a) {
+  Outcome v = a.command ? Outcome::applied : a.rejected ? Outcome::rejected : Outcome::no_answer;
   if (settings_.realtime) {
     // Nothing new is normal in real time: hold, unless the silence is long.
-    if (v == Verdict::applied) {
+    if (v == Outcome::applied) {
       without_command_ = 0;
       last_applied_ = a.command->seq + 1;
     } else if (++without_command_ < settings_.fallback_after) {
-      v = Verdict::held;
+      v = Outcome::held;
     }
   }
   return v;

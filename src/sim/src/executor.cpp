@@ -43,7 +43,7 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
     h_.push_back(t.period);
     exec_.emplace_back(t.exec, sc.seed, i + 1);
     pid_.emplace_back(t.pid);
-    if (t.kind == config::TaskKind::Control) {
+    if (t.kind == config::TaskKind::control) {
       control_slot_[i] = static_cast<int>(control_.size());
       control_.push_back(i);
     }
@@ -92,23 +92,10 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
         seq_ == 0 || span <= 0
             ? std::numeric_limits<double>::quiet_NaN()
             : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
-    switch (accept_.resolve(answer)) {
-      case CommandAcceptance::Verdict::applied:
-        inv.outcome = Invocation::Outcome::Applied;
-        break;
-      case CommandAcceptance::Verdict::no_answer:
-        inv.outcome = Invocation::Outcome::NoAnswer;
-        break;
-      case CommandAcceptance::Verdict::rejected:
-        inv.outcome = Invocation::Outcome::Rejected;
-        break;
-      case CommandAcceptance::Verdict::held:
-        inv.outcome = Invocation::Outcome::Held;
-        break;
-    }
-    if (inv.outcome == Invocation::Outcome::Applied) {
+    inv.outcome = accept_.resolve(answer);
+    if (inv.outcome == Invocation::Outcome::applied) {
       pending_ = answer.command->periods;
-    } else if (inv.outcome == Invocation::Outcome::Held) {
+    } else if (inv.outcome == Invocation::Outcome::held) {
       pending_ = r.periods;
     } else {
       // Fallback: overloaded, stretch every control period to h_max; otherwise hold.

@@ -117,7 +117,7 @@ RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord
   s.rejected_commands = rec.rejected;
   s.foreign_commands = rec.foreign;
   for (const auto& inv : rec.invocations)
-    if (inv.outcome == Invocation::Outcome::NoAnswer) ++s.unanswered_reports;
+    if (inv.outcome == Invocation::Outcome::no_answer) ++s.unanswered_reports;
   return r;
 }
 

@@ -26,11 +26,11 @@ struct LoopSpec {
   std::vector<double> initial_state;
 };
 
-enum class TaskKind { Control, Other };
+enum class TaskKind { control, other };
 
 struct TaskSpec {
   std::string name;
-  TaskKind kind = TaskKind::Other;
+  TaskKind kind = TaskKind::other;
   /// Index into Scenario::loops for control tasks.
   std::size_t loop = 0;
   /// Nominal (initial) period [s].
@@ -72,7 +72,7 @@ struct Scenario {
   /// Run length [s].
   double duration = 4.0;
   std::uint64_t seed = 1;
-  kernel::Scheduling scheduling = kernel::Scheduling::FixedPriority;
+  kernel::Scheduling scheduling = kernel::Scheduling::fixed_priority;
   /// r: standard deviation of the utilisation measurement noise delta.
   double utilisation_noise = 0.0;
   /// Sampling period of the tracking-error grid [s].

@@ -4,7 +4,7 @@
 namespace fbsched::core {
 
 /// Which signal the derivative acts on.
-enum class DerivativeOn { Measurement, Error };
+enum class DerivativeOn { measurement, error };
 
 struct PidParams {
   /// Proportional gain K.
@@ -18,7 +18,7 @@ struct PidParams {
   /// Derivative filter N.
   double N = 10.0;
   /// TrueTime's pidcalc differentiates -y; Error differentiates r - y.
-  DerivativeOn derivative = DerivativeOn::Measurement;
+  DerivativeOn derivative = DerivativeOn::measurement;
 };
 
 /// One loop's controller state:
@@ -38,7 +38,7 @@ class Pid {
       const double den = p_.N * h + p_.Td;
       const double ad = p_.Td / den;
       const double bd = p_.N * p_.K * p_.Td / den;
-      const double diff = p_.derivative == DerivativeOn::Error ? e - e_old_ : y_old_ - y;
+      const double diff = p_.derivative == DerivativeOn::error ? e - e_old_ : y_old_ - y;
       D_ = ad * D_ + bd * diff;
     }
     const double u = P + I_ + D_;

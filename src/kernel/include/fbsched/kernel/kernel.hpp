@@ -26,7 +26,7 @@ inline constexpr Time kNever = std::numeric_limits<Time>::max();
   return static_cast<double>(t) * 1e-9;
 }
 
-enum class Scheduling { FixedPriority, Edf };
+enum class Scheduling { fixed_priority, edf };
 
 struct TaskParams {
   std::string name;
@@ -39,13 +39,13 @@ struct TaskParams {
 };
 
 enum class EventKind : std::uint8_t {
-  Arrival,
-  Release,
-  Start,
-  Preempt,
-  Resume,
-  Finish,
-  DeadlineMiss
+  arrival,
+  release,
+  start,
+  preempt,
+  resume,
+  finish,
+  deadline_miss
 };
 [[nodiscard]] const char* to_string(EventKind k) noexcept;
 

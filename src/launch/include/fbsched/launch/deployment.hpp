@@ -23,10 +23,10 @@ using config::ConfigError;
 
 /// How a process takes part in ending the run.
 enum class Until {
-  /// The run ends once every `Exit` process has exited 0.
-  Exit,
+  /// The run ends once every `until: exit` process has exited 0.
+  exit,
   /// A server: it runs until the launcher stops it with SIGTERM at the end.
-  Stop,
+  stop,
 };
 
 struct ProcessSpec {
@@ -43,7 +43,7 @@ struct ProcessSpec {
   std::string vendor;
   /// Extra environment, on top of the launcher's own.
   std::map<std::string, std::string> env;
-  Until until = Until::Exit;
+  Until until = Until::exit;
   /// Seconds after the run starts before this process is started.
   double start_delay = 0.0;
   /// Append `--dds-vendor V --dds-domain N --id NAME` (default: true for components, false

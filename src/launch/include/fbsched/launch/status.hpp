@@ -10,12 +10,12 @@
 namespace fbsched::launch {
 
 /// The states a component may report, in lifecycle order.
-enum class State { Starting, Ready, Running, Degraded, Stopping, Stopped, Failed };
+enum class State { starting, ready, running, degraded, stopping, stopped, failed };
 
 [[nodiscard]] std::string_view to_string(State s) noexcept;
 
 struct StatusLine {
-  State state = State::Starting;
+  State state = State::starting;
   /// Virtual time [s] the component has reached.
   double virtual_time = 0.0;
   /// The rest of the line, trimmed; may be empty.

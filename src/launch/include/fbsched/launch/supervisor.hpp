@@ -12,38 +12,38 @@
 namespace fbsched::launch {
 
 enum class DisplayMode {
-  /// Live table if stdout is a terminal (and TERM is not "dumb"), else Lines.
-  Auto,
+  /// Live table if stdout is a terminal (and TERM is not "dumb"), else lines.
+  automatic,
   /// Live multi-line table, redrawn at most 5 times a second.
-  Live,
+  live,
   /// One line per state change, plus a progress line at most once a second.
-  Lines,
+  lines,
   /// Errors only.
-  Quiet,
+  quiet,
 };
 
 struct SupervisorOptions {
   /// Seconds between SIGTERM and SIGKILL of a process group.
   double grace = 3.0;
-  DisplayMode display = DisplayMode::Auto;
+  DisplayMode display = DisplayMode::automatic;
 };
 
 /// How a run ended.
 enum class Ending {
   /// Every `until: exit` process exited 0 and every server stopped cleanly.
-  Success,
+  success,
   /// The `until: exit` processes succeeded but a server did not stop cleanly
   /// (non-zero exit, or SIGKILL after the grace period).
-  UncleanStop,
+  unclean_stop,
   /// A process exited non-zero, died by a signal, or could not be started.
-  ProcessFailed,
-  Timeout,
+  process_failed,
+  timeout,
   /// The launcher got SIGINT, SIGTERM or SIGHUP.
-  Interrupted,
+  interrupted,
 };
 
 struct Outcome {
-  Ending ending = Ending::Success;
+  Ending ending = Ending::success;
   /// The launcher's exit status: 0 Success; 1 UncleanStop, ProcessFailed,
   /// Timeout; 128 + signal number for Interrupted (130 for SIGINT).
   int exit_code = 0;

@@ -20,6 +20,24 @@ struct AcceptanceSettings {
   std::uint32_t fallback_after = 5;
 };
 
+/// What an invocation did with the scheduler's answer: the command was
+/// applied; no valid answer came and the fallback (docs/deploy.md) was applied
+/// instead; every candidate was refused (fallback too); or (real time only)
+/// no new command came since the last invocation, so the periods stay.
+/// Invocation::outcome, and CommandAcceptance::resolve()'s result.
+enum class Outcome : std::uint8_t {
+  applied,
+  no_answer,
+  rejected,
+  held,
+  // Transitional spellings for tests/node, which is being renamed by its owner;
+  // remove once nothing spells them (grep 'Outcome::[A-Z]').
+  Applied = applied,
+  NoAnswer = no_answer,
+  Rejected = rejected,
+  Held = held
+};
+
 /// What a scheduler port found for one report.
 struct Answer {
   /// An accepted command, if one came.
@@ -41,9 +59,8 @@ class CommandAcceptance {
   /// A candidate refused without judging it (e.g. a second answer to one report).
   void count_rejected() noexcept { ++rejected_; }
 
-  enum class Verdict : std::uint8_t { applied, no_answer, rejected, held };
   /// The invocation's outcome for the port's answer (called once per invocation).
-  [[nodiscard]] Verdict resolve(const Answer& a);
+  [[nodiscard]] Outcome resolve(const Answer& a);
 
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   [[nodiscard]] std::uint64_t foreign() const noexcept { return foreign_; }

@@ -28,15 +28,9 @@ struct Invocation {
   double actual_utilisation = 0.0;
   /// Periods in force after the invocation: the command's, or the fallback's.
   std::vector<double> periods;
-  /// What happened: the command was applied, or no valid answer came and the
-  /// fallback (docs/deploy.md) was applied instead. Held (real time only): no
-  /// new command since the last invocation, so the periods stay.
-  enum class Outcome : std::uint8_t {
-    Applied,
-    NoAnswer,
-    Rejected,
-    Held
-  } outcome = Outcome::Applied;
+  /// What happened to the scheduler's answer (see sim::Outcome).
+  using Outcome = sim::Outcome;
+  Outcome outcome = Outcome::applied;
   /// When the periods took effect (the FS job's completion); -1 if never.
   Time applied_at = -1;
 };
