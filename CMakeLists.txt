@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(fbsched VERSION 0.1.0 LANGUAGES C CXX)
+project(fbsched VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,10 +30,26 @@ pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 # FBSCHED_DATA_DIR at run time.
 set(FBSCHED_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 
+# fbsched/version.hpp (fbsched::version): the version, commit and vendors' versions.
+include(cmake/FbschedVersion.cmake)
+
 add_subdirectory(src)
 add_subdirectory(components)
+
+fbsched_write_version_header()
+# Every executable answers --version.
+foreach(_t fbsched_component fbsched fbsched-launch fbsched-fuzzy-table)
+  if(TARGET ${_t})
+    target_link_libraries(${_t} PRIVATE fbsched::version)
+  endif()
+endforeach()
+
+# cmake --install, the fbsched CMake package and fbsched.pc.
+include(cmake/FbschedInstall.cmake)
 
 if(FBSCHED_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # install.find_package and install.version (label install).
+  add_subdirectory(tests/install)
 endif()

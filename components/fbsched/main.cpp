@@ -22,6 +22,7 @@
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/sim/sweep.hpp"
+#include "fbsched/version.hpp"
 #include "fuzzy_table.hpp"
 
 namespace {
@@ -160,6 +161,10 @@ int main(int argc, char** argv) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;
     return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << fbsched::version_text("fbsched");
+    return 0;
   }
   const std::string cmd = args[0];
   args.erase(args.begin());

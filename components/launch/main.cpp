@@ -11,6 +11,7 @@
 #include "fbsched/launch/deployment.hpp"
 #include "fbsched/launch/supervisor.hpp"
 #include "fbsched/report/table.hpp"
+#include "fbsched/version.hpp"
 
 namespace {
 
@@ -160,6 +161,10 @@ void print_dry_run(const launch::Deployment& d,
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    std::cout << fbsched::version_text("fbsched-launch");
+    return 0;
+  }
   try {
     const Cli cli = parse_cli(std::vector<std::string>(argv + 1, argv + argc));
     if (cli.help) {

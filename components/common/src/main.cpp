@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "fbsched/node/runtime.hpp"
+#include "fbsched/version.hpp"
 
 namespace fbsched::component {
 namespace {
@@ -161,6 +162,11 @@ int run_nodes(const char* program, transport::Participant& participant,
 int guarded_main(const char* program, const char* usage, int argc, char** argv,
                  int (*body)(const std::vector<std::string>& args)) {
   const std::vector<std::string> args(argv + 1, argv + argc);
+  for (const auto& a : args)
+    if (a == "--version") {
+      std::cout << fbsched::version_text(program);
+      return 0;
+    }
   for (const auto& a : args)
     if (a == "--help" || a == "-h") {
       std::cout << usage;
