@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Warnings as an INTERFACE target that every fbsched target links privately.
 add_library(fbsched_warnings INTERFACE)
 add_library(fbsched::warnings ALIAS fbsched_warnings)

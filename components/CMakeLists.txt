@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(common)
 add_subdirectory(fbsched)
 add_subdirectory(launch)

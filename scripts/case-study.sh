@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main job: installs the dependencies, builds, and runs the paper's case
 # study as a multi-process DDS deployment on this host (plant, executor,
 # scheduler and logger as separate processes, mixed Fast DDS / Cyclone DDS,

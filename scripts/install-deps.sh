@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs every Debian (bookworm) package fbsched needs. Idempotent; run as root.
 set -euo pipefail
 packages=(

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by the README's commands: installs the dependencies when run as
 # root (as on a fresh machine), and keeps ccache's cache inside the build tree.
 # Expects the current directory to be the repository's top level.

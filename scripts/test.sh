@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the dependencies, builds with the CI preset (warnings are errors)
 # and runs the whole test suite. This is the README's test command and what
 # .ci/run executes.

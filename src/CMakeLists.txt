@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(core)
 add_subdirectory(kernel)
 add_subdirectory(sched)

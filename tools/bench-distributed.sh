@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Wall time of the distributed lockstep 4-s case study per vendor and mixed,
 # against the in-process run, all in one go (the machine is shared and noisy:
 # compare within one run). The executor measures its own run: from the first

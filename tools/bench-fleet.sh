@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Decision latency of one scheduler steering N executors in real time
 # (T_FS = 20 ms, so N * 50 decisions per second), per vendor: report
 # published -> command received by the executor, p50 / p99 / max, missed

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Round-trip latency of a ~64-byte report/command ping-pong on loopback:
 #   - through fbsched's transport API, for all four vendor pairs;
 #   - raw Fast DDS (same types, QoS and loopback profile, no fbsched layer);

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Plots fbsched run outputs like the paper's Figs 5-8.
 
 usage: tools/plot.py RUN_DIR [RUN_DIR ...] [--out DIR]

@@ -1,4 +1,5 @@
 #!/usr/bin/env /usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Plots the fuzzy design: membership functions and the look-up table surface.
 
 Usage:

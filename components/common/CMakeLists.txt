@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # What the components' thin mains share: argument parsing, each node's
 # options from the command line, and running nodes with signals wired to
 # the runtime's stop. The components themselves are nodes in src/nodes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-executor: the control-task executor with its virtual CPU (docs/deploy.md).
 #include "fbsched/component/main.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched: the command-line front end (simulate, sweep, fuzzy-table).
 #include <unistd.h>
 

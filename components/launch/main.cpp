@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-launch: starts a deployment's processes, shows their state, stops them all at the end.
 #include <charconv>
 #include <cmath>

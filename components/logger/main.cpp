@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-logger: writes a distributed run's traces and summary (docs/deploy.md).
 #include "fbsched/component/main.hpp"
 

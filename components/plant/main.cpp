@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-plant: the plant simulator (docs/deploy.md).
 #include "fbsched/component/main.hpp"
 

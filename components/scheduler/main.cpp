@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-scheduler: the feedback scheduler as an independent process (docs/deploy.md).
 #include "fbsched/component/main.hpp"
 

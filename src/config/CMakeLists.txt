@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fbsched::yaml: the one checked-YAML reader (duplicate keys rejected, errors as
 # file:line:col: key: message). No fbsched dependencies, so that every layer that
 # reads a configuration file (scenarios here, deployments, QoS profiles in

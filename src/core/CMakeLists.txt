@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(fbsched_core
   src/lti.cpp
   src/trajectory.cpp

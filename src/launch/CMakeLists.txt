@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fbsched::launch: deployment parsing and the process supervisor behind fbsched-launch.
 # Vendor-neutral on purpose: it starts processes and passes the vendor on, and links no DDS.
 add_library(fbsched_launch src/deployment.cpp src/status.cpp src/supervisor.cpp)

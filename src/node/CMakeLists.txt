@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The node runtime: lifecycle nodes, the runtime that drives them, status,
 # the clock seam and the pacers. Nothing below it knows about processes.
 add_library(fbsched_node

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The components as lifecycle nodes: executor, plant, scheduler, logger.
 # Each process runs one of them on a NodeRuntime; a composed run runs all four.
 add_library(fbsched_nodes

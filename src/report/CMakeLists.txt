@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(fbsched_report src/table.cpp src/outputs.cpp src/summary_read.cpp)
 add_library(fbsched::report ALIAS fbsched_report)
 target_include_directories(fbsched_report PUBLIC include)

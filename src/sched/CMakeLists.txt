@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(fbsched_sched
   src/policy.cpp
   src/host.cpp

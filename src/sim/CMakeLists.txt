@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(fbsched_sim
   src/plant_sim.cpp
   src/executor.cpp

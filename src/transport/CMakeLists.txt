@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fbsched's DDS transport: vendor-neutral API (fbsched::transport), the plain
 # message structs (fbsched::msg), and one backend library per DDS vendor.
 cmake_minimum_required(VERSION 3.20)  # idlc_generate() needs it in a subdirectory

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The one mapping between simulation types and wire messages.
 add_library(fbsched_wire src/wire.cpp)
 add_library(fbsched::wire ALIAS fbsched_wire)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Benchmarks: built with the tests, run by hand or by tools/bench.sh, never by ctest.
 find_package(benchmark REQUIRED)
 add_executable(bench_core bench_core.cpp)

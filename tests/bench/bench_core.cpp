@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // In-process case study and virtual-CPU throughput.
 #include <benchmark/benchmark.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cost of one fuzzy scheduler decision: table look-up (ffs) against online
 // Mamdani inference through fuzzylite (ffs-online), in the same binary and run.
 //

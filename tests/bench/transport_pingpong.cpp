@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Round trip of a report/command pair through fbsched's transport API:
 // ping writes a UtilisationReport, pong answers with the PeriodCommand of the
 // same seq, ping measures the time until it arrives.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_executable(fuzzy_tests
   design_test.cpp
   table_gen_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Policy ffs-online: Mamdani inference at every invocation.
 
 #include "fbsched/fuzzy/online_policy.hpp"

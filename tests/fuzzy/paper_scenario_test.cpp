@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ffs-online against ffs (with the generated table) on the paper scenario.
 //
 // Why they differ at all: ffs quantises e and ec to steps of 0.05 and rounds

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_test(NAME cli.bad_input
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:fbsched> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bad_input PROPERTIES

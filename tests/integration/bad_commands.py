@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Issue 5, Deliver 7: malformed commands are rejected, counted, never applied.
 
 Runs tests/integration/data/inject.yaml: the paper run with ffs at r = 0.1 and

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Bad input to `fbsched`: each case must exit non-zero (not by a signal) with
 # one line on stderr that names the file, the line and the key.
 set -u

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Issue 9: a composed run (the component nodes on one runtime over the
 # in-process transport) writes the same bytes as `fbsched simulate`.
 # usage: composed_equality.sh BIN_DIR SOURCE_DIR POLICY NOISE

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Issue 6, fleets: three executor processes of five executors each share one
 scheduler in real time. One process is killed (-9) mid-run and restarted with
 the same ids: the others miss no decision, and the restarted executors rejoin

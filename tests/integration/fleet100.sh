@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Issue 6: deploy/fleet-100.yaml (100 executors in 4 processes, one scheduler)
 # runs 10 s of wall time with no decision missed, and records every executor.
 set -u

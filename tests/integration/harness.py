@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Process handling for fbsched's multi-process tests.
 
 Every process is started in its own session (process group) and is killed by

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Issue 5: killing any one component makes fbsched-launch stop the rest and
 exit non-zero, naming the component; no process is left behind.
 usage: launcher_kill.py BIN_DIR SOURCE_DIR DOMAIN VICTIM

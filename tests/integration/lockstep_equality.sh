@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Issue 5: a distributed lockstep run (fbsched-launch DEPLOYMENT) writes the
 # same bytes as `fbsched simulate` for the same scenario, policy and seed.
 # usage: lockstep_equality.sh BIN_DIR SOURCE_DIR DEPLOYMENT POLICY NOISE DOMAIN

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Issue 6: the paper run in real time (speed 1) completes, its tracking error
 is within the stated tolerance of lockstep, and decision latency is recorded.
 usage: realtime.py BIN_DIR SOURCE_DIR DOMAIN VENDOR

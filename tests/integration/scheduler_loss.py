@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Issue 5, Deliver 6: the scheduler is killed (-9) at virtual t = 2 s during
 overload; the executor finishes under fallback, the logger records the loss,
 nothing hangs; a scheduler restarted afterwards resumes control.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A scripted stand-in component; it lands in <build>/bin next to fbsched-launch,
 # so deployments can name it as `component: test-child`.
 add_executable(fbsched-test-child test_child.cpp)

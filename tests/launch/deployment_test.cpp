@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Deployment parsing and validation, in process (no children started).
 #include "fbsched/launch/deployment.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-launch end to end, with fbsched-test-child standing in for the components.
 #include <signal.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The run: block of a deployment (scenario and run parameters named once) and
 // the launcher's check of the scenario before it starts anything.
 #include <regex>

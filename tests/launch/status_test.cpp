@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The status protocol, the live display and wait-status wording: pure functions.
 #include "fbsched/launch/status.hpp"
 

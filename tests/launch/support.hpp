@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Helpers for the launcher tests: run fbsched-launch as a child, wait with a
 // deadline, read pid files, and check that processes are gone.

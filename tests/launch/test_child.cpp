@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-test-child: a stand-in component for the launcher tests, scripted by its arguments.
 //
 //   fbsched-test-child ACTION... [--dds-vendor V --domain N --id NAME]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Node unit tests: the runtime, the in-process transport and the component
 # nodes on a FakeClock. No DDS, no child processes; each test takes milliseconds.
 if(NOT TARGET fbsched_nodes)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Command rejection: a scheduler that answers with bad commands. Each is
 // refused and counted once; none is ever applied.
 #include <gtest/gtest.h>

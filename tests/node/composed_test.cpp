@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A composed run (all four nodes on one runtime over the in-process
 // transport) computes exactly what the in-process runner computes.
 #include "fbsched/nodes/composed.hpp"

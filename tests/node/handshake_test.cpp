@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The start and end handshakes of a lockstep run, and missing peers.
 #include <gtest/gtest.h>
 

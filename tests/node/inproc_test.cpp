@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The in-process transport backend ("inproc"): the DDS semantics fbsched
 // relies on, with no DDS.
 #include <gtest/gtest.h>

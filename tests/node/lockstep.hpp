@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A lockstep run of the real plant, logger and executor nodes with a
 // scripted scheduler, on a FakeClock over the in-process transport.

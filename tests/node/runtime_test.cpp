@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // NodeRuntime: the lifecycle, failures, stops, server nodes and the fake
 // clock, with small scripted nodes over the in-process transport.
 #include "fbsched/node/runtime.hpp"

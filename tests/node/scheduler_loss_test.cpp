@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scheduler loss: the executor falls back, holds, and resumes when the
 // scheduler returns, in lockstep (the real nodes with a scripted scheduler)
 // and in real time (the node on a fake clock, and the executor directly).

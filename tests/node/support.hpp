@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Shared pieces of the node tests: the paper scenario, an in-process
 // participant per test, a status log, and a scheduler node whose answers the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Transport tests: the contract suite once per (writer, reader) vendor pair,
 # with the writer in a separate process; configuration and bad-input tests;
 # a loopback-only check under strace. Each ctest test gets its own DDS domain

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs a command under strace and fails unless every network destination it
 # (and every child) used is loopback: connect/sendto/sendmsg/sendmmsg to
 # 127.0.0.1 or ::1 only (AF_UNIX and netlink have no IP address and pass), and

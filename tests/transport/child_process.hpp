@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A child process for multi-process tests: its own process group, stdout on a
 // pipe, and always killed (SIGKILL to the group) and reaped when the guard

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Vendor selection, QoS profile loading and bad input: what a user gets wrong
 // must fail with a clear message and (for programs) a non-zero exit.
 

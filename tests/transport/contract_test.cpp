@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The transport contract, run once per (writer vendor, reader vendor) pair:
 // the writer is fbsched_transport_peer in its own process, the reader lives
 // in this test process. CMake sets FBSCHED_TEST_WRITER, FBSCHED_TEST_READER

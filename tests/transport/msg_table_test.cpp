@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The message table against the IDL, and the bound checks derived from it.
 // No DDS: the table is what both backends' converters and validate() expand,
 // so checking it against idl/fbsched_msg.idl here covers all of them.

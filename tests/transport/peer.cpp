@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The other process of the transport contract tests: writes (or fails) as
 // told on its command line and reports on stdout, one line per fact, so the
 // test can assert on it. Exit codes: 0 done, 2 set-up error (message on stderr).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every topic type, filled to every bound with values the table generates,
 // written by one vendor and read by the other within this process: both
 // converters map every field, and agree on the wire (both vendors' generated

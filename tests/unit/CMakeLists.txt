@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_executable(fbsched_unit_tests
   lti_test.cpp
   pid_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scheduler host: one policy per executor, restarts, replays and truth pairing.
 #include "fbsched/sched/host.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plant host: in-order actuation whatever order the messages come in.
 #include "fbsched/sim/plant_host.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // QoS profiles are read through the checked reader: duplicate keys are rejected
 // with origin:line: key, in the transport's own error type. No DDS.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's claims (§5), on the shipped paper scenario with fixed seeds.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sweep: policies x noise x seeds, in threads, equal to runs one by one.
 #include "fbsched/sim/sweep.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The trace assembler: an executor's record rebuilt from pieces in any order.
 #include "fbsched/sim/trace.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one checked-YAML reader (fbsched/config/yaml.hpp) and the configuration
 // files it serves: duplicate keys are rejected everywhere with file:line:key.
 #include "fbsched/config/yaml.hpp"

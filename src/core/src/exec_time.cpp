@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "fbsched/core/exec_time.hpp"
 
 namespace fbsched::core {

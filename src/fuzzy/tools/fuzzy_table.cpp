@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Standalone `fbsched fuzzy-table`, until the fbsched executable dispatches to it.
 #include <iostream>
 #include <string>

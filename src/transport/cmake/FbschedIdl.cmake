@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fbsched_idl_generate(<target> VENDOR fastdds|cyclonedds FILES <idl>...)
 #
 # Generates one vendor's type support for the IDL files into the build tree

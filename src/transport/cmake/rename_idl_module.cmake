@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Copies IN to OUT with the outer IDL module renamed to fbsched_fastdds.
 # Why: Fast DDS generates C++ classes named after the IDL scope, which would
 # collide with fbsched's own fbsched::msg structs in the backend. The backend

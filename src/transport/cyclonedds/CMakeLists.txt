@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Cyclone DDS backend: the only place (with its generated code) that sees
 # Cyclone DDS headers.
 fbsched_idl_generate(fbsched_idl_cyclonedds VENDOR cyclonedds FILES ${FBSCHED_IDL_FILES})

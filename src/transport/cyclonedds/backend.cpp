@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cyclone DDS 0.10 (C API) backend.
 #include <dds/dds.h>
 

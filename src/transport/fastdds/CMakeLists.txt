@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Fast DDS backend: the only place (with its generated code) that sees
 # Fast DDS headers.
 fbsched_idl_generate(fbsched_idl_fastdds VENDOR fastdds FILES ${FBSCHED_IDL_FILES})

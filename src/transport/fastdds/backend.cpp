@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fast DDS 2.9 backend.
 #include <algorithm>
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Domain struct <-> Fast DDS generated type, per TypeId. Bounds are checked
 // by detail::validate before to_wire and after from_wire.

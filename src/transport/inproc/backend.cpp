@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The in-process backend: the same typed Writer/Reader API over in-memory
 // queues, with no DDS. Participants of one domain id in one process see each
 // other; nothing leaves the process. Composition (`fbsched simulate

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Configuration files compiled into the library, so that a binary applies
 // fbsched's loopback defaults wherever it runs. Generated from deploy/ by CMake.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <fbsched/transport/backend.hpp>
 #include <fbsched/transport/transport.hpp>
 #include <iostream>

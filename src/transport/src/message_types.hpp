@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Per-TypeId tables built from the message table, so that the bound checks
 // and each backend's type support are not one hand-written switch each.

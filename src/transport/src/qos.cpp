@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <charconv>
 #include <fbsched/config/yaml.hpp>
 #include <fbsched/transport/error.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // IDL bound checks on domain structs, shared by every backend: a write over a
 // bound fails before anything is sent, and a received sample over a bound

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What both vendors' converters share: the check of a generated field type
 // against its table row, and the type-erased entry points. Each vendor binds

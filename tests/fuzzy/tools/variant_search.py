@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Reproduces the membership-function search of docs/fuzzy.md.
 
 Usage: tests/fuzzy/tools/variant_search.py PATH/TO/fbsched-fuzzy-table

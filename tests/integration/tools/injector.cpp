@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-test-injector: publishes malformed period commands while a real
 // scheduler runs, to check that the executor rejects, counts and never
 // applies them. For every report whose seq is a multiple of --every (up to

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Baseline for tools/bench-transport.sh: the same report/command ping-pong as
 // tests/bench/transport_pingpong.cpp, written directly against Fast DDS and
 // the generated types (same QoS, same loopback profile, no fbsched layer).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A small command-line parser shared by fbsched's executables: positional
 // arguments plus `--key value` options and `--flag`s, with typed getters that

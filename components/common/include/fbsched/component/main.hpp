@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the components' mains share: the run options every component of a
 // deployment is given alike, the transport options, each node's options

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one checked-YAML reader behind every configuration file: scenarios,
 // deployments, QoS profiles (and the JSON run summaries, JSON being YAML).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Execution-time model: piecewise-constant averages (the paper's Table 3),
 // scaled per job by (1 + eps), eps ~ N(0, variance), from a seeded stream.

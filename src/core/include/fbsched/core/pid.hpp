@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // PID in TrueTime's form (its pidcalc), with the period h taken per call.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Reference trajectories: a point in R^d as a function of time, one
 // coordinate per control loop.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `fbsched fuzzy-table DESIGN [--out FILE] [--csv DIR] [--reference FILE]`
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A fuzzy scheduler design: a validated Mamdani controller loaded from FLL or FIS.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Policy ffs-online: the fuzzy scheduler by full Mamdani inference at every
 // invocation, with no look-up table (paper Figure 3(a)).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Off-line compilation of a design into the 13x13 look-up table (paper §4, step 5).
 

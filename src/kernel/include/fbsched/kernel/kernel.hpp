@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The virtual CPU: an event-driven, preemptive kernel in virtual time with
 // TrueTime's semantics (see docs/architecture.md, "Virtual CPU"):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A deployment: which processes `fbsched-launch` starts, how, and when the run ends.
 // Plain data, read from YAML and validated up front, so that nothing starts

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The status protocol between components and the launcher: a component prints
 //   @status <state> <virtual_time_seconds> [free text]

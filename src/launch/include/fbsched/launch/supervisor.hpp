@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The process supervisor behind `fbsched-launch`: starts a deployment's
 // processes, watches them, and stops all of them when the run ends, fails,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The runtime's only view of time, so that tests can replace it. Times are
 // nanoseconds on a monotonic clock (comparable across processes on one host

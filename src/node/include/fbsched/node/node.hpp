@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A component as a lifecycle node (after rclcpp's LifecycleNode):
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How virtual time meets wall time. A pacer tells a node, at each step, how
 // far virtual time may go and when to step next; the node never sleeps

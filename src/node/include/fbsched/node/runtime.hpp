@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Drives one or more nodes through their lifecycle on one participant and
 // one thread. Distributed, a process runs one node (or one fleet node);

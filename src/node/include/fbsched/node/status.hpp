@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A node's lifecycle on the ComponentStatus topic and its Heartbeat, plus
 // `@status <state> <virtual time> [text]` lines on stdout for fbsched-launch.

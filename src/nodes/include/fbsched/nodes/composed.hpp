@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A composed run: the plant, scheduler, logger and executor nodes of a
 // distributed deployment, on one runtime over the in-process transport, in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The control-task executor as a node, for both time models. It hosts one
 // sim::Executor (lockstep), or a fleet of them (real time), each with its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The logger as a node: a TraceAssembler fed from the trace topics, which
 // writes the run's outputs (the same bytes as the in-process runner) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The plant simulator as a node, for both time models:
 // - lockstep: a PlantHost answers each sample request once the actuations it

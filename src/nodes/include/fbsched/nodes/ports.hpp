@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The executor's plant and scheduler ports over the transport, for both time
 // models. Lockstep ports are request/reply and wait through the node

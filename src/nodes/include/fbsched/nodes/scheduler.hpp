@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The feedback scheduler as a node: a SchedulerHost (one policy per executor
 // id) behind the report and command topics. It serves until stopped.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Publishes what the logger needs to rebuild an executor's run: one
 // InvocationRecord per FS invocation and one JobStatistics per window as they

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A run's output files: what `fbsched simulate`, the logger and the composed
 // run write. Every number is printed with a fixed %.10g, so identical runs

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The fuzzy scheduler's run-time half: quantisation and the 13x13 look-up table.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The scheduler host: one policy per executor id (keyed), restart and replay
 // detection, truth paired with reports, and decision statistics. The

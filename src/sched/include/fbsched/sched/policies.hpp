@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The built-in policies: open loop, ideal (eq. 4) and the fuzzy look-up table.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Scheduling policies: what a feedback scheduler decides at each invocation.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Command acceptance: the one place that judges a scheduler's command. A
 // scheduler port offers each candidate it receives once; the executor then

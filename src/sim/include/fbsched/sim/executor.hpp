@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The control-task executor: hosts the virtual CPU, the control tasks (PID +
 // plant port), the non-control tasks and the FS task that talks to the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Plant hosting in lockstep: one PlantSim per executor id, with sample
 // requests answered only after every actuation they name has been applied,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The plant simulator: one LTI plant per loop, advanced exactly between the
 // executor's events, with each loop's output recorded on a fixed time grid.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The seams between the components. The executor talks to the plant and the
 // scheduler only through these ports, so the same Executor runs in-process

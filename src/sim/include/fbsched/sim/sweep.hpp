@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A sweep: every policy at every noise level, over consecutive seeds, run
 // in-process on a pool of threads. The rows come out in the same order and

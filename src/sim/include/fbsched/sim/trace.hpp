@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Rebuilding an executor's run from its trace pieces, as the logger receives
 // them (in any order, possibly duplicated), and knowing what is still

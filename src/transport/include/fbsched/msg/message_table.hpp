@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // fbsched's messages, each described once. Everything per-message in C++ is
 // derived from these X-macro tables: the plain structs (messages.hpp), the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // fbsched's messages as plain C++ structs: what components exchange, with no
 // DDS type anywhere. Each struct, field, default, constant and enum is

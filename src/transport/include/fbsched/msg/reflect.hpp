@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Field-by-field access to fbsched's messages, expanded from
 // message_table.hpp: what the bound checks and tests walk instead of naming

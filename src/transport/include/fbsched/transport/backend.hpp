@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The interface a DDS backend implements (src/transport/<vendor>/). Users of
 // the transport never need this header; Participant, Writer and Reader wrap it.

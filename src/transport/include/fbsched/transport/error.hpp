@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Errors. Setting up (participants, endpoints, configuration) throws
 // TransportError; the hot path (write, take) returns a Status instead.

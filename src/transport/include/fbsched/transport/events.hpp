@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Status events of writers and readers, delivered from a middleware thread.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Vendor-neutral QoS profiles, and the named-profile library loaded from YAML
 // (deploy/qos/fbsched-qos.yaml is the built-in default).

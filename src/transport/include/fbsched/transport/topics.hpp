@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The wire type behind each domain struct, and fbsched's topic names.
 

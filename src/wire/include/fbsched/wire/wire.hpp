@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one mapping between the simulation's types and the wire messages
 // (fbsched::msg). Every component converts here, so the wire's sequence
