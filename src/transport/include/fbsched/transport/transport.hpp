@@ -79,7 +79,8 @@ class Reader {
  public:
   /// Appends up to `max` samples to `out` and returns how many. Never blocks.
   std::size_t take(std::vector<Sample<T>>& out, std::size_t max = 256) {
-    struct Sink final : detail::SampleSink {
+    // Final, on the stack and never deleted through a SampleSink*: no virtual destructor.
+    struct Sink final : detail::SampleSink {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
       std::vector<Sample<T>>* out;
       void* next(const SampleInfo& info) override {
         out->push_back(Sample<T>{T{}, info});
