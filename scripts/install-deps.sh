@@ -10,6 +10,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib python3-numpy
   iproute2 strace procps
+  clang-format clang-tidy
 )
 if [ "$(id -u)" -ne 0 ]; then
   echo "install-deps.sh: must run as root (apt-get install)" >&2
