@@ -13,3 +13,7 @@ target_link_libraries(fbsched_fuzzy
 
 add_executable(fbsched-fuzzy-table tools/fuzzy_table.cpp)
 target_link_libraries(fbsched-fuzzy-table PRIVATE fbsched::fuzzy fbsched::warnings)
+
+# The membership-function search of docs/fuzzy.md §2 (run by hand).
+add_executable(fbsched-fuzzy-search tools/mf_search.cpp)
+target_link_libraries(fbsched-fuzzy-search PRIVATE fbsched::fuzzy fbsched::warnings)

@@ -35,10 +35,18 @@ bool contains(const std::string& s, const std::string& needle) {
 TEST(FuzzyTableCli, PrintsTheMatchCountAndEveryMismatchWithItsRawCentroid) {
   const CliRun r = run({test::shipped("paper.fll").string()});
   EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "matches: 167/169, mismatches: 2, largest difference: 1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "e= -1 ec=  5 paper=  0 generated= -1 raw=-0.538465")) << r.out;
+  EXPECT_TRUE(contains(r.out, "e=  5 ec= -4 paper=  0 generated= -1 raw=-0.538465")) << r.out;
+  EXPECT_TRUE(r.err.empty());
+}
+
+TEST(FuzzyTableCli, TheEarlierEvenDesignStillGives162) {
+  const CliRun r = run({test::shipped("paper-even.fll").string()});
+  EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "matches: 162/169, mismatches: 7, largest difference: 1")) << r.out;
   EXPECT_TRUE(contains(r.out, "e= -3 ec=  4 paper=  2 generated=  1 raw=+1.484852")) << r.out;
   EXPECT_TRUE(contains(r.out, "e=  4 ec= -6 paper=  2 generated=  1 raw=+1.484852")) << r.out;
-  EXPECT_TRUE(r.err.empty());
 }
 
 TEST(FuzzyTableCli, WritesATableThatTheFfsPolicyCanLoad) {

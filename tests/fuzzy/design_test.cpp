@@ -60,7 +60,7 @@ TEST(FuzzyDesign, PaperDesignHasTheRulesOfTable1) {
     }
 }
 
-TEST(FuzzyDesign, PaperDesignUsesEvenlySpacedTrianglesOnTheQuantisedUniverses) {
+TEST(FuzzyDesign, PaperDesignUsesTrianglesEvery7Over3WithHalfWidth14Over5OnTheQuantisedUniverses) {
   const Design d = Design::paper();
   EXPECT_EQ(d.range("E"), std::make_pair(-6.0, 6.0));
   EXPECT_EQ(d.range("EC"), std::make_pair(-6.0, 6.0));
@@ -71,6 +71,17 @@ TEST(FuzzyDesign, PaperDesignUsesEvenlySpacedTrianglesOnTheQuantisedUniverses) {
   EXPECT_DOUBLE_EQ(d.membership("E", "NS", -2.0), 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(d.membership("E", "NB", -6.0), 1.0);
   EXPECT_DOUBLE_EQ(d.membership("EC", "ZE", 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(d.membership("RF", "PM", 14.0 / 3.0), 1.0);
+  EXPECT_DOUBLE_EQ(d.membership("RF", "PB", 7.0), 1.0);
+  EXPECT_NEAR(d.membership("RF", "PS", 3.5), 1.0 - (3.5 - 7.0 / 3.0) / 2.8, 1e-12);
+  EXPECT_NEAR(d.membership("RF", "ZE", 2.8), 0.0, 1e-12);
+  EXPECT_NEAR(d.membership("RF", "ZE", 1.4), 0.5, 1e-12);
+  EXPECT_EQ(d.defuzzifier(), std::make_pair(std::string("Centroid"), 1000));
+}
+
+TEST(FuzzyDesign, EvenVariantKeepsTheEarlierHalfWidth7Over3) {
+  const Design d = Design::load(shipped("paper-even.fll"));
+  EXPECT_EQ(d.rules().size(), 25u);
   EXPECT_DOUBLE_EQ(d.membership("RF", "PM", 14.0 / 3.0), 1.0);
   EXPECT_DOUBLE_EQ(d.membership("RF", "PB", 7.0), 1.0);
   EXPECT_NEAR(d.membership("RF", "PS", 3.5), 0.5, 1e-12);
@@ -86,6 +97,11 @@ TEST(FuzzyDesign, FisVersionOfThePaperDesignGivesTheSameCentroidsUpToResolution)
   for (int e = -6; e <= 6; ++e)
     for (int ec = -6; ec <= 6; ++ec)
       EXPECT_NEAR(fis.evaluate(e, ec), fll.evaluate(e, ec), 2e-3) << e << "," << ec;
+  Design even_fll = Design::load(shipped("paper-even.fll"));
+  Design even_fis = Design::load(shipped("paper-even.fis"));
+  for (int e = -6; e <= 6; ++e)
+    for (int ec = -6; ec <= 6; ++ec)
+      EXPECT_NEAR(even_fis.evaluate(e, ec), even_fll.evaluate(e, ec), 2e-3) << e << "," << ec;
 }
 
 TEST(FuzzyDesign, EvaluateSaturatesInputsOutsideTheUniverse) {
@@ -98,7 +114,7 @@ TEST(FuzzyDesign, CloneIsIndependentOfTheOriginal) {
   Design a = Design::paper();
   Design b = a.clone();
   const double at_corner = a.evaluate(-6, -6);
-  EXPECT_DOUBLE_EQ(b.evaluate(6, 6), -at_corner);
+  EXPECT_NEAR(b.evaluate(6, 6), -at_corner, 1e-12);
   EXPECT_DOUBLE_EQ(a.evaluate(-6, -6), at_corner);
 }
 

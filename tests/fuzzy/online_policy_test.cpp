@@ -60,8 +60,9 @@ TEST(FfsOnline, FirstInvocationTakesTheChangeOfErrorAsZero) {
   FuzzyOnlinePolicy p(online_spec(), Design::paper());
   Design d = Design::paper();
   // U = 0.55: e = 0.3 -> E = 6 exactly, EC = 0: rule (PB, ZE) -> NM alone.
+  // NM = (-7.47, -4.67, -1.87) cut at -7 has its centroid at -14798/3195.
   EXPECT_DOUBLE_EQ(p.rescale(test::obs(0.55)), 1.0 + d.evaluate(6, 0) / 14.0);
-  EXPECT_NEAR(d.evaluate(6, 0), -14.0 / 3.0, 1e-4);
+  EXPECT_NEAR(d.evaluate(6, 0), -14798.0 / 3195.0, 1e-4);
 }
 
 TEST(FfsOnline, ContinuousInputsAreNotQuantised) {
@@ -85,11 +86,12 @@ TEST(FfsOnline, RescalesPeriodsCappedAtHmax) {
   FuzzyOnlinePolicy p(online_spec(), Design::paper());
   const std::array<double, 2> h{0.003, 0.0065};
   std::array<double, 2> next{};
-  // Overload: e = -0.15 -> E = -3 (NS), EC = 0 -> PM alone, eta = 1 + (14/3)/14 = 4/3.
+  // Overload: e = -0.15 -> E = -3 (NS), EC = 0 -> PM alone (cut at 7),
+  // eta = 1 + (14798/3195)/14.
   sched::Observation o = test::obs(1.0);
   o.periods = h;
   p.decide(o, next);
-  EXPECT_NEAR(next[0], 0.003 * 4.0 / 3.0, 1e-8);
+  EXPECT_NEAR(next[0], 0.003 * (1.0 + 14798.0 / 3195.0 / 14.0), 1e-8);
   EXPECT_DOUBLE_EQ(next[1], 0.007);
 }
 

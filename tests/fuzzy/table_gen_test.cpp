@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "fbsched/fuzzy/design.hpp"
 #include "fbsched/sched/policies.hpp"
@@ -20,10 +22,13 @@ namespace {
 
 using sched::LookupTable;
 
-class GeneratedPaperTable : public ::testing::Test {
+// The shipped design (data/fuzzy/paper.fll) and the earlier one kept as the
+// named variant data/fuzzy/paper-even.fll, each compiled once.
+template <bool Even>
+class GeneratedTableOf : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    Design d = Design::paper();
+    Design d = Even ? Design::load(test::shipped("paper-even.fll")) : Design::paper();
     generated_ = new GeneratedTable(generate_table(d));
   }
   static void TearDownTestSuite() {
@@ -35,6 +40,8 @@ class GeneratedPaperTable : public ::testing::Test {
  private:
   static inline GeneratedTable* generated_ = nullptr;
 };
+using GeneratedPaperTable = GeneratedTableOf<false>;
+using GeneratedEvenTable = GeneratedTableOf<true>;
 
 TEST(RoundOutput, RoundsHalfUpAfterSnappingNearTies) {
   EXPECT_EQ(round_output(0.5), 1);
@@ -52,18 +59,87 @@ TEST(RoundOutput, RoundsHalfUpAfterSnappingNearTies) {
   EXPECT_EQ(round_output(std::nan("")), 0);
 }
 
-TEST_F(GeneratedPaperTable, MatchesPaperTable2InExactly162Of169Cells) {
+// Issue 15's acceptance: the exact match count of the shipped design and
+// its residual cells, (e, ec, Table 2, generated).
+TEST_F(GeneratedPaperTable, MatchesPaperTable2InExactly167Of169Cells) {
   const Comparison c = compare(g(), LookupTable::paper());
-  EXPECT_EQ(c.matches, 162);
-  EXPECT_EQ(c.mismatches.size(), 7u);
+  EXPECT_EQ(c.matches, 167);
   EXPECT_EQ(c.max_abs_diff, 1);
+  std::vector<std::array<int, 4>> residual;
+  for (const Mismatch& m : c.mismatches)
+    residual.push_back({m.qe, m.qec, m.reference, m.generated});
+  const std::vector<std::array<int, 4>> expected{{-1, 5, 0, -1}, {5, -4, 0, -1}};
+  EXPECT_EQ(residual, expected);
 }
 
 TEST_F(GeneratedPaperTable, IsTheDocumentedTable) {
   EXPECT_EQ(g().table, test::expected_generated_table());
 }
 
-TEST_F(GeneratedPaperTable, EveryMismatchIsOneBelowThePaperWithCentroid49Over33) {
+TEST_F(GeneratedPaperTable, ResidualsAreTheMirrorAggregateOfCellsThatMatch) {
+  // (-2, 4) and (4, -5) hold PS at 2/3 with ZE and NS at 1/3, centroid
+  // +7/13, and Table 2 has 1; (-1, 5) and (5, -4) hold the mirror image,
+  // centroid -7/13, and Table 2 has 0. With output terms symmetric about 0 both
+  // can match only if the centroid is exactly 1/2 (the even design's tie).
+  for (const auto& [qe, qec] : std::set<std::pair<int, int>>{{-2, 4}, {4, -5}}) {
+    EXPECT_NEAR(g().raw_at(qe, qec), 7.0 / 13.0, 1e-5);
+    EXPECT_EQ(g().table.at(qe, qec), 1);
+  }
+  for (const Mismatch& m : compare(g(), LookupTable::paper()).mismatches)
+    EXPECT_NEAR(m.raw, -7.0 / 13.0, 1e-5) << m.qe << "," << m.qec;
+}
+
+TEST_F(GeneratedPaperTable, FourteenTieCellsRoundHalfUpAsThePaperDoes) {
+  // PS at 2/3 with ZE at 1/3 has its centre of gravity exactly at 3/2 when the
+  // output half-width is 14/5; Table 2 has 2 there, and -1 at the mirror cells.
+  const std::set<std::pair<int, int>> plus{{-3, 4}, {-2, 3}, {0, -2}, {1, -3},
+                                           {1, -2}, {3, -5}, {4, -6}};
+  const std::set<std::pair<int, int>> minus{{-1, 6}, {0, 5},  {2, 2}, {2, 3},
+                                            {3, 2},  {5, -3}, {6, -4}};
+  const LookupTable paper = LookupTable::paper();
+  std::set<std::pair<int, int>> ties;
+  for (int qe = -6; qe <= 6; ++qe)
+    for (int qec = -6; qec <= 6; ++qec) {
+      const double x = g().raw_at(qe, qec);
+      if (std::abs(x - (std::floor(x) + 0.5)) < kTieTolerance) ties.insert({qe, qec});
+    }
+  std::set<std::pair<int, int>> all = plus;
+  all.insert(minus.begin(), minus.end());
+  EXPECT_EQ(ties, all);
+  for (const auto& [qe, qec] : plus) {
+    EXPECT_NEAR(g().raw_at(qe, qec), 1.5, 1e-5);
+    EXPECT_EQ(g().table.at(qe, qec), 2);
+    EXPECT_EQ(paper.at(qe, qec), 2);
+  }
+  for (const auto& [qe, qec] : minus) {
+    EXPECT_NEAR(g().raw_at(qe, qec), -1.5, 1e-5);
+    EXPECT_EQ(g().table.at(qe, qec), -1);
+    EXPECT_EQ(paper.at(qe, qec), -1);
+  }
+}
+
+TEST_F(GeneratedPaperTable, CornersAreTheSingleRuleCentroids) {
+  // Only one rule fires at a corner, so the output is one clipped term.
+  EXPECT_NEAR(g().raw_at(-6, -6), 7.0 - 2.8 / 3.0, 1e-4);  // PB, half a triangle
+  EXPECT_NEAR(g().raw_at(6, 6), -(7.0 - 2.8 / 3.0), 1e-4);
+  EXPECT_NEAR(g().raw_at(-6, 6), 14798.0 / 3195.0, 1e-4);  // PM, its tail beyond 7 cut
+  EXPECT_NEAR(g().raw_at(6, -6), 0.0, 1e-9);               // ZE
+  EXPECT_NEAR(g().raw_at(0, 0), 0.0, 1e-9);
+}
+
+// The earlier design, kept as the named variant paper-even.fll.
+TEST_F(GeneratedEvenTable, MatchesPaperTable2InExactly162Of169Cells) {
+  const Comparison c = compare(g(), LookupTable::paper());
+  EXPECT_EQ(c.matches, 162);
+  EXPECT_EQ(c.mismatches.size(), 7u);
+  EXPECT_EQ(c.max_abs_diff, 1);
+}
+
+TEST_F(GeneratedEvenTable, IsTheDocumentedTable) {
+  EXPECT_EQ(g().table, test::expected_even_table());
+}
+
+TEST_F(GeneratedEvenTable, EveryMismatchIsOneBelowThePaperWithCentroid49Over33) {
   // All seven are the same aggregate: PS clipped at 2/3 with ZE clipped at
   // 1/3, whose exact centre of gravity is 49/33 = 1.4848; the paper has 2.
   const std::set<std::pair<int, int>> expected{{-3, 4}, {-2, 3}, {0, -2}, {1, -3},
@@ -79,7 +155,7 @@ TEST_F(GeneratedPaperTable, EveryMismatchIsOneBelowThePaperWithCentroid49Over33)
   EXPECT_EQ(cells, expected);
 }
 
-TEST_F(GeneratedPaperTable, TieCellsRoundHalfUpAsThePaperDoes) {
+TEST_F(GeneratedEvenTable, TieCellsRoundHalfUpAsThePaperDoes) {
   // Exact centroid +-1/2 (verified by hand); Table 2 has 1 and 0 there.
   EXPECT_NEAR(g().raw_at(-2, 4), 0.5, 1e-5);
   EXPECT_NEAR(g().raw_at(4, -5), 0.5, 1e-5);
@@ -90,13 +166,9 @@ TEST_F(GeneratedPaperTable, TieCellsRoundHalfUpAsThePaperDoes) {
     EXPECT_EQ(g().table.at(qe, qec), paper.at(qe, qec)) << qe << "," << qec;
 }
 
-TEST_F(GeneratedPaperTable, CornersAreTheSingleRuleCentroids) {
-  // Only one rule fires at a corner, so the output is one clipped term.
+TEST_F(GeneratedEvenTable, CornersAreTheSingleRuleCentroids) {
   EXPECT_NEAR(g().raw_at(-6, -6), 7.0 - 7.0 / 9.0, 1e-4);  // PB, half a triangle
-  EXPECT_NEAR(g().raw_at(6, 6), -(7.0 - 7.0 / 9.0), 1e-4);
-  EXPECT_NEAR(g().raw_at(-6, 6), 14.0 / 3.0, 1e-4);  // PM
-  EXPECT_NEAR(g().raw_at(6, -6), 0.0, 1e-9);         // ZE
-  EXPECT_NEAR(g().raw_at(0, 0), 0.0, 1e-9);
+  EXPECT_NEAR(g().raw_at(-6, 6), 14.0 / 3.0, 1e-4);        // PM
 }
 
 // Table 1 as numbers: NB..PB -> -3..3 for RF, -2..2 for E and EC.
@@ -188,6 +260,8 @@ TEST_F(GeneratedPaperTable, SavedTableLoadsBackIdentically) {
 TEST(GeneratedFisTable, EqualsTheFllTable) {
   Design fis = Design::load(test::shipped("paper.fis"));
   EXPECT_EQ(generate_table(fis).table, test::expected_generated_table());
+  Design even = Design::load(test::shipped("paper-even.fis"));
+  EXPECT_EQ(generate_table(even).table, test::expected_even_table());
 }
 
 TEST(Quantisation, SaturatesBeyondPlusMinus0Point3) {

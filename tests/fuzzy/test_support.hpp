@@ -24,9 +24,31 @@ inline sched::Observation obs(double measured_utilisation, std::uint64_t seq = 0
   return o;
 }
 
-// The table the documented design (data/fuzzy/paper.fll) generates: the
-// paper's Table 2 except at the 7 cells marked in the comments.
+// The table the shipped design (data/fuzzy/paper.fll, output half-width 14/5)
+// generates: the paper's Table 2 except at the 2 cells marked in the comments.
 inline sched::LookupTable expected_generated_table() {
+  using G = sched::LookupTable::Grid;
+  const G grid{{
+      {6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5},
+      {6, 6, 6, 6, 5, 5, 5, 4, 4, 4, 3, 3, 3},
+      {6, 6, 6, 6, 5, 5, 5, 4, 3, 3, 2, 2, 2},
+      {6, 6, 6, 6, 5, 5, 5, 4, 3, 2, 2, 1, 0},
+      {5, 4, 4, 4, 3, 3, 3, 3, 2, 2, 1, 0, -1},
+      {5, 4, 3, 3, 2, 2, 2, 2, 2, 1, 0, -1, -1},  // (-1, 5): paper 0
+      {5, 4, 3, 2, 2, 1, 0, 0, 0, 0, -1, -1, -2},
+      {4, 3, 2, 2, 2, 1, 0, -1, -1, -1, -2, -2, -3},
+      {3, 2, 2, 1, 1, 1, 0, -1, -1, -1, -2, -3, -4},
+      {2, 2, 1, 0, 0, 0, 0, -1, -1, -2, -3, -4, -5},
+      {2, 1, 0, -1, -2, -2, -2, -2, -2, -3, -3, -4, -5},
+      {1, 0, -1, -1, -2, -3, -3, -3, -3, -4, -4, -4, -5},  // (5, -4): paper 0
+      {0, -1, -1, -2, -3, -4, -5, -5, -5, -6, -6, -6, -6},
+  }};
+  return sched::LookupTable(grid);
+}
+
+// The table the earlier design (data/fuzzy/paper-even.fll, output half-width
+// 7/3) generates: the paper's Table 2 except at the 7 cells marked.
+inline sched::LookupTable expected_even_table() {
   using G = sched::LookupTable::Grid;
   const G grid{{
       {6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5},
