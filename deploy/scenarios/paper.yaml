@@ -5,6 +5,9 @@ name: paper
 duration: 4.0
 seed: 1
 scheduling: fixed-priority
+# Or {policy: fixed-priority | edf, set_period: keep-release | retime}: what a
+# period change does to the release already scheduled (default keep-release,
+# TrueTime 2.0; retime is TrueTime 1.5). See docs/results.md, "Modelling choices".
 # r: standard deviation of the utilisation measurement noise delta (variance r^2).
 noise: 0.0
 # Variance of eps in c = (1 + eps) * c_bar (paper: 0.01).
@@ -25,7 +28,10 @@ loops:
 target:
   arc: {centre: [1, 0], radius: 1, start_angle: 180, end_angle: 0, start_time: 0, duration: 4}
 
-# TrueTime's pidcalc form; see docs/results.md, "PID settings".
+# TrueTime's pidcalc form; see docs/results.md, "PID settings". Two more keys,
+# here at their defaults: initial: zero (e_old = y_old = 0 at the first job) or
+# bumpless; h: assigned (the task's current period, the paper) or measured (the
+# interval since the task's previous sample).
 pid: {K: 0.96, Ti: 0.7, Td: 0.07, beta: 1.0, N: 10, derivative: error}
 
 # Priorities: smaller is more urgent. FS (0) > tau3 (1) > tau1 (2) > tau2 (3).
@@ -56,6 +62,7 @@ scheduler:
   period: 0.020        # T_FS
   exec_time: 0.0001
   priority: 0
+  # first_ec: zero (ec(0) = 0, the default) or error (ec(0) = e(0)); ffs, ffs-online.
   table: paper         # the shipped Table 2, or a path to a generated table
   design: ../../data/fuzzy/paper.fll
   gains: {ge: 20, gec: 20, grf: 0.07142857142857142}

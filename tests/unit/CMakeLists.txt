@@ -2,6 +2,7 @@
 add_executable(fbsched_unit_tests
   lti_test.cpp
   pid_test.cpp
+  pid_choices_test.cpp
   kernel_test.cpp
   policies_test.cpp
   config_test.cpp

@@ -68,7 +68,7 @@ class Parser {
   }
 
   static core::PidParams pid(const Node& a, core::PidParams p) {
-    a.expect_map({"K", "Ti", "Td", "beta", "N", "derivative"});
+    a.expect_map({"K", "Ti", "Td", "beta", "N", "derivative", "initial", "h"});
     p.K = a["K"].number_or(p.K);
     p.Ti = a["Ti"].number_or(p.Ti, non_negative, "must be >= 0 (0 disables)");
     p.Td = a["Td"].number_or(p.Td, non_negative, "must be >= 0 (0 disables)");
@@ -77,6 +77,12 @@ class Parser {
     if (const Node d = a["derivative"])
       p.derivative = d.choice<core::DerivativeOn>(
           {{"measurement", core::DerivativeOn::measurement}, {"error", core::DerivativeOn::error}});
+    if (const Node n = a["initial"])
+      p.initial = n.choice<core::PidInitial>(
+          {{"zero", core::PidInitial::zero}, {"bumpless", core::PidInitial::bumpless}});
+    if (const Node n = a["h"])
+      p.h = n.choice<core::PidPeriod>(
+          {{"assigned", core::PidPeriod::assigned}, {"measured", core::PidPeriod::measured}});
     return p;
   }
 
@@ -225,8 +231,8 @@ class Parser {
   }
 
   void scheduler(const Node& s, Scenario& sc) const {
-    s.expect_map(
-        {"policy", "u_ref", "period", "exec_time", "priority", "table", "design", "gains"});
+    s.expect_map({"policy", "u_ref", "period", "exec_time", "priority", "table", "design", "gains",
+                  "first_ec"});
     auto& p = sc.scheduler.policy;
     p.name = s["policy"].text_or(p.name);
     if (const Node n = s["policy"]) sc.scheduler.policy_line = n.line();
@@ -237,6 +243,9 @@ class Parser {
         sc.scheduler.exec_time, [&](double v) { return v >= 0.0 && v < sc.scheduler.period; },
         "must be >= 0 and below the scheduler period");
     if (const Node pr = s["priority"]) sc.scheduler.priority = static_cast<int>(pr.integer());
+    if (const Node n = s["first_ec"])
+      p.first_ec = n.choice<sched::FirstEc>(
+          {{"zero", sched::FirstEc::zero}, {"error", sched::FirstEc::error}});
     const std::string table = s["table"].text_or("paper");
     p.table = table == "paper" ? table : path(table).string();
     const std::string design = s["design"].text_or("");
@@ -247,6 +256,26 @@ class Parser {
       p.gec = g["gec"].number_or(p.gec, positive, "must be > 0");
       p.grf = g["grf"].number_or(p.grf, positive, "must be > 0");
     }
+  }
+
+  // `scheduling: fixed-priority | edf`, or the map {policy: ..., set_period: keep-release |
+  // retime}.
+  static void scheduling(const Node& s, Scenario& sc) {
+    const auto policy = [&](const Node& n) {
+      sc.scheduling =
+          n.choice<kernel::Scheduling>({{"fixed-priority", kernel::Scheduling::fixed_priority},
+                                        {"edf", kernel::Scheduling::edf}});
+    };
+    if (!s.is_map()) {
+      policy(s);
+      return;
+    }
+    s.expect_map({"policy", "set_period"});
+    if (const Node p = s["policy"]) policy(p);
+    if (const Node n = s["set_period"])
+      sc.set_period =
+          n.choice<kernel::SetPeriod>({{"keep-release", kernel::SetPeriod::keep_release},
+                                       {"retime", kernel::SetPeriod::retime}});
   }
 
   static void sweep(const Node& sw, Scenario& sc) {
@@ -273,10 +302,7 @@ class Parser {
     sc.duration = top["duration"].number_or(
         sc.duration, [](double v) { return v > 0.0 && v <= 1e6; }, "must be in (0, 1e6] seconds");
     if (const Node s = top["seed"]) sc.seed = static_cast<std::uint64_t>(s.integer(0));
-    if (const Node s = top["scheduling"])
-      sc.scheduling =
-          s.choice<kernel::Scheduling>({{"fixed-priority", kernel::Scheduling::fixed_priority},
-                                        {"edf", kernel::Scheduling::edf}});
+    if (const Node s = top["scheduling"]) scheduling(s, sc);
     sc.utilisation_noise = top["noise"].number_or(
         0.0, [](double v) { return v >= 0.0 && v <= 1.0; },
         "utilisation noise r must be in [0, 1]");

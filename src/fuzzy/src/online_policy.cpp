@@ -14,7 +14,7 @@ FuzzyOnlinePolicy::FuzzyOnlinePolicy(sched::PolicySpec spec, Design design, Onli
 
 double FuzzyOnlinePolicy::rescale(const sched::Observation& obs) noexcept {
   const double e = spec().u_ref - obs.measured_utilisation;
-  const double ec = has_prev_ ? e - prev_e_ : 0.0;
+  const double ec = sched::error_change(spec(), e, has_prev_, prev_e_);
   prev_e_ = e;
   has_prev_ = true;
   try {

@@ -31,8 +31,9 @@ const char* to_string(EventKind k) noexcept {
   return "?";
 }
 
-Kernel::Kernel(std::vector<TaskParams> tasks, Scheduling scheduling, Hooks& hooks)
-    : scheduling_(scheduling), hooks_(hooks) {
+Kernel::Kernel(std::vector<TaskParams> tasks, Scheduling scheduling, Hooks& hooks,
+               SetPeriod set_period_rule)
+    : scheduling_(scheduling), set_period_rule_(set_period_rule), hooks_(hooks) {
   if (tasks.empty()) throw std::invalid_argument("kernel: no tasks");
   for (auto& p : tasks) {
     if (p.period <= 0)
@@ -52,7 +53,13 @@ void Kernel::record(Time t, std::size_t task, std::uint64_t job, EventKind kind)
 
 void Kernel::set_period(std::size_t task, Time period) {
   if (period <= 0) throw std::invalid_argument("kernel: period must be > 0");
-  tasks_.at(task).params.period = period;
+  Task& t = tasks_.at(task);
+  if (set_period_rule_ == SetPeriod::retime && t.stats.arrivals > 0) {
+    // TrueTime 1.5: the next arrival is re-timed from the last one.
+    const Time last = t.next_arrival - t.params.period;
+    t.next_arrival = std::max(now_, last + period);
+  }
+  t.params.period = period;
 }
 
 bool Kernel::before(std::size_t a, std::size_t b) const noexcept {

@@ -35,7 +35,7 @@ FuzzyTablePolicy::FuzzyTablePolicy(PolicySpec spec, LookupTable table)
 
 double FuzzyTablePolicy::rescale(const Observation& obs) noexcept {
   const double e = spec().u_ref - obs.measured_utilisation;
-  const double ec = has_prev_ ? e - prev_e_ : 0.0;
+  const double ec = error_change(spec(), e, has_prev_, prev_e_);
   prev_e_ = e;
   has_prev_ = true;
   const int qe = quantise(e, spec().ge, kInputLevels);

@@ -28,7 +28,7 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
       scheduler_(scheduler),
       settings_(settings),
       target_(sc.make_target()),
-      kernel_(task_params(sc, settings.fs_task), sc.scheduling, *this),
+      kernel_(task_params(sc, settings.fs_task), sc.scheduling, *this, sc.set_period),
       fs_(settings.fs_task ? sc.tasks.size() : kernel_.size()),
       noise_(sc.seed, kNoiseStream),
       ref_(target_->dimension()),
@@ -50,6 +50,7 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
     }
   }
   last_exec_.assign(sc.tasks.size(), 0.0);
+  last_sample_.assign(sc.tasks.size(), -1);
   u_.assign(sc.tasks.size(), 0.0);
   std::vector<double> h_max;
   for (const std::size_t i : control_) h_max.push_back(sc.tasks[i].h_max);
@@ -117,7 +118,15 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
   const auto& spec = sc_.tasks[task];
   const double y = plant_.sample(spec.loop, t);
   target_->at(kernel::to_seconds(t), ref_.data());
-  u_[task] = pid_[task].step(ref_[spec.loop], y, h_[task]);
+  // h: the assigned period, or the interval since this task's previous sample
+  // (the assigned period at the first job, or if no time has passed).
+  double h = h_[task];
+  if (spec.pid.h == core::PidPeriod::measured) {
+    if (last_sample_[task] >= 0 && t > last_sample_[task])
+      h = kernel::to_seconds(t - last_sample_[task]);
+    last_sample_[task] = t;
+  }
+  u_[task] = pid_[task].step(ref_[spec.loop], y, h);
 }
 
 void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {

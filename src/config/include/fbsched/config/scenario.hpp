@@ -74,6 +74,8 @@ struct Scenario {
   double duration = 4.0;
   std::uint64_t seed = 1;
   kernel::Scheduling scheduling = kernel::Scheduling::fixed_priority;
+  /// What set_period does to the already-scheduled release (TrueTime 2.0: keep it).
+  kernel::SetPeriod set_period = kernel::SetPeriod::keep_release;
   /// r: standard deviation of the utilisation measurement noise delta.
   double utilisation_noise = 0.0;
   /// Sampling period of the tracking-error grid [s].

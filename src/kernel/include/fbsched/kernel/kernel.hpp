@@ -6,7 +6,8 @@
 //    previous job is unfinished is queued FIFO, keeps its arrival time and has
 //    deadline = arrival + period (the period in force at its arrival);
 //  - set_period() changes only the timer period: the arrival already scheduled
-//    stays, later ones use the new period;
+//    stays, later ones use the new period (TrueTime 2.0; SetPeriod::retime
+//    gives TrueTime 1.5's re-timing instead);
 //  - at equal times a finishing job completes before new arrivals are taken.
 // Time is integer nanoseconds so that simultaneous releases tie exactly.
 
@@ -28,6 +29,12 @@ inline constexpr Time kNever = std::numeric_limits<Time>::max();
 }
 
 enum class Scheduling { fixed_priority, edf };
+
+/// What set_period() does to the arrival already scheduled.
+///  - keep_release (TrueTime 2.0, the default): it stays; later arrivals use the new period.
+///  - retime (TrueTime 1.5): it moves to max(now, last arrival + new period); before the
+///    task's first arrival the offset is kept.
+enum class SetPeriod { keep_release, retime };
 
 struct TaskParams {
   std::string name;
@@ -89,12 +96,14 @@ class Hooks {
 class Kernel {
  public:
   /// Throws std::invalid_argument for a non-positive period or no tasks.
-  Kernel(std::vector<TaskParams> tasks, Scheduling scheduling, Hooks& hooks);
+  Kernel(std::vector<TaskParams> tasks, Scheduling scheduling, Hooks& hooks,
+         SetPeriod set_period_rule = SetPeriod::keep_release);
 
   /// Processes every event at times < t_end and leaves the clock at t_end
   /// (events at exactly t_end are taken by the next call).
   void run_until(Time t_end);
-  /// New timer period for a task; the arrival already scheduled is kept.
+  /// New timer period for a task; the arrival already scheduled is kept or
+  /// re-timed, as the kernel's SetPeriod rule says.
   void set_period(std::size_t task, Time period);
   /// Counts unfinished jobs whose deadline has passed as misses (once, at the end).
   void finalize();
@@ -130,6 +139,7 @@ class Kernel {
 
   std::vector<Task> tasks_;
   Scheduling scheduling_;
+  SetPeriod set_period_rule_;
   Hooks& hooks_;
   Time now_ = 0;
   Time busy_ = 0;

@@ -27,7 +27,7 @@ class IdealPolicy final : public RescalingPolicy {
 
 /// Fuzzy feedback scheduling by look-up table (paper §4, Table 2):
 /// e = U_R - Û, ec = e(j) - e(j-1), eta = 1 + GRF * T[q(GE e)][q(GEC ec)].
-/// At the first invocation e(j-1) is taken as e(j), so ec = 0.
+/// At the first invocation ec = 0 (e(j-1) taken as e(j)), or e(0) with FirstEc::error.
 class FuzzyTablePolicy : public RescalingPolicy {
  public:
   FuzzyTablePolicy(PolicySpec spec, LookupTable table);

@@ -42,6 +42,10 @@ struct Observation {
   const Truth* truth = nullptr;
 };
 
+/// ec at the first invocation, for the policies that use ec = e(j) - e(j-1):
+/// zero (e(-1) = e(0), so ec(0) = 0) or error (e(-1) = 0, so ec(0) = e(0)).
+enum class FirstEc { zero, error };
+
 /// Settings shared by every policy, plus the policy-specific ones.
 struct PolicySpec {
   /// Registry name: open, ideal, ffs, ffs-online, ...
@@ -58,7 +62,16 @@ struct PolicySpec {
   double ge = 20.0;
   double gec = 20.0;
   double grf = 1.0 / 14.0;
+  /// ec(0) for the fuzzy policies (ffs, ffs-online).
+  FirstEc first_ec = FirstEc::zero;
 };
+
+/// ec(j) = e(j) - e(j-1), with ec(0) as `spec.first_ec` says (has_prev false at j = 0).
+[[nodiscard]] inline double error_change(const PolicySpec& spec, double e, bool has_prev,
+                                         double prev_e) noexcept {
+  if (has_prev) return e - prev_e;
+  return spec.first_ec == FirstEc::error ? e : 0.0;
+}
 
 /// A feedback-scheduling policy. Not thread-safe: one object per executor.
 class Policy {

@@ -125,6 +125,7 @@ class Executor final : private kernel::Hooks {
   std::vector<int> control_slot_;     // task -> control slot, or -1
   std::vector<double> h_;             // current period of every scenario task [s]
   std::vector<double> last_exec_;     // c of each task's latest arrival [s]
+  std::vector<Time> last_sample_;     // previous sampling instant per task, -1 before (h: measured)
   std::vector<double> u_;             // pending actuation per task
   std::vector<core::ExecTimeModel> exec_;
   std::vector<core::Pid> pid_;
