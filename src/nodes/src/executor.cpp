@@ -198,6 +198,7 @@ void ExecutorNode::check_collisions(node::NodeContext& ctx) {
   auto probe = ctx.reader<msg::UtilisationReport>(transport::topics::utilisation_report);
   std::map<std::uint32_t, std::set<std::uint64_t>> seen;
   std::vector<transport::Sample<msg::UtilisationReport>> buf;
+  // The predicate never holds: this listens for the whole window; `seen` is the result.
   (void)ctx.await(
       [&] {
         buf.clear();
@@ -348,6 +349,7 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
   ctx.status().set(msg::ComponentState::stopping, in.sc.duration, text);
   // Leave only after the logger has its data (its status says stopped), so
   // no reliable sample is dropped with our writers.
+  // A logger that does not confirm is warned about inside; the run's end does not change.
   if (opt_.require_logger) (void)ctx.await_logger_done(*peers_, opt_.peer_timeout);
   ctx.status().set(msg::ComponentState::stopped, in.sc.duration, text);
 }
@@ -379,7 +381,7 @@ void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
   if (!stopped && start_wall_ != 0) {
     double period = 0.0;
     for (const auto& in : fleet_) period = std::max(period, in->sc.scheduler.period / opt_.speed);
-    (void)ctx.await([] { return false; }, period);
+    (void)ctx.await([] { return false; }, period);  // a sleep that keeps the others stepping
     const std::int64_t now = ctx.now();
     for (auto& in : fleet_) in->rt_sched->judge(now);
   }
@@ -391,6 +393,7 @@ void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
     tc.virtual_time = horizon_;
     if (!stopped) front.traces->finish(*front.ex, front.sc, tc);
     publish_time(tc, stopped ? "run abort" : "run end", false);
+    // A logger that does not confirm is warned about inside; the outputs are written anyway.
     if (!stopped) (void)ctx.await_logger_done(*peers_, 15.0);
   }
   if (!opt_.out.empty() && start_wall_ != 0) write_fleet_outputs();

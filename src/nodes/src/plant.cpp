@@ -215,6 +215,7 @@ void PlantNode::deactivate(node::NodeContext& ctx, bool aborted) {
   // The trace must reach the logger before our writer goes. Its `stopped`
   // status proves it; waiting for acknowledgments instead could stall on a
   // logger that already left (until its participant lease expires).
+  // A logger that does not confirm is warned about inside; stopping does not change.
   if (opt_.require_logger && any_run_ && !aborted && !ctx.stop_requested())
     (void)ctx.await_logger_done(*peers_, 15.0);
   ctx.status().set(msg::ComponentState::stopped, last_time_);

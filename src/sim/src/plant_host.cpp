@@ -25,7 +25,7 @@ PlantHost::Instance& PlantHost::instance(std::uint32_t executor_id) {
 }
 
 void PlantHost::add(std::uint32_t executor_id) {
-  (void)instance(executor_id);
+  (void)instance(executor_id);  // creates it; the reference is not needed here
 }
 
 void PlantHost::on_request(const SampleRequest& r) {
@@ -84,7 +84,7 @@ void PlantHost::end(std::uint32_t executor_id, Time t, bool finished) {
   // The executor sent every actuation before its end, so all of them count.
   for (std::size_t l = 0; l < loops_; ++l) {
     const auto last = in.acts[l].empty() ? in.applied[l] : in.acts[l].rbegin()->first;
-    (void)apply_until(in, l, last);
+    (void)apply_until(in, l, last);  // false at a gap: what follows a lost actuation stays out
   }
   if (finished) in.sim->finish(t);
   in.ended = true;
