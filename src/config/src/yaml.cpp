@@ -118,19 +118,19 @@ int Node::column() const noexcept {
 bool Node::defined() const noexcept {
   return impl_->defined;
 }
-bool Node::is_null() const noexcept {
+bool Node::is_null() const {
   return !impl_->defined || impl_->node.IsNull();
 }
-bool Node::is_map() const noexcept {
+bool Node::is_map() const {
   return impl_->defined && impl_->node.IsMap();
 }
-bool Node::is_sequence() const noexcept {
+bool Node::is_sequence() const {
   return impl_->defined && impl_->node.IsSequence();
 }
-bool Node::is_scalar() const noexcept {
+bool Node::is_scalar() const {
   return impl_->defined && impl_->node.IsScalar();
 }
-std::size_t Node::size() const noexcept {
+std::size_t Node::size() const {
   return is_map() || is_sequence() ? impl_->node.size() : 0;
 }
 
@@ -269,7 +269,7 @@ std::vector<std::string> Node::texts() const {
 }
 
 std::string Node::text_or(std::string fallback) const {
-  return is_null() ? fallback : text();
+  return is_null() ? std::move(fallback) : text();
 }
 
 double Node::number_or(double fallback) const {

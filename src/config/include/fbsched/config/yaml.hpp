@@ -65,13 +65,14 @@ class Node {
   /// The key is present (its value may still be null).
   [[nodiscard]] bool defined() const noexcept;
   explicit operator bool() const noexcept { return defined(); }
+  // Not noexcept: these ask yaml-cpp, whose node queries may throw (YAML::InvalidNode).
   /// Missing, or present with no value (`key:` or `~`).
-  [[nodiscard]] bool is_null() const noexcept;
-  [[nodiscard]] bool is_map() const noexcept;
-  [[nodiscard]] bool is_sequence() const noexcept;
-  [[nodiscard]] bool is_scalar() const noexcept;
+  [[nodiscard]] bool is_null() const;
+  [[nodiscard]] bool is_map() const;
+  [[nodiscard]] bool is_sequence() const;
+  [[nodiscard]] bool is_scalar() const;
   /// Number of entries of a mapping or items of a sequence; 0 otherwise.
-  [[nodiscard]] std::size_t size() const noexcept;
+  [[nodiscard]] std::size_t size() const;
 
   /// A mapping's value for `name` (not defined() if missing or if this is no mapping).
   [[nodiscard]] Node operator[](std::string_view name) const;
