@@ -95,7 +95,7 @@ TEST_F(Rejection, AReportWithBadCandidatesAmongThemGetsItsValidAnswerApplied) {
 
   const auto& inv = run.executor.record().invocations;
   ASSERT_EQ(inv.size(), 50u);
-  for (std::size_t j : {10u, 25u, 40u}) EXPECT_EQ(inv[j].outcome, Outcome::Applied) << j;
+  for (std::size_t j : {10u, 25u, 40u}) EXPECT_EQ(inv[j].outcome, Outcome::applied) << j;
 }
 
 TEST_F(Rejection, AReportAnsweredOnlyByRefusedCommandsIsRejectedAndHeldAtLowLoad) {
@@ -103,12 +103,12 @@ TEST_F(Rejection, AReportAnsweredOnlyByRefusedCommandsIsRejectedAndHeldAtLowLoad
 
   const auto& inv = run.executor.record().invocations;
   ASSERT_EQ(inv.size(), 50u);
-  EXPECT_EQ(inv[20].outcome, Outcome::Rejected);
+  EXPECT_EQ(inv[20].outcome, Outcome::rejected);
   EXPECT_LT(inv[20].measured_utilisation, 0.85);
   EXPECT_EQ(inv[20].periods, kAnswer);
   std::set<std::size_t> not_applied;
   for (std::size_t j = 0; j < inv.size(); ++j)
-    if (inv[j].outcome != Outcome::Applied) not_applied.insert(j);
+    if (inv[j].outcome != Outcome::applied) not_applied.insert(j);
   EXPECT_EQ(not_applied, (std::set<std::size_t>{20, 30}));
 }
 
@@ -117,7 +117,7 @@ TEST_F(Rejection, AReportAnsweredOnlyForAnotherExecutorGoesUnanswered) {
 
   const auto& inv = run.executor.record().invocations;
   ASSERT_EQ(inv.size(), 50u);
-  EXPECT_EQ(inv[30].outcome, Outcome::NoAnswer);
+  EXPECT_EQ(inv[30].outcome, Outcome::no_answer);
   EXPECT_EQ(inv[30].periods, kAnswer);
   ASSERT_TRUE(run.logger.result());
   EXPECT_EQ(run.logger.result()->summary.unanswered_reports, 1u);

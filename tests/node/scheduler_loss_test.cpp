@@ -43,10 +43,10 @@ TEST(SchedulerLoss, ExecutorFallsBackWhenTheSchedulerIsLostAndResumesWhenItRetur
   for (std::size_t j = 0; j < 200; ++j) {
     const auto& inv = rec.invocations[j];
     if (j >= 105 && j < 130) {
-      EXPECT_EQ(inv.outcome, Outcome::NoAnswer) << j;
+      EXPECT_EQ(inv.outcome, Outcome::no_answer) << j;
       EXPECT_EQ(inv.periods, fallback(inv, before, run.sc.scheduler.policy.u_ref)) << j;
     } else {
-      EXPECT_EQ(inv.outcome, Outcome::Applied) << j;
+      EXPECT_EQ(inv.outcome, Outcome::applied) << j;
       EXPECT_EQ(inv.periods, kAnswer) << j;
     }
     before = inv.periods;
@@ -97,7 +97,7 @@ TEST(SchedulerLoss, ExecutorHoldsItsPeriodsWhenASilentSchedulerTimesOutAtLowLoad
   for (std::size_t j = 0; j < 50; ++j) {
     const auto& inv = rec.invocations[j];
     const bool silent = j >= 10 && j < 20;
-    EXPECT_EQ(inv.outcome, silent ? Outcome::NoAnswer : Outcome::Applied) << j;
+    EXPECT_EQ(inv.outcome, silent ? Outcome::no_answer : Outcome::applied) << j;
     if (silent) {
       EXPECT_LT(inv.measured_utilisation, 0.85) << j;
     }
@@ -142,7 +142,7 @@ TEST(SchedulerLossRealtime, ExecutorNodeHoldsThenFallsBackWithNoSchedulerOnAFake
   ASSERT_EQ(rec.invocations.size(), 15u);
   for (std::size_t j = 0; j < 15; ++j) {
     // fallback_after = 5: the first four silent invocations hold, the fifth falls back.
-    EXPECT_EQ(rec.invocations[j].outcome, j < 4 ? Outcome::Held : Outcome::NoAnswer) << j;
+    EXPECT_EQ(rec.invocations[j].outcome, j < 4 ? Outcome::held : Outcome::no_answer) << j;
     EXPECT_EQ(rec.invocations[j].periods, j < 4 ? test::kInitial : kHMax) << j;
   }
   EXPECT_GE(clock.now() - 1'000'000'000, std::int64_t{300'000'000}) << "paced on the fake clock";
@@ -188,10 +188,11 @@ TEST(SchedulerLossRealtime, ExecutorHoldsFallsBackAfterFallbackAfterAndResumesOn
   const auto& inv = ex.record().invocations;
   ASSERT_EQ(inv.size(), 20u);
   const std::vector<Outcome> want{
-      Outcome::Held,     Outcome::Applied,  Outcome::Applied,  Outcome::Applied,  Outcome::Applied,
-      Outcome::Held,     Outcome::Held,     Outcome::NoAnswer, Outcome::NoAnswer, Outcome::NoAnswer,
-      Outcome::NoAnswer, Outcome::NoAnswer, Outcome::Applied,  Outcome::Held,     Outcome::Applied,
-      Outcome::Applied,  Outcome::Applied,  Outcome::Applied,  Outcome::Applied,  Outcome::Applied};
+      Outcome::held,      Outcome::applied,   Outcome::applied,   Outcome::applied,
+      Outcome::applied,   Outcome::held,      Outcome::held,      Outcome::no_answer,
+      Outcome::no_answer, Outcome::no_answer, Outcome::no_answer, Outcome::no_answer,
+      Outcome::applied,   Outcome::held,      Outcome::applied,   Outcome::applied,
+      Outcome::applied,   Outcome::applied,   Outcome::applied,   Outcome::applied};
   std::vector<Outcome> got;
   for (const auto& i : inv) got.push_back(i.outcome);
   EXPECT_EQ(got, want);

@@ -30,13 +30,7 @@ enum class Outcome : std::uint8_t {
   applied,
   no_answer,
   rejected,
-  held,
-  // Transitional spellings for tests/node, which is being renamed by its owner;
-  // remove once nothing spells them (grep 'Outcome::[A-Z]').
-  Applied = applied,
-  NoAnswer = no_answer,
-  Rejected = rejected,
-  Held = held
+  held
 };
 
 /// What a scheduler port found for one report.
