@@ -92,7 +92,11 @@ Cli parse_cli(const std::vector<std::string>& argv) {
         list += (list.empty() ? "" : ", ") + k;
       }
       if (!known)
-        throw UsageError("--dds-vendor: unknown vendor '" + v + "' (available: " + list + ")");
+        throw UsageError(std::string("--dds-vendor: unknown vendor '")
+                             .append(v)
+                             .append("' (available: ")
+                             .append(list)
+                             .append(")"));
       cli.overrides.vendor = v;
     } else if (a == "--out") {
       const std::string v = value();
@@ -108,7 +112,7 @@ Cli parse_cli(const std::vector<std::string>& argv) {
       cli.supervisor.grace = parse_seconds(a, value(), true);
     } else if (a == "--timeout") {
       cli.overrides.timeout = parse_seconds(a, value(), false);
-    } else if (a.rfind("-", 0) == 0 && a != "-") {
+    } else if (a.rfind('-', 0) == 0 && a != "-") {
       throw UsageError("unknown option " + a);
     } else {
       positional.push_back(a);
@@ -151,7 +155,8 @@ void print_dry_run(const launch::Deployment& d,
     std::string line;
     if (!p.env.empty()) {
       line = "env";
-      for (const auto& [k, v] : p.env) line += " " + launch::shell_quote(k + "=" + v);
+      for (const auto& [k, v] : p.env)
+        line.append(" ").append(launch::shell_quote(std::string(k).append("=").append(v)));
     }
     for (const auto& w : launch::command_line(d, p))
       line += (line.empty() ? "" : " ") + launch::shell_quote(w);

@@ -85,7 +85,7 @@ std::string number_text(double v) {
 
 class Parser {
  public:
-  Parser(fs::path base, fs::path bin, const Overrides& o) : bin_(std::move(bin)), over_(o) {
+  Parser(const fs::path& base, fs::path bin, const Overrides& o) : bin_(std::move(bin)), over_(o) {
     d_.deployment_dir = absolute_normal(base);
   }
 
@@ -121,7 +121,10 @@ class Parser {
         if (vars_.count(k) || k == "domain" || k == "scenario" || k == "out")
           key.fail("'" + k + "' is a built-in variable");
         if (run && is_run_parameter(k))
-          key.fail("'" + k + "' is a run parameter: give it once, as run." + k);
+          key.fail(std::string("'")
+                       .append(k)
+                       .append("' is a run parameter: give it once, as run.")
+                       .append(k));
         vars_[k] = subst(value, value.text());
         declared.insert(k);
       }
@@ -129,10 +132,13 @@ class Parser {
     for (const auto& [k, v] : over_.vars) {
       if (run && is_run_parameter(k)) continue;  // read with the run parameters below
       if (!declared.count(k))
-        throw ConfigError(
-            file_, 0, 0, "vars",
-            "--set " + k + ": the deployment declares no variable '" + k +
-                "' under vars:" + (is_run_parameter(k) ? " and has no run: block" : ""));
+        throw ConfigError(file_, 0, 0, "vars",
+                          std::string("--set ")
+                              .append(k)
+                              .append(": the deployment declares no variable '")
+                              .append(k)
+                              .append("' under vars:")
+                              .append(is_run_parameter(k) ? " and has no run: block" : ""));
       vars_[k] = v;
     }
 
@@ -301,7 +307,7 @@ class Parser {
   }
 
   static std::string vendor(const Node& a) {
-    const std::string v = a.text();
+    std::string v = a.text();  // not const: returned by (implicit) move
     for (const auto& k : known_vendors())
       if (k == v) return v;
     a.fail("unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");

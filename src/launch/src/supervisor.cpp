@@ -3,7 +3,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <signal.h>
 #include <sys/ioctl.h>
 #include <sys/prctl.h>
 #include <sys/signalfd.h>
@@ -14,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -224,6 +224,7 @@ class Console {
  private:
   static std::vector<ProcessView> views(const std::vector<Child>& children) {
     std::vector<ProcessView> v;
+    v.reserve(children.size());
     for (const Child& c : children)
       v.push_back({c.spec->name, c.pid, c.spec->vendor, c.state, c.vt, c.has_vt, c.message});
     return v;
@@ -371,7 +372,7 @@ class Supervisor {
       const std::string kv(*e);
       if (!c.spec->env.count(kv.substr(0, kv.find('=')))) env.push_back(kv);
     }
-    for (const auto& [k, v] : c.spec->env) env.push_back(k + "=" + v);
+    for (const auto& [k, v] : c.spec->env) env.push_back(std::string(k).append("=").append(v));
     std::vector<char*> argv, envp;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
