@@ -47,7 +47,7 @@ LookupTable parse_table(std::istream& in, const std::string& origin) {
       int q = 0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), q);
       if (ec != std::errc{} || ptr != cell.data() + cell.size())
-        throw TableError(where + "'" + cell + "' is not an integer");
+        throw TableError(std::string(where).append("'").append(cell).append("' is not an integer"));
       if (q < -kOutputLevels || q > kOutputLevels)
         throw TableError(where + "entry " + std::to_string(q) + " outside -7..7");
       if (col >= kTableSize)

@@ -8,12 +8,12 @@
 namespace fbsched::sched {
 
 SchedulerHost::SchedulerHost(const PolicyRegistry& registry, PolicySpec spec)
-    : registry_(registry), spec_(std::move(spec)) {
-  // Fails here, not at the first report, on an unknown policy or a bad table.
-  spare_ = registry_.create(spec_);
-  needs_truth_ = spare_->needs_truth();
-  invoked_ = spare_->invoked();
-}
+    : registry_(registry),
+      spec_(std::move(spec)),
+      // Fails here, not at the first report, on an unknown policy or a bad table.
+      spare_(registry_.create(spec_)),
+      needs_truth_(spare_->needs_truth()),
+      invoked_(spare_->invoked()) {}
 
 SchedulerHost::PerExecutor& SchedulerHost::executor(std::uint32_t id) {
   auto& x = executors_[id];

@@ -25,7 +25,7 @@ RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord
   r.scenario = sc;
   for (const auto& l : sc.loops) r.loop_names.push_back(l.name);
   for (const auto& t : sc.tasks) r.task_names.push_back(t.name);
-  if (fs_task) r.task_names.push_back("FS");
+  if (fs_task) r.task_names.emplace_back("FS");
   for (std::size_t i : sc.control_tasks()) r.control_names.push_back(sc.tasks[i].name);
 
   std::size_t n = std::numeric_limits<std::size_t>::max();
