@@ -72,7 +72,7 @@ transport::Participant make_participant(const Args& a, const std::string& name) 
   std::vector<std::string> targs;
   for (const char* k : {"--dds-vendor", "--dds-domain", "--qos-file"})
     if (auto v = a.get(k)) {
-      targs.push_back(k);
+      targs.emplace_back(k);
       targs.push_back(*v);
     }
   const auto t = transport::extract_transport_args(targs);

@@ -2,6 +2,7 @@
 #include "fbsched/nodes/composed.hpp"
 
 #include <atomic>
+#include <utility>
 
 #include "fbsched/nodes/executor.hpp"
 #include "fbsched/nodes/logger.hpp"
@@ -24,7 +25,7 @@ ComposedResult run_composed(const config::Scenario& sc, const sched::PolicyRegis
   PlantNode plant(sc, {});
   SchedulerNode scheduler(sc, registry, {});
   LoggerOptions lo;
-  lo.out = options.out;
+  lo.out = std::move(options.out);
   LoggerNode logger(sc, fs, lo);
   ExecutorOptions eo;
   eo.log_jobs = options.log_jobs;

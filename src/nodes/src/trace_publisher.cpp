@@ -41,8 +41,9 @@ void TracePublisher::finish(const sim::Executor& ex, const config::Scenario& sc,
   windows_.push(wire::totals_msg(
       id_, rec, sc, static_cast<double>(ex.kernel().busy()) / static_cast<double>(ex.end())));
   // Everything the logger counts must be out before the end announces the counts.
-  for (auto st : {invocations_.flush(std::chrono::seconds(10)),
-                  windows_.flush(std::chrono::seconds(10)), jobs_.flush(std::chrono::seconds(10))})
+  for (const auto& st :
+       {invocations_.flush(std::chrono::seconds(10)), windows_.flush(std::chrono::seconds(10)),
+        jobs_.flush(std::chrono::seconds(10))})
     if (!st) throw node::NodeError("publishing the run's traces: " + st.message());
   wire::set_counts(end, rec);
 }
