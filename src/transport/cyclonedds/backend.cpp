@@ -251,8 +251,8 @@ class CycloneWriter final : public detail::WriterImpl {
       : type_(spec.type),
         ops_(type_ops(spec.type)),
         state_(spec.state),
-        wire_(ops_.descriptor->m_size) {
-    topic_ = make_topic(participant, spec);
+        wire_(ops_.descriptor->m_size),
+        topic_(make_topic(participant, spec)) {
     auto qos = make_qos(spec.qos, true);
     auto listener = writer_listener(state_.get());
     writer_ = dds_create_writer(participant, topic_, qos.get(), listener.get());
@@ -306,8 +306,10 @@ class CycloneWriter final : public detail::WriterImpl {
 class CycloneReader final : public detail::ReaderImpl {
  public:
   CycloneReader(dds_entity_t participant, const detail::EndpointSpec& spec)
-      : type_(spec.type), ops_(type_ops(spec.type)), state_(spec.state) {
-    topic_ = make_topic(participant, spec);
+      : type_(spec.type),
+        ops_(type_ops(spec.type)),
+        state_(spec.state),
+        topic_(make_topic(participant, spec)) {
     auto qos = make_qos(spec.qos, false);
     auto listener = reader_listener(state_.get());
     reader_ = dds_create_reader(participant, topic_, qos.get(), listener.get());

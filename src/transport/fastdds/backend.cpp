@@ -396,8 +396,11 @@ class FastParticipant final : public detail::ParticipantImpl {
 };
 
 FastWriter::FastWriter(FastParticipant& participant, const detail::EndpointSpec& spec)
-    : participant_(participant), type_(spec.type), ops_(type_ops(spec.type)), state_(spec.state) {
-  topic_ = participant_.acquire_topic(spec);
+    : participant_(participant),
+      type_(spec.type),
+      ops_(type_ops(spec.type)),
+      state_(spec.state),
+      topic_(participant_.acquire_topic(spec)) {
   dds::DataWriterQos qos = participant_.publisher()->get_default_datawriter_qos();
   apply_common(spec.qos, qos);
   qos.ownership_strength().value = static_cast<std::uint32_t>(spec.qos.ownership_strength);
@@ -424,8 +427,11 @@ FastWriter::~FastWriter() {
 }
 
 FastReader::FastReader(FastParticipant& participant, const detail::EndpointSpec& spec)
-    : participant_(participant), type_(spec.type), ops_(type_ops(spec.type)), state_(spec.state) {
-  topic_ = participant_.acquire_topic(spec);
+    : participant_(participant),
+      type_(spec.type),
+      ops_(type_ops(spec.type)),
+      state_(spec.state),
+      topic_(participant_.acquire_topic(spec)) {
   dds::DataReaderQos qos = participant_.subscriber()->get_default_datareader_qos();
   apply_common(spec.qos, qos);
   reader_ = participant_.subscriber()->create_datareader(topic_, qos, this, dds::StatusMask::all());

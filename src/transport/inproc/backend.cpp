@@ -13,10 +13,9 @@
 //   to readers that match later;
 // - matched/unmatched events fire when endpoints of one topic appear or go;
 //   data-available callbacks run on the writer's thread, after the lock is released.
-#include <time.h>
-
 #include <algorithm>
 #include <array>
+#include <ctime>
 #include <deque>
 #include <fbsched/transport/backend.hpp>
 #include <iterator>
@@ -289,9 +288,9 @@ class InprocWriter final : public WriterImpl {
 
 class InprocReader final : public ReaderImpl {
  public:
-  InprocReader(std::shared_ptr<Bus> bus, const EndpointSpec& spec) : bus_(std::move(bus)) {
+  InprocReader(std::shared_ptr<Bus> bus, const EndpointSpec& spec)
+      : bus_(std::move(bus)), ops_(spec.ops) {
     end_.set(spec);
-    ops_ = spec.ops;
     end_.ops = spec.ops;
     Pending events;
     bool replayed = false;

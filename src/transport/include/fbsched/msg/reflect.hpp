@@ -72,7 +72,9 @@ FBSCHED_MSG_ENUMS(FBSCHED_MSG_REFLECT_ENUM)
 #undef FBSCHED_MSG_REFLECT_ENUM
 #undef FBSCHED_MSG_REFLECT_ENUMERATOR
 
-#define FBSCHED_MSG_REFLECT_COUNT(role, type, name, bound, init) +1
+// Expands to `0 +1 +1 ...`; parentheses would turn it into a call `0 (+1)(+1)`.
+#define FBSCHED_MSG_REFLECT_COUNT(role, type, name, bound, init) \
+  +1  // NOLINT(bugprone-macro-parentheses)
 #define FBSCHED_MSG_REFLECT_CHECK(role, type, name, bound, init) \
   static_assert(is_bounded_v<type> == ((bound) != 0),            \
                 "message_table.hpp: a string or sequence needs a bound, nothing else has one");
