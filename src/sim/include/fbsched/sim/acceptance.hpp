@@ -26,12 +26,7 @@ struct AcceptanceSettings {
 /// instead; every candidate was refused (fallback too); or (real time only)
 /// no new command came since the last invocation, so the periods stay.
 /// Invocation::outcome, and CommandAcceptance::resolve()'s result.
-enum class Outcome : std::uint8_t {
-  applied,
-  no_answer,
-  rejected,
-  held
-};
+enum class Outcome : std::uint8_t { applied, no_answer, rejected, held };
 
 /// What a scheduler port found for one report.
 struct Answer {
