@@ -38,10 +38,7 @@ const std::vector<std::string> kTransportOptions{"--dds-vendor", "--dds-domain",
 
 config::Scenario RunOptions::load(const std::filesystem::path& file) const {
   config::Scenario sc = config::load_scenario(file.empty() ? scenario : file);
-  if (policy) sc.scheduler.policy.name = *policy;
-  if (noise) sc.utilisation_noise = *noise;
-  if (seed) sc.seed = *seed;
-  if (duration) sc.duration = *duration;
+  config::apply(sc, overrides);
   return sc;
 }
 
@@ -61,10 +58,10 @@ RunOptions run_options(const Args& a) {
   const auto s = a.get("--scenario");
   if (!s) throw UsageError("--scenario is required");
   o.scenario = *s;
-  o.policy = a.get("--policy");
-  o.noise = a.number("--noise", 0.0, 1.0);
-  o.seed = a.uint("--seed");
-  o.duration = a.number("--duration", 1e-3, 1e6);
+  o.overrides.policy = a.get("--policy");
+  o.overrides.noise = a.number("--noise", 0.0, 1.0);
+  o.overrides.seed = a.uint("--seed");
+  o.overrides.duration = a.number("--duration", 1e-3, 1e6);
   return o;
 }
 

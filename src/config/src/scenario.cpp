@@ -364,6 +364,13 @@ Scenario parse_scenario(const std::string& yaml, const std::string& name,
   return Parser(base_dir).scenario(parse_yaml(yaml, name));
 }
 
+void apply(Scenario& sc, const RunOverrides& o) {
+  if (o.policy) sc.scheduler.policy.name = *o.policy;
+  if (o.noise) sc.utilisation_noise = *o.noise;
+  if (o.seed) sc.seed = *o.seed;
+  if (o.duration) sc.duration = *o.duration;
+}
+
 Scenario load_scenario(const std::filesystem::path& file) {
   Scenario sc = Parser(file.parent_path()).scenario(load_yaml(file, "scenario file"));
   sc.source = file;

@@ -388,17 +388,12 @@ std::optional<config::Scenario> load_run_scenario(const Deployment& d) {
   if (!d.run) return sc;
   // The same overrides every component applies to the same file.
   const RunParameters& r = *d.run;
-  if (r.policy) sc.scheduler.policy.name = *r.policy;
-  if (r.noise) sc.utilisation_noise = *r.noise;
-  if (r.seed) sc.seed = *r.seed;
-  if (r.duration) {
-    if (*r.duration < sc.sample_period)
-      throw ConfigError(d.source.string(), 0, 0, "run.duration",
-                        number_text(*r.duration) +
-                            " s is shorter than the scenario's metrics.sample_period (" +
-                            number_text(sc.sample_period) + " s)");
-    sc.duration = *r.duration;
-  }
+  if (r.duration && *r.duration < sc.sample_period)
+    throw ConfigError(d.source.string(), 0, 0, "run.duration",
+                      number_text(*r.duration) +
+                          " s is shorter than the scenario's metrics.sample_period (" +
+                          number_text(sc.sample_period) + " s)");
+  config::apply(sc, r);
   return sc;
 }
 

@@ -28,10 +28,7 @@ namespace fbsched::component {
 /// is given the same ones, so the plant, executor, scheduler and logger agree.
 struct RunOptions {
   std::filesystem::path scenario;
-  std::optional<std::string> policy;
-  std::optional<double> noise;
-  std::optional<std::uint64_t> seed;
-  std::optional<double> duration;
+  config::RunOverrides overrides;
   /// Scenario `file` (default: `scenario`) with the overrides applied. Throws config::ConfigError.
   [[nodiscard]] config::Scenario load(const std::filesystem::path& file = {}) const;
 };

@@ -92,6 +92,18 @@ struct Scenario {
   [[nodiscard]] std::unique_ptr<core::Trajectory> make_target() const;
 };
 
+/// The run parameters that a command line or a deployment's `run:` block
+/// override, the same for every component of a run.
+struct RunOverrides {
+  std::optional<std::string> policy;  ///< scheduler.policy
+  std::optional<double> noise;        ///< the utilisation noise r
+  std::optional<std::uint64_t> seed;  ///< the scenario seed
+  std::optional<double> duration;     ///< the run length [s]
+};
+/// Applies the overrides that are set. The one place that does, so the
+/// launcher and every component compute the same scenario.
+void apply(Scenario& sc, const RunOverrides& o);
+
 /// Reads and validates a scenario file. Relative paths inside it (fuzzy
 /// table, design) are resolved against the file's directory. Throws
 /// ConfigError naming the file, line and key.

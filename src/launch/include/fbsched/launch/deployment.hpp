@@ -59,16 +59,8 @@ struct ProcessSpec {
 /// The `run:` block: the scenario (Deployment::scenario) and the overrides of
 /// its numbers, named once for the whole deployment (or by --set NAME=VALUE).
 /// Every process with `run_args` is given the same ones (see command_line()).
-struct RunParameters {
-  /// `policy:`, overrides the scenario's scheduler.policy.
-  std::optional<std::string> policy;
-  /// `noise:`, the utilisation noise r in [0, 1].
-  std::optional<double> noise;
-  /// `seed:`, >= 0.
-  std::optional<std::uint64_t> seed;
-  /// `duration:`, run length [s] in [0.001, 1e6].
-  std::optional<double> duration;
-};
+/// `run:` keys policy, noise (in [0, 1]), seed (>= 0) and duration (in [0.001, 1e6] s).
+using RunParameters = config::RunOverrides;
 
 struct Deployment {
   /// `name:`, or the file's stem.
