@@ -48,19 +48,14 @@ void PlantNode::publish_grid(bool all, bool must) {
     host_->grid_blocks(msg::kMaxTrace, all, blocks_);
   } else if (sim_) {
     for (std::size_t l = 0; l < sim_->loops(); ++l) {
-      const auto& rec = sim_->recorded(l);
-      while (published_[l] < rec.size() && (all || rec.size() - published_[l] >= msg::kMaxTrace)) {
-        const std::size_t n = std::min(msg::kMaxTrace, rec.size() - published_[l]);
-        sim::GridBlock b{start_->executor_id,
-                         static_cast<std::uint32_t>(l),
-                         published_[l],
-                         sim_->grid_period(),
-                         {}};
-        b.values.assign(rec.begin() + static_cast<std::ptrdiff_t>(published_[l]),
-                        rec.begin() + static_cast<std::ptrdiff_t>(published_[l] + n));
-        if (auto st = trace_->write(wire::to_msg(b)); !st) return;
-        published_[l] += n;
-      }
+      sim::cut_grid_blocks(*sim_, start_->executor_id, l, msg::kMaxTrace, all, published_[l],
+                           blocks_);
+      for (const auto& b : blocks_)
+        if (auto st = trace_->write(wire::to_msg(b)); !st) {
+          published_[l] = b.first;  // this block and the rest go again at the next tick
+          return;
+        }
+      blocks_.clear();
     }
     return;
   }

@@ -100,20 +100,25 @@ bool PlantHost::all_ended() const {
                                             [](const auto& kv) { return kv.second.ended; });
 }
 
+void cut_grid_blocks(const PlantSim& sim, std::uint32_t executor_id, std::size_t loop,
+                     std::size_t block, bool all, std::size_t& published,
+                     std::vector<GridBlock>& out) {
+  if (block == 0) throw std::invalid_argument("plant: grid blocks of 0 points");
+  const auto& rec = sim.recorded(loop);
+  while (published < rec.size() && (all || rec.size() - published >= block)) {
+    const std::size_t n = std::min(block, rec.size() - published);
+    out.push_back({executor_id, static_cast<std::uint32_t>(loop), published, sim.grid_period(),
+                   std::vector<double>(rec.begin() + static_cast<std::ptrdiff_t>(published),
+                                       rec.begin() + static_cast<std::ptrdiff_t>(published + n))});
+    published += n;
+  }
+}
+
 void PlantHost::grid_blocks(std::size_t block, bool all, std::vector<GridBlock>& out) {
   if (block == 0) throw std::invalid_argument("plant: grid blocks of 0 points");
   for (auto& [e, in] : instances_)
-    for (std::size_t l = 0; l < loops_; ++l) {
-      const auto& rec = in.sim->recorded(l);
-      auto& done = in.published[l];
-      while (done < rec.size() && (all || in.ended || rec.size() - done >= block)) {
-        const std::size_t n = std::min(block, rec.size() - done);
-        out.push_back({e, static_cast<std::uint32_t>(l), done, in.sim->grid_period(),
-                       std::vector<double>(rec.begin() + static_cast<std::ptrdiff_t>(done),
-                                           rec.begin() + static_cast<std::ptrdiff_t>(done + n))});
-        done += n;
-      }
-    }
+    for (std::size_t l = 0; l < loops_; ++l)
+      cut_grid_blocks(*in.sim, e, l, block, all || in.ended, in.published[l], out);
 }
 
 std::vector<std::size_t> PlantHost::published(std::uint32_t executor_id) const {

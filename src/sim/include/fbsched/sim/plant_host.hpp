@@ -52,6 +52,13 @@ struct GridBlock {
   std::vector<double> values;
 };
 
+/// Cuts loop `loop`'s grid record from `published` on into blocks of at most
+/// `block` points (full blocks only, or everything left when `all`), and
+/// advances `published` past them. PlantHost and the real-time plant share it.
+void cut_grid_blocks(const PlantSim& sim, std::uint32_t executor_id, std::size_t loop,
+                     std::size_t block, bool all, std::size_t& published,
+                     std::vector<GridBlock>& out);
+
 class PlantHost {
  public:
   explicit PlantHost(const config::Scenario& sc);
