@@ -11,6 +11,9 @@ packages=(
   python3 python3-matplotlib python3-numpy
   iproute2 strace procps
   clang-format clang-tidy
+  libcli11-dev nlohmann-json3-dev
+  pybind11-dev python3-dev python3-jsonschema
+  clang libclang-rt-14-dev
 )
 if [ "$(id -u)" -ne 0 ]; then
   echo "install-deps.sh: must run as root (apt-get install)" >&2
