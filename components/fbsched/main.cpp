@@ -23,6 +23,7 @@
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/sim/sweep.hpp"
+#include "fbsched/sim/sweep_stats.hpp"
 #include "fbsched/version.hpp"
 #include "fuzzy_table.hpp"
 
@@ -34,6 +35,7 @@ constexpr const char* kUsage = R"(usage:
   fbsched simulate SCENARIO [--policy NAME] [--noise R] [--seed N] [--out DIR] [--no-jobs] [--quiet]
                             [--composed]
   fbsched sweep SCENARIO [--policies a,b,...] [--noise r1,r2,...] [--seeds N] [--jobs J] [--out DIR]
+                         [--threshold MM] [--stats FILE]
   fbsched fuzzy-table DESIGN [--out FILE]
   fbsched policies
 )";
@@ -105,7 +107,8 @@ int cmd_simulate(const std::vector<std::string>& argv) {
 }
 
 int cmd_sweep(const std::vector<std::string>& argv) {
-  const Args a(argv, {"--policies", "--noise", "--seeds", "--jobs", "--out"}, {});
+  const Args a(
+      argv, {"--policies", "--noise", "--seeds", "--jobs", "--out", "--threshold", "--stats"}, {});
   if (a.positional().size() != 1) throw UsageError("sweep needs exactly one SCENARIO");
   const Scenario base = fbsched::config::load_scenario(a.positional()[0]);
   const auto reg = fbsched::component::policy_registry();
@@ -127,6 +130,9 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   const unsigned jobs = a.get("--jobs")
                             ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
                             : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  // Runs whose mean tracking error is above this [mm] are counted.
+  std::optional<double> threshold;
+  if (auto t = a.get("--threshold")) threshold = parse_double("--threshold", *t, 0.0, 1e6) * 1e-3;
 
   const bool tty = ::isatty(2) != 0;
   const auto progress = [tty](std::size_t d, std::size_t total) {
@@ -146,7 +152,11 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   }
   if (tty) std::fprintf(stderr, "\n");
   fbsched::report::print_sweep(std::cout, base.name, seeds, rows);
+  const auto stats = fbsched::sim::sweep_stats(rows, base.scheduler.policy.u_ref, threshold);
+  std::cout << "\n";
+  fbsched::sim::print_tails(std::cout, stats, threshold);
   if (auto out = a.get("--out")) fbsched::report::write_sweep_csv(*out, rows);
+  if (auto file = a.get("--stats")) fbsched::sim::write_stats_csv(*file, stats, threshold);
   return 0;
 }
 

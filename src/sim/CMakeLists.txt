@@ -7,7 +7,8 @@ add_library(fbsched_sim
   src/acceptance.cpp
   src/plant_host.cpp
   src/trace.cpp
-  src/sweep.cpp)
+  src/sweep.cpp
+  src/sweep_stats.cpp)
 add_library(fbsched::sim ALIAS fbsched_sim)
 target_include_directories(fbsched_sim PUBLIC include)
 target_link_libraries(fbsched_sim PUBLIC fbsched::config fbsched::core fbsched::kernel fbsched::sched

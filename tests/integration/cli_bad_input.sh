@@ -58,5 +58,7 @@ check bad-noise "--noise: 'abc' is not a number" simulate "$paper" --noise abc -
 
 check sweep-unknown-policy "--policies: unknown policy 'x'" sweep "$paper" --policies ideal,x --seeds 1
 
+check sweep-bad-threshold "--threshold: -1 is outside" sweep "$paper" --policies ideal --seeds 1 --threshold -1
+
 [ ! -e "$tmp/o" ] || { echo "FAIL: a rejected run wrote outputs"; fail=1; }
 exit $fail

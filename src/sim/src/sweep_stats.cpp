@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "fbsched/sim/sweep_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+namespace fbsched::sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Ascending, NaN above everything (a strict weak order, unlike operator<).
+bool before(double a, double b) {
+  if (std::isnan(a)) return false;
+  if (std::isnan(b)) return true;
+  return a < b;
+}
+
+// Quantile of sorted values.
+double sorted_quantile(const std::vector<double>& x, double q) {
+  if (x.empty()) return kNaN;
+  const double h = q * static_cast<double>(x.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const double frac = h - static_cast<double>(lo);
+  if (lo + 1 >= x.size() || frac == 0.0) return x[lo];
+  const double a = x[lo], b = x[lo + 1];
+  if (std::isnan(a) || std::isnan(b)) return kNaN;
+  if (!std::isfinite(a) || !std::isfinite(b)) return a == b ? a : (std::isinf(b) ? b : a);
+  return a + frac * (b - a);
+}
+
+// A number for a table: "-" for NaN, "inf" for infinity (never as digits).
+std::string fmt(const char* f, double v) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// A number for the CSV, exact enough to recompute from.
+std::string csv(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+double quantile(std::vector<double> values, double q) {
+  if (!(q >= 0.0 && q <= 1.0)) throw std::invalid_argument("quantile: q must be in [0, 1]");
+  std::sort(values.begin(), values.end(), before);
+  return sorted_quantile(values, q);
+}
+
+Tail tail(const std::vector<double>& values, std::optional<double> threshold) {
+  Tail t;
+  t.n = values.size();
+  if (values.empty()) {
+    t.mean = t.sd = t.median = t.p95 = t.p99 = t.max = kNaN;
+    return t;
+  }
+  std::vector<double> x = values;
+  std::sort(x.begin(), x.end(), before);
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  t.mean = sum / static_cast<double>(t.n);
+  if (t.n > 1) {
+    double ss = 0.0;
+    for (double v : values) ss += (v - t.mean) * (v - t.mean);
+    t.sd = std::sqrt(ss / static_cast<double>(t.n - 1));
+  } else {
+    t.sd = kNaN;
+  }
+  t.median = sorted_quantile(x, 0.5);
+  t.p95 = sorted_quantile(x, 0.95);
+  t.p99 = sorted_quantile(x, 0.99);
+  t.max = x.back();
+  if (threshold)
+    t.above = static_cast<std::size_t>(std::count_if(
+        values.begin(), values.end(), [&](double v) { return std::isnan(v) || v > *threshold; }));
+  return t;
+}
+
+std::vector<CellStats> sweep_stats(const std::vector<SweepRow>& rows, double u_ref,
+                                   std::optional<double> threshold) {
+  std::vector<CellStats> cells;
+  cells.reserve(rows.size());
+  for (const auto& row : rows) {
+    CellStats c;
+    c.policy = row.policy;
+    c.noise = row.noise;
+    std::vector<double> errors;
+    errors.reserve(row.runs.size());
+    for (const auto& run : row.runs) errors.push_back(run.mean_error);
+    c.error = tail(errors, threshold);
+    if (!row.runs.empty())
+      for (const auto& t : row.runs.front().tasks) c.task_names.push_back(t.name);
+    const std::size_t ntasks = c.task_names.size();
+    c.misses_mean.assign(ntasks, 0.0);
+    c.misses_max.assign(ntasks, 0.0);
+    std::vector<double> u_mean_per_second;
+    for (const auto& run : row.runs) {
+      if (run.tasks.size() != ntasks)
+        throw std::logic_error("sweep_stats: runs of one cell have different tasks");
+      for (std::size_t k = 0; k < ntasks; ++k) {
+        const auto m = static_cast<double>(run.tasks[k].deadline_misses);
+        c.misses_mean[k] += m;
+        c.misses_max[k] = std::max(c.misses_max[k], m);
+      }
+      const auto& u = run.actual_utilisation_per_second;
+      double dev = 0.0;
+      for (std::size_t s = 0; s < u.size(); ++s) {
+        dev += std::fabs(u[s] - u_ref);
+        if (s >= 1) c.u_worst_after_1s = std::max(c.u_worst_after_1s, std::fabs(u[s] - u_ref));
+        if (u_mean_per_second.size() <= s) u_mean_per_second.resize(s + 1, 0.0);
+        u_mean_per_second[s] += u[s];
+      }
+      c.u_error += u.empty() ? kNaN : dev / static_cast<double>(u.size());
+    }
+    const auto n = static_cast<double>(row.runs.size());
+    if (row.runs.empty()) {
+      c.u_error = c.u_worst_after_1s = c.u_worst_mean_after_1s = kNaN;
+      for (std::size_t k = 0; k < ntasks; ++k) c.misses_mean[k] = kNaN;
+    } else {
+      for (std::size_t k = 0; k < ntasks; ++k) c.misses_mean[k] /= n;
+      c.u_error /= n;
+      for (std::size_t s = 1; s < u_mean_per_second.size(); ++s)
+        c.u_worst_mean_after_1s =
+            std::max(c.u_worst_mean_after_1s, std::fabs(u_mean_per_second[s] / n - u_ref));
+    }
+    cells.push_back(std::move(c));
+  }
+  return cells;
+}
+
+void print_tails(std::ostream& os, const std::vector<CellStats>& cells,
+                 std::optional<double> threshold) {
+  os << "tail of the mean tracking error over seeds [mm] (quantiles interpolated, type 7)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s  %-4s  %6s  %10s  %10s  %10s  %10s  %10s  %10s", "policy",
+                "r", "runs", "mean", "sd", "median", "p95", "p99", "max");
+  os << line;
+  if (threshold) os << "  > " << fmt("%g", *threshold * 1e3) << " mm";
+  os << "\n";
+  for (const auto& c : cells) {
+    const auto& e = c.error;
+    std::snprintf(line, sizeof line, "%-10s  %-4s  %6zu  %10s  %10s  %10s  %10s  %10s  %10s",
+                  c.policy.c_str(),
+                  c.policy == "open" || c.policy == "ideal" ? "-" : fmt("%.2f", c.noise).c_str(),
+                  e.n, fmt("%.4f", e.mean * 1e3).c_str(), fmt("%.4f", e.sd * 1e3).c_str(),
+                  fmt("%.4f", e.median * 1e3).c_str(), fmt("%.4f", e.p95 * 1e3).c_str(),
+                  fmt("%.4f", e.p99 * 1e3).c_str(), fmt("%.4f", e.max * 1e3).c_str());
+    os << line;
+    if (threshold) os << "  " << e.above;
+    os << "\n";
+  }
+}
+
+void write_stats_csv(const std::filesystem::path& file, const std::vector<CellStats>& cells,
+                     std::optional<double> threshold) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  out << "policy,noise,runs,error_mean,error_sd,error_median,error_p95,error_p99,error_max,"
+         "runs_above,threshold";
+  const std::vector<std::string> no_tasks;
+  const auto& names = cells.empty() ? no_tasks : cells.front().task_names;
+  for (const auto& t : names) out << ",misses_mean_" << t;
+  for (const auto& t : names) out << ",misses_max_" << t;
+  out << ",u_error,u_worst_after_1s,u_worst_mean_after_1s\n";
+  for (const auto& c : cells) {
+    if (c.task_names != names)
+      throw std::logic_error("write_stats_csv: cells have different tasks");
+    const auto& e = c.error;
+    out << c.policy << "," << csv(c.noise) << "," << e.n << "," << csv(e.mean) << "," << csv(e.sd)
+        << "," << csv(e.median) << "," << csv(e.p95) << "," << csv(e.p99) << "," << csv(e.max)
+        << "," << e.above << "," << (threshold ? csv(*threshold) : "");
+    for (double m : c.misses_mean) out << "," << csv(m);
+    for (double m : c.misses_max) out << "," << csv(m);
+    out << "," << csv(c.u_error) << "," << csv(c.u_worst_after_1s) << ","
+        << csv(c.u_worst_mean_after_1s) << "\n";
+  }
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
+
+}  // namespace fbsched::sim
