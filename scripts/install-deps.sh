@@ -8,7 +8,7 @@ packages=(
   libfuzzylite-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   cyclonedds-dev cyclonedds-tools
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 strace procps
   clang-format clang-tidy
   libcli11-dev nlohmann-json3-dev

@@ -4,6 +4,12 @@ add_test(NAME cli.bad_input
 set_tests_properties(cli.bad_input PROPERTIES
   ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS integration TIMEOUT 120)
 
+# scripts/compare-policies.sh (issue 15) on a tiny configuration: its machinery, not its figures.
+add_test(NAME scripts.compare_policies
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_policies.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.compare_policies PROPERTIES
+  ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS "integration;script" TIMEOUT 300)
+
 # ---- Composition (issue 9): the nodes in one process over the in-process transport ----
 foreach(case "ffs;0.1" "ideal;0" "open;0")
   list(GET case 0 policy)
