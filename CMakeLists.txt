@@ -48,6 +48,9 @@ endforeach()
 # cmake --install, the fbsched CMake package and fbsched.pc.
 include(cmake/FbschedInstall.cmake)
 
+# cpack -G DEB: the fbsched and fbsched-dev Debian packages.
+include(cmake/FbschedPackage.cmake)
+
 if(FBSCHED_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

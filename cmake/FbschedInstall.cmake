@@ -129,6 +129,9 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/deploy/" DESTINATION ${FBSCHED_INSTALL_
         COMPONENT runtime)
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/docs/" DESTINATION ${CMAKE_INSTALL_DOCDIR}
         COMPONENT runtime)
+# The plotting scripts (Debian's /usr/bin/python3 with numpy and matplotlib).
+install(PROGRAMS "${PROJECT_SOURCE_DIR}/tools/plot.py" "${PROJECT_SOURCE_DIR}/tools/plot_fuzzy.py"
+        DESTINATION ${FBSCHED_INSTALL_DATADIR}/tools COMPONENT runtime)
 foreach(f README.md LICENSE CHANGELOG.md)
   if(EXISTS "${PROJECT_SOURCE_DIR}/${f}")
     install(FILES "${PROJECT_SOURCE_DIR}/${f}" DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)

@@ -14,6 +14,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   pybind11-dev python3-dev python3-jsonschema
   clang libclang-rt-14-dev
+  dpkg-dev debootstrap
 )
 if [ "$(id -u)" -ne 0 ]; then
   echo "install-deps.sh: must run as root (apt-get install)" >&2

@@ -22,3 +22,10 @@ endforeach()
 add_test(NAME install.version
   COMMAND ${FBSCHED_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/version_test.sh ${PROJECT_VERSION} ${_files})
 set_tests_properties(install.version PROPERTIES LABELS install TIMEOUT 30)
+
+# cpack -G DEB, then apt-get install of the package in a Debian minbase chroot and
+# fbsched simulate / fbsched-launch there (deb_test.sh). Label deb: root only (else
+# skipped, exit 77); the first run on a machine debootstraps (cached afterwards).
+add_test(NAME install.deb
+  COMMAND ${FBSCHED_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+set_tests_properties(install.deb PROPERTIES LABELS "install;deb" TIMEOUT 900 SKIP_RETURN_CODE 77)
