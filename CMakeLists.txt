@@ -38,12 +38,7 @@ add_subdirectory(src)
 add_subdirectory(components)
 
 fbsched_write_version_header()
-# Every executable answers --version.
-foreach(_t fbsched_component fbsched fbsched-launch fbsched-fuzzy-table)
-  if(TARGET ${_t})
-    target_link_libraries(${_t} PRIVATE fbsched::version)
-  endif()
-endforeach()
+# Every executable answers --version through fbsched::cli (components/common).
 
 # cmake --install, the fbsched CMake package and fbsched.pc.
 include(cmake/FbschedInstall.cmake)

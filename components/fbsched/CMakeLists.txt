@@ -1,4 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
-add_executable(fbsched main.cpp fuzzy_table.cpp)
-target_link_libraries(fbsched PRIVATE fbsched::component_args fbsched::report fbsched::sim fbsched::config
-  fbsched::sched fbsched::fuzzy fbsched::warnings)
+# fuzzy-table's command line, shared by `fbsched fuzzy-table` and fbsched-fuzzy-table.
+add_library(fbsched_fuzzy_table_cli fuzzy_table.cpp)
+add_library(fbsched::fuzzy_table_cli ALIAS fbsched_fuzzy_table_cli)
+target_include_directories(fbsched_fuzzy_table_cli PUBLIC include)
+target_link_libraries(fbsched_fuzzy_table_cli PUBLIC fbsched::cli PRIVATE fbsched::fuzzy
+  fbsched::warnings)
+
+add_executable(fbsched main.cpp)
+target_link_libraries(fbsched PRIVATE fbsched::cli fbsched::fuzzy_table_cli fbsched::nodes
+  fbsched::report fbsched::sim fbsched::config fbsched::sched fbsched::fuzzy fbsched::warnings)

@@ -14,47 +14,24 @@
 #include <thread>
 #include <vector>
 
-#include "fbsched/component/args.hpp"
-#include "fbsched/component/policies.hpp"
+#include "fbsched/cli/fuzzy_table.hpp"
+#include "fbsched/component/cli.hpp"
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/nodes/composed.hpp"
+#include "fbsched/nodes/policies.hpp"
 #include "fbsched/report/outputs.hpp"
 #include "fbsched/report/table.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/sim/sweep.hpp"
 #include "fbsched/sim/sweep_stats.hpp"
-#include "fbsched/version.hpp"
-#include "fuzzy_table.hpp"
 
 namespace {
 
 using fbsched::config::Scenario;
 
-constexpr const char* kUsage = R"(usage:
-  fbsched simulate SCENARIO [--policy NAME] [--noise R] [--seed N] [--out DIR] [--no-jobs] [--quiet]
-                            [--composed]
-  fbsched sweep SCENARIO [--policies a,b,...] [--noise r1,r2,...] [--seeds N] [--jobs J] [--out DIR]
-                         [--threshold MM] [--stats FILE]
-  fbsched fuzzy-table DESIGN [--out FILE]
-  fbsched policies
-)";
-
-using fbsched::component::Args;
+using fbsched::component::Cli;
 using fbsched::component::UsageError;
-
-double parse_double(const std::string& opt, const std::string& s, double lo, double hi) {
-  return fbsched::component::parse_number(opt, s, lo, hi);
-}
-
-std::uint64_t parse_uint(const std::string& opt, const std::string& s) {
-  const Args a({opt, s}, {opt}, {});
-  return *a.uint(opt);
-}
-
-std::vector<std::string> split(const std::string& s) {
-  return fbsched::component::split_list(s);
-}
 
 // An unknown policy named in the scenario file is reported at its line.
 void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg,
@@ -71,16 +48,25 @@ void check_policy(const Scenario& sc, const fbsched::sched::PolicyRegistry& reg,
                                      "unknown policy '" + name + "' (known: " + known + ")");
 }
 
-int cmd_simulate(const std::vector<std::string>& argv) {
-  const Args a(argv, {"--policy", "--noise", "--seed", "--out"},
-               {"--no-jobs", "--quiet", "--composed"});
-  if (a.positional().size() != 1) throw UsageError("simulate needs exactly one SCENARIO");
-  Scenario sc = fbsched::config::load_scenario(a.positional()[0]);
-  const auto reg = fbsched::component::policy_registry();
+void add_simulate(Cli& c) {
+  c.positional("SCENARIO", "scenario file (YAML)")
+      .option("--policy", "NAME",
+              "scheduling policy (see fbsched policies), replaces the scenario's")
+      .option("--noise", "R", "utilisation noise r in [0, 1], replaces the scenario's")
+      .option("--seed", "N", "random seed, replaces the scenario's")
+      .option("--out", "DIR", "output directory (default results/<scenario>-<policy>)")
+      .flag("--no-jobs", "do not write jobs.csv (the kernel's job log)")
+      .flag("--composed", "run the component nodes on one runtime over the in-process transport")
+      .flag("--quiet", "print nothing on success (no results table)");
+}
+
+int cmd_simulate(const Cli& a) {
+  Scenario sc = fbsched::config::load_scenario(*a.get("SCENARIO"));
+  const auto reg = fbsched::nodes::policy_registry();
   if (auto p = a.get("--policy")) sc.scheduler.policy.name = *p;
   check_policy(sc, reg, a.has("--policy") ? "--policy" : nullptr);
-  if (auto r = a.get("--noise")) sc.utilisation_noise = parse_double("--noise", *r, 0.0, 1.0);
-  if (auto s = a.get("--seed")) sc.seed = parse_uint("--seed", *s);
+  if (auto r = a.number("--noise", 0.0, 1.0)) sc.utilisation_noise = *r;
+  if (auto s = a.uint("--seed")) sc.seed = *s;
   const std::filesystem::path out =
       a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
   fbsched::sim::RunResult result;
@@ -106,14 +92,24 @@ int cmd_simulate(const std::vector<std::string>& argv) {
   return 0;
 }
 
-int cmd_sweep(const std::vector<std::string>& argv) {
-  const Args a(
-      argv, {"--policies", "--noise", "--seeds", "--jobs", "--out", "--threshold", "--stats"}, {});
-  if (a.positional().size() != 1) throw UsageError("sweep needs exactly one SCENARIO");
-  const Scenario base = fbsched::config::load_scenario(a.positional()[0]);
-  const auto reg = fbsched::component::policy_registry();
+void add_sweep(Cli& c) {
+  c.positional("SCENARIO", "scenario file (YAML) with a sweep: block")
+      .option("--policies", "A,B,...", "policies to compare, replaces sweep.policies")
+      .option("--noise", "R1,R2,...", "noise levels in [0, 1], replaces sweep.noise")
+      .option("--seeds", "N", "seeds per (policy, noise) cell, replaces sweep.seeds")
+      .option("--jobs", "J", "parallel runs, 1..64 (default: min(2, cores))")
+      .option("--out", "FILE", "also write the table as CSV")
+      .option("--threshold", "MM",
+              "count the runs whose mean tracking error is above MM millimetres")
+      .option("--stats", "FILE", "also write the tail statistics per cell as CSV")
+      .flag("--quiet", "no progress lines on stderr");
+}
+
+int cmd_sweep(const Cli& a) {
+  const Scenario base = fbsched::config::load_scenario(*a.get("SCENARIO"));
+  const auto reg = fbsched::nodes::policy_registry();
   auto policies = base.sweep.policies;
-  if (auto p = a.get("--policies")) policies = split(*p);
+  if (auto p = a.get("--policies")) policies = fbsched::component::split_list(*p);
   for (const auto& p : policies)
     if (!reg.contains(p)) {
       Scenario probe = base;
@@ -123,19 +119,25 @@ int cmd_sweep(const std::vector<std::string>& argv) {
   auto noise = base.sweep.noise;
   if (auto n = a.get("--noise")) {
     noise.clear();
-    for (const auto& s : split(*n)) noise.push_back(parse_double("--noise", s, 0.0, 1.0));
+    for (const auto& s : fbsched::component::split_list(*n))
+      noise.push_back(fbsched::component::parse_number("--noise", s, 0.0, 1.0));
   }
   int seeds = base.sweep.seeds;
-  if (auto s = a.get("--seeds")) seeds = static_cast<int>(parse_double("--seeds", *s, 1, 100000));
-  const unsigned jobs = a.get("--jobs")
-                            ? static_cast<unsigned>(parse_double("--jobs", *a.get("--jobs"), 1, 64))
+  if (auto s = a.uint("--seeds", 100000)) {
+    if (*s == 0) throw UsageError("--seeds: must be at least 1");
+    seeds = static_cast<int>(*s);
+  }
+  const unsigned jobs = a.has("--jobs")
+                            ? static_cast<unsigned>(*a.number("--jobs", 1, 64))
                             : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   // Runs whose mean tracking error is above this [mm] are counted.
   std::optional<double> threshold;
-  if (auto t = a.get("--threshold")) threshold = parse_double("--threshold", *t, 0.0, 1e6) * 1e-3;
+  if (auto t = a.number("--threshold", 0.0, 1e6)) threshold = *t * 1e-3;
 
-  const bool tty = ::isatty(2) != 0;
-  const auto progress = [tty](std::size_t d, std::size_t total) {
+  const bool quiet = a.has("--quiet");
+  const bool tty = !quiet && ::isatty(2) != 0;
+  const auto progress = [tty, quiet](std::size_t d, std::size_t total) {
+    if (quiet) return;
     // Redraw in place on a terminal; in a log, a line per tenth of the work.
     if (tty)
       std::fprintf(stderr, "\rsweep: %zu/%zu runs", d, total);
@@ -161,35 +163,39 @@ int cmd_sweep(const std::vector<std::string>& argv) {
 }
 
 int cmd_policies() {
-  for (const auto& n : fbsched::component::policy_registry().names()) std::cout << n << '\n';
+  const auto names = fbsched::nodes::policy_registry().names();
+  std::size_t width = 0;
+  for (const auto& n : names) width = std::max(width, n.size());
+  for (const auto& n : names) {
+    const std::string d = fbsched::nodes::policy_description(n);
+    std::cout << n;
+    if (!d.empty()) std::cout << std::string(width + 2 - n.size(), ' ') << d;
+    std::cout << '\n';
+  }
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << kUsage;
-    return args.empty() ? 2 : 0;
-  }
-  if (args[0] == "--version") {
-    std::cout << fbsched::version_text("fbsched");
-    return 0;
-  }
-  const std::string cmd = args[0];
-  args.erase(args.begin());
-  try {
-    if (cmd == "simulate") return cmd_simulate(args);
-    if (cmd == "sweep") return cmd_sweep(args);
-    if (cmd == "policies") return cmd_policies();
-    if (cmd == "fuzzy-table") return fbsched::cli::fuzzy_table(args);
-    throw UsageError("unknown command '" + cmd + "'");
-  } catch (const UsageError& e) {
-    std::cerr << "fbsched: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "fbsched: " << e.what() << "\n";
-    return 1;
-  }
+  Cli cli("fbsched",
+          "fbsched: feedback scheduling of control tasks (Xia et al. 2008), simulated in one "
+          "process.");
+  cli.require_subcommand();
+  auto simulate = cli.subcommand(
+      "simulate", "Run one scenario and write its traces and summary.json (docs/outputs.md)");
+  add_simulate(simulate);
+  auto sweep = cli.subcommand(
+      "sweep", "Run a scenario over policies x noise levels x seeds and print the mean costs");
+  add_sweep(sweep);
+  auto fuzzy_table = cli.subcommand(
+      "fuzzy-table", "Compile a fuzzy design into the FFS look-up table and compare it");
+  fbsched::cli::add_fuzzy_table(fuzzy_table);
+  auto policies = cli.subcommand("policies", "List the scheduling policies, one per line");
+  return fbsched::component::run(cli, argc, argv, [&] {
+    if (simulate.chosen()) return cmd_simulate(simulate);
+    if (sweep.chosen()) return cmd_sweep(sweep);
+    if (fuzzy_table.chosen()) return fbsched::cli::fuzzy_table(fuzzy_table, std::cout);
+    return cmd_policies();
+  });
 }

@@ -9,33 +9,36 @@
 #include <string>
 #include <vector>
 
+#include "fbsched/component/cli.hpp"
 #include "fbsched/launch/deployment.hpp"
 #include "fbsched/launch/supervisor.hpp"
 #include "fbsched/report/table.hpp"
-#include "fbsched/version.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace launch = fbsched::launch;
 
-constexpr const char* kUsage = R"(usage: fbsched-launch DEPLOYMENT.yaml [options]
-  --domain N        DDS domain id for every process (overrides the file)
-  --dds-vendor V    DDS vendor for every process: fastdds | cyclonedds
-  --out DIR         output directory (logs in DIR/logs), overrides the file
-  --grace S         seconds between SIGTERM and SIGKILL when stopping (default 3)
-  --timeout S       wall-clock limit of the whole run (overrides the file)
-  --set NAME=VALUE  replace a variable declared under the deployment's vars:,
-                    or a run parameter: policy, noise, seed, duration
-  --quiet           print only errors and the final results table
-  --dry-run         print the command lines and environments, start nothing
-exit status: 0 success, 1 the run failed or timed out, 2 bad usage, deployment or scenario,
-             128+N stopped by signal N (130 for Ctrl-C)
-)";
+using fbsched::component::Cli;
+using fbsched::component::UsageError;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+void add_options(Cli& cli) {
+  cli.positional("DEPLOYMENT", "deployment file (YAML, docs/deploy.md)")
+      .option("--domain", "N", "DDS domain id 0..232 for every process (replaces domain:)")
+      .option("--dds-vendor", "V",
+              "DDS vendor for every process: fastdds | cyclonedds (replaces every vendor:)")
+      .option("--out", "DIR", "output directory, logs in DIR/logs (replaces out:)")
+      .option("--grace", "S", "seconds between SIGTERM and SIGKILL when stopping (default 3)")
+      .option("--timeout", "S", "wall-clock limit of the whole run (replaces timeout:)")
+      .repeatable("--set", "NAME=VALUE",
+                  "replace a variable declared under vars:, or a run parameter: policy, noise, "
+                  "seed, duration (repeatable)")
+      .flag("--quiet", "print only errors and the final results table (no live status)")
+      .flag("--dry-run", "print each process's command line and environment, start nothing")
+      .footer(
+          "Exit status: 128+N when stopped by signal N (130 for Ctrl-C, 143 for SIGTERM); "
+          "2 also for a bad deployment or scenario.");
+}
 
 double parse_seconds(const std::string& opt, const std::string& s, bool allow_zero) {
   double v = 0.0;
@@ -47,82 +50,54 @@ double parse_seconds(const std::string& opt, const std::string& s, bool allow_ze
   return v;
 }
 
-struct Cli {
+struct Options {
   fs::path deployment;
   launch::Overrides overrides;
   launch::SupervisorOptions supervisor;
   bool dry_run = false;
-  bool help = false;
 };
 
-Cli parse_cli(const std::vector<std::string>& argv) {
-  Cli cli;
-  std::vector<std::string> positional;
-  for (std::size_t i = 0; i < argv.size(); ++i) {
-    std::string a = argv[i];
-    std::optional<std::string> inline_value;
-    if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
-      inline_value = a.substr(eq + 1);
-      a.resize(eq);
-    }
-    const auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= argv.size()) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      cli.help = true;
-    } else if (a == "--quiet") {
-      cli.supervisor.display = launch::DisplayMode::quiet;
-    } else if (a == "--dry-run") {
-      cli.dry_run = true;
-    } else if (a == "--domain") {
-      const std::string v = value();
-      int d = -1;
-      const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
-      if (ec != std::errc{} || p != v.data() + v.size() || d < 0 || d > 232)
-        throw UsageError("--domain: '" + v + "' is not a domain id in 0..232");
-      cli.overrides.domain = d;
-    } else if (a == "--dds-vendor") {
-      const std::string v = value();
-      bool known = false;
-      std::string list;
-      for (const auto& k : launch::known_vendors()) {
-        known = known || k == v;
-        list += (list.empty() ? "" : ", ") + k;
-      }
-      if (!known)
-        throw UsageError(std::string("--dds-vendor: unknown vendor '")
-                             .append(v)
-                             .append("' (available: ")
-                             .append(list)
-                             .append(")"));
-      cli.overrides.vendor = v;
-    } else if (a == "--out") {
-      const std::string v = value();
-      if (v.empty()) throw UsageError("--out: must not be empty");
-      cli.overrides.out = v;
-    } else if (a == "--set") {
-      const std::string v = value();
-      const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError("--set: expected NAME=VALUE, got '" + v + "'");
-      cli.overrides.vars[v.substr(0, eq)] = v.substr(eq + 1);
-    } else if (a == "--grace") {
-      cli.supervisor.grace = parse_seconds(a, value(), true);
-    } else if (a == "--timeout") {
-      cli.overrides.timeout = parse_seconds(a, value(), false);
-    } else if (a.rfind('-', 0) == 0 && a != "-") {
-      throw UsageError("unknown option " + a);
-    } else {
-      positional.push_back(a);
-    }
+Options options(const Cli& cli) {
+  Options o;
+  o.deployment = *cli.get("DEPLOYMENT");
+  if (cli.has("--quiet")) o.supervisor.display = launch::DisplayMode::quiet;
+  o.dry_run = cli.has("--dry-run");
+  if (const auto v = cli.get("--domain")) {
+    int d = -1;
+    const auto [p, ec] = std::from_chars(v->data(), v->data() + v->size(), d);
+    if (ec != std::errc{} || p != v->data() + v->size() || d < 0 || d > 232)
+      throw UsageError("--domain: '" + *v + "' is not a domain id in 0..232");
+    o.overrides.domain = d;
   }
-  if (cli.help) return cli;
-  if (positional.size() != 1)
-    throw UsageError(positional.empty() ? "missing DEPLOYMENT.yaml" : "give one deployment file");
-  cli.deployment = positional.front();
-  return cli;
+  if (const auto v = cli.get("--dds-vendor")) {
+    bool known = false;
+    std::string list;
+    for (const auto& k : launch::known_vendors()) {
+      known = known || k == *v;
+      list += (list.empty() ? "" : ", ") + k;
+    }
+    if (!known)
+      throw UsageError(std::string("--dds-vendor: unknown vendor '")
+                           .append(*v)
+                           .append("' (available: ")
+                           .append(list)
+                           .append(")"));
+    o.overrides.vendor = *v;
+  }
+  if (const auto v = cli.get("--out")) {
+    if (v->empty()) throw UsageError("--out: must not be empty");
+    o.overrides.out = *v;
+  }
+  for (const auto& v : cli.all("--set")) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--set: expected NAME=VALUE, got '" + v + "'");
+    o.overrides.vars[v.substr(0, eq)] = v.substr(eq + 1);
+  }
+  if (const auto v = cli.get("--grace")) o.supervisor.grace = parse_seconds("--grace", *v, true);
+  if (const auto v = cli.get("--timeout"))
+    o.overrides.timeout = parse_seconds("--timeout", *v, false);
+  return o;
 }
 
 // The components live next to this executable (CMake puts every executable in <build>/bin).
@@ -167,27 +142,25 @@ void print_dry_run(const launch::Deployment& d,
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 2 && std::string_view(argv[1]) == "--version") {
-    std::cout << fbsched::version_text("fbsched-launch");
-    return 0;
-  }
+  Cli cli("fbsched-launch",
+          "Starts a deployment's processes, shows their state, stops them all at the end, and "
+          "prints the run's results (docs/deploy.md).");
+  add_options(cli);
+  if (auto code = cli.parse(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr))
+    return *code;
   try {
-    const Cli cli = parse_cli(std::vector<std::string>(argv + 1, argv + argc));
-    if (cli.help) {
-      std::cout << kUsage;
-      return 0;
-    }
+    const Options opt = options(cli);
     // Step 1: read and check everything before anything starts: the deployment,
     // then its scenario with the run parameters, as every component will read it.
     const launch::Deployment d =
-        launch::load_deployment(cli.deployment, bin_dir(argv[0]), cli.overrides);
+        launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
     const std::optional<fbsched::config::Scenario> scenario = launch::load_run_scenario(d);
-    if (cli.dry_run) {
+    if (opt.dry_run) {
       print_dry_run(d, scenario);
-      return 0;
+      return fbsched::component::kExitOk;
     }
     // Step 2: run it to the end.
-    const launch::Outcome outcome = launch::supervise(d, cli.supervisor);
+    const launch::Outcome outcome = launch::supervise(d, opt.supervisor);
     if (outcome.exit_code != 0) {
       std::cerr << "fbsched-launch: run failed: " << outcome.reason << "\n";
       return outcome.exit_code;
@@ -202,15 +175,15 @@ int main(int argc, char** argv) {
                   << " was not written\n";
       }
     }
-    return 0;
+    return fbsched::component::kExitOk;
   } catch (const UsageError& e) {
-    std::cerr << "fbsched-launch: " << e.what() << "\n" << kUsage;
-    return 2;
+    std::cerr << "fbsched-launch: " << e.what() << " (see --help)\n";
+    return fbsched::component::kExitUsage;
   } catch (const launch::ConfigError& e) {
     std::cerr << "fbsched-launch: " << e.what() << "\n";
-    return 2;
+    return fbsched::component::kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "fbsched-launch: " << e.what() << "\n";
-    return 1;
+    return fbsched::component::kExitFailed;
   }
 }

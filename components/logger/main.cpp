@@ -4,26 +4,19 @@
 
 #include "fbsched/nodes/policies.hpp"
 
-namespace {
-constexpr const char* kUsage =
-    R"(usage: fbsched-logger --scenario FILE --out DIR [--policy P] [--noise R] [--seed N]
-                      [--executor-id N] [--drain-timeout S] [--start-timeout S]
-                      [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
-)";
-
-int body(const std::vector<std::string>& argv) {
-  using namespace fbsched;
-  const auto a = component::component_args(
-      argv, {"--out", "--executor-id", "--drain-timeout", "--start-timeout"});
-  const auto sc = component::run_options(a).load();
-  const auto opt = component::logger_options(a);
-  const bool fs = nodes::policy_registry().create(sc.scheduler.policy)->invoked();
-  nodes::LoggerNode node(sc, fs, opt);
-  auto participant = component::make_participant(a, opt.id);
-  return component::run_nodes("fbsched-logger", participant, {&node});
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  return fbsched::component::guarded_main("fbsched-logger", kUsage, argc, argv, body);
+  using namespace fbsched;
+  auto cli = component::component_cli(
+      "fbsched-logger",
+      "The logger: records one executor's run (traces, jobs, summary.json) as fbsched simulate "
+      "writes it (docs/deploy.md).");
+  component::add_logger_options(cli);
+  return component::guarded_main(cli, argc, argv, [&] {
+    const auto sc = component::run_options(cli).load();
+    const auto opt = component::logger_options(cli);
+    const bool fs = nodes::policy_registry().create(sc.scheduler.policy)->invoked();
+    nodes::LoggerNode node(sc, fs, opt);
+    auto participant = component::make_participant(cli, opt.id);
+    return component::run_nodes("fbsched-logger", participant, {&node});
+  });
 }

@@ -2,26 +2,18 @@
 // fbsched-plant: the plant simulator (docs/deploy.md).
 #include "fbsched/component/main.hpp"
 
-namespace {
-constexpr const char* kUsage =
-    R"(usage: fbsched-plant --scenario FILE [--policy P] [--noise R] [--seed N]
-                     [--keep-running] [--no-logger] [--start-timeout S]
-                     [--mode lockstep|realtime] [--rate HZ] [--qos PROFILE]
-                     [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
-)";
-
-int body(const std::vector<std::string>& argv) {
-  using namespace fbsched;
-  const auto a = component::component_args(argv, {"--start-timeout", "--mode", "--rate", "--qos"},
-                                           {"--keep-running", "--no-logger"});
-  const auto sc = component::run_options(a).load();
-  const auto opt = component::plant_options(a);
-  nodes::PlantNode node(sc, opt);
-  auto participant = component::make_participant(a, opt.id);
-  return component::run_nodes("fbsched-plant", participant, {&node});
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  return fbsched::component::guarded_main("fbsched-plant", kUsage, argc, argv, body);
+  using namespace fbsched;
+  auto cli = component::component_cli(
+      "fbsched-plant",
+      "The plant simulator: integrates the scenario's plants and answers the executor's "
+      "control outputs with their sampled states (docs/deploy.md).");
+  component::add_plant_options(cli);
+  return component::guarded_main(cli, argc, argv, [&] {
+    const auto sc = component::run_options(cli).load();
+    const auto opt = component::plant_options(cli);
+    nodes::PlantNode node(sc, opt);
+    auto participant = component::make_participant(cli, opt.id);
+    return component::run_nodes("fbsched-plant", participant, {&node});
+  });
 }

@@ -4,25 +4,19 @@
 
 #include "fbsched/nodes/policies.hpp"
 
-namespace {
-constexpr const char* kUsage =
-    R"(usage: fbsched-scheduler --scenario FILE [--policy P] [--noise R] [--seed N]
-                         [--max-decisions N]
-                         [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
-)";
-
-int body(const std::vector<std::string>& argv) {
-  using namespace fbsched;
-  const auto a = component::component_args(argv, {"--max-decisions"});
-  const auto sc = component::run_options(a).load();
-  const auto opt = component::scheduler_options(a);
-  const auto registry = nodes::policy_registry();
-  nodes::SchedulerNode node(sc, registry, opt);
-  auto participant = component::make_participant(a, opt.id);
-  return component::run_nodes("fbsched-scheduler", participant, {&node});
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  return fbsched::component::guarded_main("fbsched-scheduler", kUsage, argc, argv, body);
+  using namespace fbsched;
+  auto cli = component::component_cli(
+      "fbsched-scheduler",
+      "The feedback scheduler: answers each executor's utilisation report with new task "
+      "periods from the scenario's policy (docs/deploy.md).");
+  component::add_scheduler_options(cli);
+  return component::guarded_main(cli, argc, argv, [&] {
+    const auto sc = component::run_options(cli).load();
+    const auto opt = component::scheduler_options(cli);
+    const auto registry = nodes::policy_registry();
+    nodes::SchedulerNode node(sc, registry, opt);
+    auto participant = component::make_participant(cli, opt.id);
+    return component::run_nodes("fbsched-scheduler", participant, {&node});
+  });
 }

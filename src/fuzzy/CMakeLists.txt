@@ -12,8 +12,8 @@ target_link_libraries(fbsched_fuzzy
   PRIVATE PkgConfig::FUZZYLITE fbsched::warnings)
 
 add_executable(fbsched-fuzzy-table tools/fuzzy_table.cpp)
-target_link_libraries(fbsched-fuzzy-table PRIVATE fbsched::fuzzy fbsched::warnings)
+target_link_libraries(fbsched-fuzzy-table PRIVATE fbsched::fuzzy_table_cli fbsched::warnings)
 
 # The membership-function search of docs/fuzzy.md §2 (run by hand).
 add_executable(fbsched-fuzzy-search tools/mf_search.cpp)
-target_link_libraries(fbsched-fuzzy-search PRIVATE fbsched::fuzzy fbsched::warnings)
+target_link_libraries(fbsched-fuzzy-search PRIVATE fbsched::fuzzy fbsched::cli fbsched::warnings)

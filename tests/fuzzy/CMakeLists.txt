@@ -4,7 +4,8 @@ add_executable(fuzzy_tests
   table_gen_test.cpp
   online_policy_test.cpp
   cli_test.cpp)
-target_link_libraries(fuzzy_tests PRIVATE fbsched::fuzzy fbsched::sched GTest::gtest_main
+target_link_libraries(fuzzy_tests PRIVATE fbsched::fuzzy fbsched::fuzzy_table_cli fbsched::sched
+  GTest::gtest_main
   fbsched::warnings)
 target_compile_definitions(fuzzy_tests PRIVATE
   FBSCHED_FUZZY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/data")

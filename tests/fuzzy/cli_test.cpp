@@ -1,15 +1,15 @@
 // The `fbsched fuzzy-table` subcommand.
 
-#include "fbsched/fuzzy/cli.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "fbsched/cli/fuzzy_table.hpp"
 #include "fbsched/sched/fuzzy_table.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "test_support.hpp"
@@ -24,7 +24,7 @@ struct CliRun {
 
 CliRun run(const std::vector<std::string>& args) {
   std::ostringstream out, err;
-  const int code = fuzzy_table_main(args, out, err);
+  const int code = cli::fuzzy_table_main(args, out, err);
   return {code, out.str(), err.str()};
 }
 
@@ -75,13 +75,30 @@ TEST(FuzzyTableCli, UsageErrorsExitWith2) {
   EXPECT_EQ(run({"paper", "--out"}).code, 2);
   EXPECT_EQ(run({"paper", "--bogus"}).code, 2);
   EXPECT_EQ(run({"a.fll", "b.fll"}).code, 2);
-  EXPECT_TRUE(contains(run({}).err, "missing DESIGN"));
+  EXPECT_TRUE(contains(run({}).err, "DESIGN is required")) << run({}).err;
+  // One line, naming the command.
+  const CliRun bogus = run({"paper", "--bogus"});
+  EXPECT_EQ(bogus.err.rfind("fbsched fuzzy-table: ", 0), 0u) << bogus.err;
+  EXPECT_TRUE(contains(bogus.err, "--bogus")) << bogus.err;
+  EXPECT_EQ(std::count(bogus.err.begin(), bogus.err.end(), '\n'), 1) << bogus.err;
+}
+
+TEST(FuzzyTableCli, TakesOptEqualsValue) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("fbsched-fuzzy-cli-eq-" + std::to_string(::getpid()) + ".txt");
+  const CliRun r = run({"paper", "--out=" + file.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  sched::PolicySpec spec;
+  spec.table = file.string();
+  EXPECT_EQ(sched::load_table(spec), test::expected_generated_table());
+  std::filesystem::remove(file);
 }
 
 TEST(FuzzyTableCli, HelpExitsWith0) {
   const CliRun r = run({"--help"});
   EXPECT_EQ(r.code, 0);
-  EXPECT_TRUE(contains(r.out, "usage: fbsched fuzzy-table DESIGN"));
+  EXPECT_TRUE(contains(r.out, "Usage: fbsched fuzzy-table [OPTIONS] DESIGN")) << r.out;
+  EXPECT_TRUE(contains(r.out, "--reference FILE")) << r.out;
 }
 
 TEST(FuzzyTableCli, BadDesignExitsWith1AndNamesTheFile) {

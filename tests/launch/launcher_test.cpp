@@ -2,6 +2,7 @@
 // fbsched-launch end to end, with fbsched-test-child standing in for the components.
 #include <signal.h>
 
+#include <algorithm>
 #include <regex>
 
 #include "support.hpp"
@@ -378,7 +379,7 @@ TEST_F(LauncherTest, MissingDeploymentFileExits2) {
   EXPECT_NE(l.err().find("none.yaml: cannot open deployment file"), std::string::npos) << l.err();
 }
 
-TEST_F(LauncherTest, BadOptionsExit2WithUsage) {
+TEST_F(LauncherTest, BadOptionsExit2WithOneLine) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{},
                                                {"a.yaml", "b.yaml"},
                                                {"a.yaml", "--grace"},
@@ -388,7 +389,10 @@ TEST_F(LauncherTest, BadOptionsExit2WithUsage) {
                                                {"a.yaml", "--frobnicate"}}) {
     Launcher l(tmp_.path(), args);
     EXPECT_EQ(l.wait(), 2) << ::testing::PrintToString(args);
-    EXPECT_NE(l.err().find("usage: fbsched-launch"), std::string::npos) << l.err();
+    const std::string err = l.err();
+    EXPECT_EQ(err.rfind("fbsched-launch: ", 0), 0u) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("(see --help)"), std::string::npos) << err;
   }
 }
 

@@ -6,7 +6,6 @@
 #include <iostream>
 
 #include "fbsched/node/runtime.hpp"
-#include "fbsched/version.hpp"
 
 namespace fbsched::component {
 namespace {
@@ -30,10 +29,6 @@ void install_stop_handlers() {
   std::signal(SIGPIPE, SIG_IGN);
 }
 
-const std::vector<std::string> kRunOptions{"--scenario", "--policy", "--noise", "--seed",
-                                           "--duration"};
-const std::vector<std::string> kTransportOptions{"--dds-vendor", "--dds-domain", "--qos-file",
-                                                 "--id"};
 }  // namespace
 
 config::Scenario RunOptions::load(const std::filesystem::path& file) const {
@@ -42,18 +37,22 @@ config::Scenario RunOptions::load(const std::filesystem::path& file) const {
   return sc;
 }
 
-Args component_args(const std::vector<std::string>& argv,
-                    std::initializer_list<const char*> options,
-                    std::initializer_list<const char*> flags) {
-  auto names = kRunOptions;
-  names.insert(names.end(), kTransportOptions.begin(), kTransportOptions.end());
-  names.insert(names.end(), options.begin(), options.end());
-  Args a(argv, names, std::vector<std::string>(flags.begin(), flags.end()));
-  if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
-  return a;
+Cli component_cli(const std::string& program, const std::string& description) {
+  Cli cli(program, description);
+  cli.option("--scenario", "FILE", "scenario file (YAML; required to run)")
+      .option("--policy", "NAME", "scheduling policy, replaces the scenario's scheduler.policy")
+      .option("--noise", "R", "utilisation noise r in [0, 1], replaces the scenario's noise")
+      .option("--seed", "N", "random seed, replaces the scenario's seed")
+      .option("--duration", "S", "simulated seconds, replaces the scenario's duration")
+      .option("--dds-vendor", "V",
+              "DDS vendor: fastdds | cyclonedds (before FBSCHED_DDS_VENDOR and the build default)")
+      .option("--dds-domain", "N", "DDS domain id 0..232 (before FBSCHED_DDS_DOMAIN; default 0)")
+      .option("--qos-file", "FILE", "QoS profiles (YAML; before FBSCHED_QOS_FILE, then built-in)")
+      .option("--id", "NAME", "this process's name in status and logs");
+  return cli;
 }
 
-RunOptions run_options(const Args& a) {
+RunOptions run_options(const Cli& a) {
   RunOptions o;
   const auto s = a.get("--scenario");
   if (!s) throw UsageError("--scenario is required");
@@ -65,7 +64,7 @@ RunOptions run_options(const Args& a) {
   return o;
 }
 
-transport::Participant make_participant(const Args& a, const std::string& name) {
+transport::Participant make_participant(const Cli& a, const std::string& name) {
   std::vector<std::string> targs;
   for (const char* k : {"--dds-vendor", "--dds-domain", "--qos-file"})
     if (auto v = a.get(k)) {
@@ -76,7 +75,54 @@ transport::Participant make_participant(const Args& a, const std::string& name) 
   return transport::Participant(transport::participant_options(t, std::nullopt, name));
 }
 
-nodes::ExecutorOptions executor_options(const Args& a) {
+void add_executor_options(Cli& cli) {
+  cli.option("--mode", "lockstep|realtime",
+             "lockstep: one step per scheduler command (default); realtime: paced by the clock")
+      .option("--executor-id", "N", "executor id (realtime: the first of --executors; default 1)")
+      .option("--executors", "N", "realtime: executors in this process, a fleet (default 1)")
+      .option("--scenarios", "A,B,...",
+              "realtime: one scenario file per executor, in turn (default: --scenario)")
+      .option("--speed", "X",
+              "virtual seconds per wall second (lockstep: 0 = as fast as the peers, default; "
+              "realtime: default 1)")
+      .option("--step", "S", "realtime: wall step of the pacer (default 0.001)")
+      .option("--plant", "local|dds",
+              "the plant: another process over DDS, or in this process (default: dds in lockstep, "
+              "local in realtime)")
+      .option("--plant-qos", "PROFILE",
+              "realtime: QoS profile of the plant's state samples (default sample_realtime)")
+      .option("--out", "DIR", "realtime: output directory (per-executor traces, fleet.csv)")
+      .option("--scheduler-timeout", "S", "wall wait for each period command (default 1)")
+      .option("--plant-timeout", "S", "lockstep: wall wait for each plant answer (default 5)")
+      .option("--peer-timeout", "S",
+              "wait for the peers at start (default 15; realtime: 0 starts without a scheduler)")
+      .flag("--no-logger", "run without a logger (do not wait for one)");
+}
+
+void add_plant_options(Cli& cli) {
+  cli.option("--mode", "lockstep|realtime", "lockstep (default) or realtime state samples")
+      .option("--start-timeout", "S", "fail if no executor starts a run within S (default 60)")
+      .option("--rate", "HZ", "realtime: state samples per wall second (default 1000)")
+      .option("--qos", "PROFILE",
+              "realtime: QoS profile of the state samples (default sample_realtime)")
+      .flag("--keep-running", "serve further runs instead of ending after the first")
+      .flag("--no-logger", "answer without waiting for a logger");
+}
+
+void add_scheduler_options(Cli& cli) {
+  cli.option("--max-decisions", "N",
+             "stop after answering N utilisation reports (default 0: until stopped)");
+}
+
+void add_logger_options(Cli& cli) {
+  cli.option("--out", "DIR", "output directory of the traces and summary.json (required)")
+      .option("--executor-id", "N", "the executor whose run is recorded (default 1)")
+      .option("--drain-timeout", "S",
+              "after the run's end, wait for missing trace pieces (default 10)")
+      .option("--start-timeout", "S", "wait for a run to start (default 60)");
+}
+
+nodes::ExecutorOptions executor_options(const Cli& a) {
   nodes::ExecutorOptions o;
   o.id = a.get("--id").value_or(o.id);
   const std::string mode = a.get("--mode").value_or("lockstep");
@@ -107,7 +153,7 @@ nodes::ExecutorOptions executor_options(const Args& a) {
   return o;
 }
 
-nodes::PlantOptions plant_options(const Args& a) {
+nodes::PlantOptions plant_options(const Cli& a) {
   nodes::PlantOptions o;
   o.id = a.get("--id").value_or(o.id);
   o.exit_after_run = !a.has("--keep-running");
@@ -122,14 +168,14 @@ nodes::PlantOptions plant_options(const Args& a) {
   return o;
 }
 
-nodes::SchedulerOptions scheduler_options(const Args& a) {
+nodes::SchedulerOptions scheduler_options(const Cli& a) {
   nodes::SchedulerOptions o;
   o.id = a.get("--id").value_or(o.id);
   o.max_decisions = a.uint("--max-decisions").value_or(0);
   return o;
 }
 
-nodes::LoggerOptions logger_options(const Args& a) {
+nodes::LoggerOptions logger_options(const Cli& a) {
   nodes::LoggerOptions o;
   o.id = a.get("--id").value_or(o.id);
   const auto out = a.get("--out");
@@ -152,35 +198,25 @@ int run_nodes(const char* program, transport::Participant& participant,
   g_runtime.store(nullptr);
   for (const auto& n : report.nodes)
     if (n.outcome == node::NodeOutcome::failed) std::cerr << program << ": " << n.message << "\n";
-  if (report.any_failed()) return 1;
-  if (report.any_stopped()) return 130;
-  return 0;
+  if (report.any_failed()) return kExitFailed;
+  if (report.any_stopped()) return kExitInterrupted;
+  return kExitOk;
 }
 
-int guarded_main(const char* program, const char* usage, int argc, char** argv,
-                 int (*body)(const std::vector<std::string>& args)) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  for (const auto& a : args)
-    if (a == "--version") {
-      std::cout << fbsched::version_text(program);
-      return 0;
-    }
-  for (const auto& a : args)
-    if (a == "--help" || a == "-h") {
-      std::cout << usage;
-      return 0;
-    }
+int guarded_main(Cli& cli, int argc, char** argv, const std::function<int()>& body) {
+  if (auto code = cli.parse(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr))
+    return *code;
   try {
     install_stop_handlers();
-    return body(args);
+    return body();
   } catch (const UsageError& e) {
-    std::cerr << program << ": " << e.what() << "\n" << usage;
-    return 2;
+    std::cerr << cli.name() << ": " << e.what() << "\n";
+    return kExitUsage;
   } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    std::cerr << cli.name() << ": " << e.what() << "\n";
     std::printf("@status failed 0 %s\n", e.what());
     std::fflush(stdout);
-    return 1;
+    return kExitFailed;
   }
 }
 

@@ -1,17 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// Standalone `fbsched fuzzy-table`, until the fbsched executable dispatches to it.
-#include <iostream>
-#include <string>
-#include <vector>
+// fbsched-fuzzy-table: `fbsched fuzzy-table` as a program of its own.
+#include "fbsched/cli/fuzzy_table.hpp"
 
-#include "fbsched/fuzzy/cli.hpp"
-#include "fbsched/version.hpp"
+#include <iostream>
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.size() == 1 && args[0] == "--version") {
-    std::cout << fbsched::version_text("fbsched-fuzzy-table");
-    return 0;
-  }
-  return fbsched::fuzzy::fuzzy_table_main(args, std::cout, std::cerr);
+  fbsched::component::Cli cli(
+      "fbsched-fuzzy-table",
+      "Compile a fuzzy design into the FFS look-up table and compare it (as fbsched fuzzy-table).");
+  fbsched::cli::add_fuzzy_table(cli);
+  return fbsched::component::run(cli, argc, argv,
+                                 [&] { return fbsched::cli::fuzzy_table(cli, std::cout); });
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fbsched-fuzzy-search: a grid search over the output membership functions of
 // the paper design, counting the Table 2 matches with fbsched's own generator
 // (Design::from_fll, generate_table, compare). See docs/fuzzy.md §2.
@@ -28,10 +29,12 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "fbsched/component/cli.hpp"
 #include "fbsched/fuzzy/design.hpp"
 #include "fbsched/fuzzy/table_gen.hpp"
 #include "fbsched/sched/fuzzy_table.hpp"
@@ -186,27 +189,14 @@ std::vector<Params> grid(const std::string& stage) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  std::string stage = "common";
-  unsigned jobs = 1;
-  int top = 20;
-  std::string write_best;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--stage" && i + 1 < argc) {
-      stage = argv[++i];
-    } else if (a == "--jobs" && i + 1 < argc) {
-      jobs = static_cast<unsigned>(std::max(1, std::atoi(argv[++i])));
-    } else if (a == "--top" && i + 1 < argc) {
-      top = std::atoi(argv[++i]);
-    } else if (a == "--write-best" && i + 1 < argc) {
-      write_best = argv[++i];
-    } else {
-      std::cerr << "usage: fbsched-fuzzy-search [--stage common|widths] [--jobs N] [--top K]"
-                   " [--write-best FILE.fll]\n";
-      return 2;
-    }
-  }
+int search(const fbsched::component::Cli& cli) {
+  const std::string stage = cli.get("--stage").value_or("common");
+  if (stage != "common" && stage != "widths")
+    throw fbsched::component::UsageError("--stage: unknown stage '" + stage + "' (common, widths)");
+  const auto jobs = static_cast<unsigned>(cli.uint("--jobs", 256).value_or(1));
+  if (jobs == 0) throw fbsched::component::UsageError("--jobs: must be at least 1");
+  const auto top = static_cast<int>(cli.uint("--top", 100000).value_or(20));
+  const std::string write_best = cli.get("--write-best").value_or("");
   const LookupTable reference = LookupTable::paper();
   const std::vector<Params> cands = grid(stage);
   std::vector<Result> results(cands.size());
@@ -240,8 +230,22 @@ int main(int argc, char** argv) {
                 r.distance / 6.0, r.margin, describe(r.p).c_str());
   }
   if (!write_best.empty()) {
-    std::ofstream(write_best) << fll(results.front().p);
+    std::ofstream f(write_best);
+    f << fll(results.front().p);
+    if (!f.flush()) throw std::runtime_error(write_best + ": cannot write");
     std::printf("wrote %s\n", write_best.c_str());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  fbsched::component::Cli cli("fbsched-fuzzy-search",
+                              "Grid search over the output membership functions of the paper "
+                              "design, counting the Table 2 matches (docs/fuzzy.md section 2).");
+  cli.option("--stage", "common|widths",
+             "common: peaks and one half-width (default); widths: every half-width free")
+      .option("--jobs", "N", "threads (default 1)")
+      .option("--top", "K", "print the K best designs (default 20)")
+      .option("--write-best", "FILE.fll", "write the best design as a fuzzylite file");
+  return fbsched::component::run(cli, argc, argv, [&] { return search(cli); });
 }

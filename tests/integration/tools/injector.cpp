@@ -24,17 +24,11 @@ extern "C" void on_stop(int) {
   g_stop.store(true);
 }
 
-constexpr const char* kUsage =
-    R"(usage: fbsched-test-injector [--executor-id N] [--from SEQ] [--every K] [--count N] [--h-max S]
-                            [--dds-vendor V] [--dds-domain N] [--qos-file F] [--id NAME]
-)";
-
-int body(const std::vector<std::string>& argv) {
+int body(const fbsched::component::Cli& a) {
   using namespace fbsched;
   using namespace fbsched::component;
   std::signal(SIGINT, on_stop);
   std::signal(SIGTERM, on_stop);
-  const Args a = component_args(argv, {"--executor-id", "--every", "--count", "--h-max", "--from"});
   const auto id = static_cast<std::uint32_t>(a.uint("--executor-id", UINT32_MAX).value_or(1));
   const auto every = a.uint("--every").value_or(10);
   const auto count = a.uint("--count").value_or(10);
@@ -113,5 +107,13 @@ int body(const std::vector<std::string>& argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return fbsched::component::guarded_main("fbsched-test-injector", kUsage, argc, argv, body);
+  auto cli = fbsched::component::component_cli(
+      "fbsched-test-injector",
+      "Publishes malformed period commands while a real scheduler runs (a test tool).");
+  cli.option("--executor-id", "N", "the executor to attack (default 1)")
+      .option("--from", "SEQ", "first report seq to answer (default 3)")
+      .option("--every", "K", "answer reports whose seq is a multiple of K (default 10)")
+      .option("--count", "N", "answer at most N reports (default 10)")
+      .option("--h-max", "S", "the scenario's largest period h_max (default 0.007)");
+  return fbsched::component::guarded_main(cli, argc, argv, [&] { return body(cli); });
 }

@@ -8,12 +8,13 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "fbsched/component/args.hpp"
+#include "fbsched/component/cli.hpp"
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/node/node.hpp"
 #include "fbsched/nodes/executor.hpp"
@@ -33,27 +34,33 @@ struct RunOptions {
   [[nodiscard]] config::Scenario load(const std::filesystem::path& file = {}) const;
 };
 
-/// The options of one component: the run and transport options plus its own.
-[[nodiscard]] Args component_args(const std::vector<std::string>& argv,
-                                  std::initializer_list<const char*> options,
-                                  std::initializer_list<const char*> flags = {});
-[[nodiscard]] RunOptions run_options(const Args& a);
+/// A component's command line: `program`, described by `description`, with
+/// the run options (--scenario, --policy, --noise, --seed, --duration) and the
+/// transport options (--dds-vendor, --dds-domain, --qos-file, --id).
+[[nodiscard]] Cli component_cli(const std::string& program, const std::string& description);
+[[nodiscard]] RunOptions run_options(const Cli& a);
 /// A participant from --dds-vendor, --dds-domain, --qos-file (see transport::participant_options).
-[[nodiscard]] transport::Participant make_participant(const Args& a, const std::string& name);
+[[nodiscard]] transport::Participant make_participant(const Cli& a, const std::string& name);
 
-[[nodiscard]] nodes::ExecutorOptions executor_options(const Args& a);
-[[nodiscard]] nodes::PlantOptions plant_options(const Args& a);
-[[nodiscard]] nodes::SchedulerOptions scheduler_options(const Args& a);
-[[nodiscard]] nodes::LoggerOptions logger_options(const Args& a);
+/// Each node's own options: declare them on a component's Cli, read them after parsing.
+void add_executor_options(Cli& cli);
+void add_plant_options(Cli& cli);
+void add_scheduler_options(Cli& cli);
+void add_logger_options(Cli& cli);
+[[nodiscard]] nodes::ExecutorOptions executor_options(const Cli& a);
+[[nodiscard]] nodes::PlantOptions plant_options(const Cli& a);
+[[nodiscard]] nodes::SchedulerOptions scheduler_options(const Cli& a);
+[[nodiscard]] nodes::LoggerOptions logger_options(const Cli& a);
 
 /// Runs `nodes` on one runtime until they end; SIGINT and SIGTERM stop it.
 /// Prints a failed node's error on stderr. Returns the exit code.
 int run_nodes(const char* program, transport::Participant& participant,
               std::initializer_list<node::Node*> nodes);
 
-/// Runs a component's main: `--help`, then `body`, mapping exceptions to exit
-/// codes with a one-line message on stderr (2 usage, 1 failure).
-int guarded_main(const char* program, const char* usage, int argc, char** argv,
-                 int (*body)(const std::vector<std::string>& args));
+/// Runs a component's main: parses argv (--help, --version, usage errors),
+/// wires SIGINT and SIGTERM to the runtime's stop, then runs `body`. An
+/// exception is a one-line message on stderr and exit 2 (usage) or 1 (with an
+/// `@status failed` line on stdout for the launcher).
+int guarded_main(Cli& cli, int argc, char** argv, const std::function<int()>& body);
 
 }  // namespace fbsched::component

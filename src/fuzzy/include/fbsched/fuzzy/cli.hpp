@@ -1,20 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// `fbsched fuzzy-table DESIGN [--out FILE] [--csv DIR] [--reference FILE]`
+// What `fbsched fuzzy-table DESIGN [--out FILE] [--csv DIR] [--reference FILE]`
+// does, without its command line (components/fbsched parses that).
 
 #include <iosfwd>
+#include <optional>
 #include <string>
-#include <vector>
 
 namespace fbsched::fuzzy {
 
-/// Compiles DESIGN (.fll, .fis, or "paper" for the shipped design) into a
-/// look-up table, prints it next to the reference table (default: the
-/// paper's Table 2) with the match count and every mismatch's raw centroid,
-/// and writes the table to --out in the format LookupTable::load reads.
-/// --csv DIR also writes fuzzy-mf.csv and fuzzy-table.csv for tools/plot_fuzzy.py.
-/// `args` excludes the program and subcommand names. Returns 0 on success,
-/// 2 on a usage error, 1 on any other failure (message on `err`).
-int fuzzy_table_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+struct TableToolOptions {
+  /// A .fll or .fis file, or "paper" for the shipped design.
+  std::string design;
+  /// Write the generated table here, in the format LookupTable::load reads.
+  std::optional<std::string> out;
+  /// Write fuzzy-mf.csv and fuzzy-table.csv here, for tools/plot_fuzzy.py.
+  std::optional<std::string> csv;
+  /// Compare against this table instead of the paper's Table 2.
+  std::optional<std::string> reference;
+};
+
+/// Compiles the design into a look-up table and prints it on `out` next to
+/// the reference table with the match count and every mismatch's raw
+/// centroid; writes --out and --csv. Throws on any failure.
+void table_tool(const TableToolOptions& options, std::ostream& out);
 
 }  // namespace fbsched::fuzzy
