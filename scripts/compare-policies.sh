@@ -59,7 +59,7 @@ fbsched=$bin/fbsched
 start=$(date +%s)
 paper=deploy/scenarios/paper.yaml
 # Every registered policy, open and ideal (the references) first.
-policies=$( { echo open; echo ideal; "$fbsched" policies | grep -vx 'open\|ideal'; } | paste -sd, -)
+policies=$( { echo open; echo ideal; "$fbsched" policies --names | grep -vx 'open\|ideal'; } | paste -sd, -)
 # Load profiles: the paper's Table 3, then any profile scenario shipped next to it.
 profiles=(paper)
 for f in deploy/scenarios/profile-*.yaml; do

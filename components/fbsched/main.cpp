@@ -162,8 +162,12 @@ int cmd_sweep(const Cli& a) {
   return 0;
 }
 
-int cmd_policies() {
+int cmd_policies(const Cli& a) {
   const auto names = fbsched::nodes::policy_registry().names();
+  if (a.has("--names")) {
+    for (const auto& n : names) std::cout << n << '\n';
+    return 0;
+  }
   std::size_t width = 0;
   for (const auto& n : names) width = std::max(width, n.size());
   for (const auto& n : names) {
@@ -191,11 +195,13 @@ int main(int argc, char** argv) {
   auto fuzzy_table = cli.subcommand(
       "fuzzy-table", "Compile a fuzzy design into the FFS look-up table and compare it");
   fbsched::cli::add_fuzzy_table(fuzzy_table);
-  auto policies = cli.subcommand("policies", "List the scheduling policies, one per line");
+  auto policies =
+      cli.subcommand("policies", "List the scheduling policies, one per line with a description");
+  policies.flag("--names", "print only the names (for scripts)");
   return fbsched::component::run(cli, argc, argv, [&] {
     if (simulate.chosen()) return cmd_simulate(simulate);
     if (sweep.chosen()) return cmd_sweep(sweep);
     if (fuzzy_table.chosen()) return fbsched::cli::fuzzy_table(fuzzy_table, std::cout);
-    return cmd_policies();
+    return cmd_policies(policies);
   });
 }

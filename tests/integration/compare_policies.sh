@@ -22,7 +22,7 @@ if ! scripts/compare-policies.sh --seeds 4 --table-seeds 2 --calibration-seeds 1
   exit 1
 fi
 out=$tmp/out
-policies=$("$bin/fbsched" policies | wc -l)
+policies=$("$bin/fbsched" policies --names | wc -l)
 
 # Stats files: a header and one line per cell. Open and ideal run once, the
 # others at each noise level.
@@ -58,7 +58,7 @@ grep -qwE 'nan|inf' "$t" && die "tables.md prints a non-finite number as digits"
 for p in tails-quantiles tails-above tails-survival compare-profiles policy-error-comparison; do
   [ -s "$tmp/img/$p.png" ] || die "$p.png is missing"
 done
-for p in $("$bin/fbsched" policies); do
+for p in $("$bin/fbsched" policies --names); do
   [ -s "$tmp/img/policy-$p-trajectory.png" ] || die "policy-$p-trajectory.png is missing"
   [ -s "$tmp/img/policy-$p-periods.png" ] || die "policy-$p-periods.png is missing"
 done
