@@ -201,9 +201,15 @@ def claims(d):
         out.append(f"- {pol}, {len(rs)} seeds: largest per-second mean error in 0–2 s {first2 * 1e3:.3f} mm; "
                    f"largest instantaneous error in the run {max(peak) * 1e3:.4g} mm "
                    f"(median over seeds {sorted(peak)[len(peak) // 2] * 1e3:.4g} mm).")
-        if pol == "open":
-            # The start-up transient: the largest error before 2 s is in the first second.
-            pass
+    # The start-up transient of each policy's seed-1 run (r = 0.1): where the
+    # instantaneous error peaks before 2 s.
+    for f in sorted(glob.glob(os.path.join(d, "runs", "*", "trajectory.csv"))):
+        tr = read_rows(f)
+        early = [(num(r["err"]), num(r["t"])) for r in tr if num(r["t"]) < 2.0]
+        e, t = max(early)
+        late = max(num(r["err"]) for r in tr if 1.0 <= num(r["t"]) < 2.0)
+        out.append(f"- {os.path.basename(os.path.dirname(f))}, seed 1, r = 0.1: instantaneous error before 2 s "
+                   f"peaks at {e * 1e3:.2f} mm (t = {t:.3f} s); its largest value in 1–2 s is {late * 1e3:.3f} mm.")
     for s in stats:
         if s["policy"] == "ideal":
             out.append(f"- ideal, {s['runs']} seeds: per-second actual U in 1–4 s, worst |mean over seeds − U_R| "
