@@ -14,13 +14,13 @@
 # usage: scripts/compare-policies.sh [--seeds N] [--table-seeds N] [--calibration-seeds N]
 #          [--noise r1,r2,...] [--table-noise r1,...] [--threshold MM] [--jobs J]
 #          [--out DIR] [--img DIR] [--bin DIR] [--calibration-rows all|paper]
-# Defaults: 1000 / 200 / 10 seeds, r = 0,0.05,...,0.3, table r = 0,0.1,0.2,
+# Defaults: 1000 / 1000 / 10 seeds, r = 0,0.05,...,0.3, table r = 0,0.1,0.2,
 # threshold 0.6 mm, 2 jobs, results/compare, docs/img, build/release/bin
 # (built if missing), all the calibration rows (`paper`: only the shipped
 # Ti = 0.7 s, Td = 0.07 s, for a quick check). Runs everything under `nice -n 10`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seeds=1000 table_seeds=200 calibration_seeds=10
+seeds=1000 table_seeds=1000 calibration_seeds=10
 noise=0,0.05,0.1,0.15,0.2,0.25,0.3 table_noise=0,0.1,0.2 threshold=0.6 jobs=2
 out=results/compare img=docs/img bin= calibration_rows=all
 while [ $# -gt 0 ]; do

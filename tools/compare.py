@@ -242,10 +242,13 @@ def plots(d, img, profiles):
             r_ = [num(r["noise"]) for r in rs]
             for key, c in (("error_median", "C0"), ("error_p95", "C1"), ("error_p99", "C2"), ("error_max", "C3")):
                 ax.plot(r_, [num(r[key]) * 1e3 for r in rs], ls, color=c, marker="o", ms=3,
-                        label=f"{key[6:]}, h {h}")
+                        label=key[6:] if h == "assigned" else None)
         ideal = [r for r in stats["assigned"] if r["policy"] == "ideal"]
         if ideal:
-            ax.axhline(num(ideal[0]["error_median"]) * 1e3, color="k", lw=0.8, ls=":", label="ideal, median")
+            ax.axhline(num(ideal[0]["error_median"]) * 1e3, color="k", lw=0.8, ls=":",
+                       label="ideal, median (h assigned)")
+        ax.plot([], [], "k-", label="h assigned")
+        ax.plot([], [], "k--", label="h measured")
         ax.set_yscale("log")
         ax.set_title(p)
         ax.set_xlabel("noise r")
@@ -276,23 +279,27 @@ def plots(d, img, profiles):
     fig.savefig(written[-1], dpi=100)
     plt.close(fig)
 
-    # ECDF of the mean error at the largest r, per policy and h.
-    rmax = max(num(r["noise"]) for r in stats["assigned"])
-    fig, ax = plt.subplots(figsize=(6.5, 3.8))
-    for i, p in enumerate(feedback):
-        for h, ls in (("assigned", "-"), ("measured", "--")):
-            e = np.sort([num(r["mean_error"]) * 1e3 for r in runs[h]
-                         if r["policy"] == p and abs(num(r["noise"]) - rmax) < 1e-12])
-            if len(e):
-                ax.step(e, 1.0 - np.arange(len(e)) / len(e), ls, where="post", color=f"C{i}",
-                        label=f"{p}, h {h}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("mean tracking error [mm]")
-    ax.set_ylabel("fraction of runs ≥ x")
-    ax.set_title(f"Survival function of the mean error at r = {rmax:g}")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    # Survival function of the mean error at r = 0.2 (the case) and at the largest r.
+    rs_all = sorted({num(r["noise"]) for r in stats["assigned"]})
+    levels = [r for r in (0.2, rs_all[-1]) if r in rs_all] or rs_all[-1:]
+    levels = list(dict.fromkeys(levels))
+    fig, axes = plt.subplots(1, len(levels), figsize=(5.5 * len(levels), 3.8), sharey=True, squeeze=False)
+    for ax, level in zip(axes[0], levels):
+        for i, p in enumerate(feedback):
+            for h, ls in (("assigned", "-"), ("measured", "--")):
+                e = np.sort([num(r["mean_error"]) * 1e3 for r in runs[h]
+                             if r["policy"] == p and abs(num(r["noise"]) - level) < 1e-12])
+                if len(e):
+                    ax.step(e, 1.0 - np.arange(len(e)) / len(e), ls, where="post", color=f"C{i}",
+                            label=f"{p}, h {h}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("mean tracking error [mm]")
+        ax.set_title(f"r = {level:g}")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].set_ylabel("fraction of runs ≥ x")
+    axes[0][-1].legend(fontsize=7)
+    fig.suptitle(f"Survival function of the mean error over {stats['assigned'][0]['runs']} seeds")
     fig.tight_layout()
     written.append(os.path.join(img, "tails-survival.png"))
     fig.savefig(written[-1], dpi=100)
@@ -301,7 +308,8 @@ def plots(d, img, profiles):
     # The comparison: mean and p99 per policy, one panel per profile, at each r.
     fig, axes = plt.subplots(1, len(profiles), figsize=(4.2 * len(profiles), 3.8), sharey=True, squeeze=False)
     for ax, prof in zip(axes[0], profiles):
-        rows = read_rows(os.path.join(d, "table", f"{prof}-stats.csv"))
+        # Open loop (metres) would flatten the rest: it is in the table.
+        rows = [r for r in read_rows(os.path.join(d, "table", f"{prof}-stats.csv")) if r["policy"] != "open"]
         labels = [f"{r['policy']}" + ("" if r["policy"] in ("open", "ideal") else f"\nr={num(r['noise']):g}")
                   for r in rows]
         x = np.arange(len(rows))
@@ -314,6 +322,7 @@ def plots(d, img, profiles):
         ax.grid(True, axis="y", which="both", alpha=0.3)
     axes[0][0].set_ylabel("mean tracking error [mm]")
     axes[0][0].legend(fontsize=7)
+    fig.suptitle("Mean tracking error by policy and load profile (open loop left out)")
     fig.tight_layout()
     written.append(os.path.join(img, "compare-profiles.png"))
     fig.savefig(written[-1], dpi=100)
