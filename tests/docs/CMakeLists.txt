@@ -26,8 +26,16 @@ foreach(md IN LISTS _docs_md)
   add_test(NAME docs.sh.${_name}
     COMMAND ${FBSCHED_DOCS_PYTHON} ${_docs_test} run ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${md})
   set_tests_properties(docs.sh.${_name} PROPERTIES LABELS "${_labels}" TIMEOUT 600)
+  set(_locks "")
   if("distributed" IN_LIST _labels)
-    set_tests_properties(docs.sh.${_name} PROPERTIES RESOURCE_LOCK fbsched_docs_dds)
+    list(APPEND _locks fbsched_docs_dds)
+  endif()
+  # A block that builds (cmake --build) runs ninja in this build tree: one at a time.
+  if(_text MATCHES "cmake --build")
+    list(APPEND _locks build_tree)
+  endif()
+  if(_locks)
+    set_tests_properties(docs.sh.${_name} PROPERTIES RESOURCE_LOCK "${_locks}")
   endif()
 endforeach()
 

@@ -4,9 +4,9 @@
 # The Debian package on a machine with only its runtime dependencies:
 #   1. `cpack -G DEB` in BUILD_DIR (after the build) writes fbsched_VERSION_ARCH.deb;
 #   2. a Debian bookworm minbase root (debootstrap, cached: see below) is copied
-#      to a scratch directory, and `apt-get install ./fbsched_*.deb` runs in a chroot
-#      there: apt pulls the package's Depends and nothing else (no -dev package, no
-#      compiler may appear);
+#      to a scratch directory; in a chroot there, apt-get installs the packages that
+#      the .deb's Depends names, and `dpkg -i fbsched_*.deb` installs it (no -dev
+#      package, no compiler may appear);
 #   3. in the chroot, with no source tree and no FBSCHED_DATA_DIR: `fbsched --version`,
 #      `fbsched simulate` of the shipped paper scenario, and `fbsched-launch` of the
 #      shipped lockstep deployment paper-mixed.yaml (Fast DDS and Cyclone DDS processes)
@@ -119,7 +119,10 @@ tarball=$cache/$suite-minbase.tar
   fi
 ) 9> "$cache/lock"
 stamp "scratch root from $tarball"
+# On a tmpfs: unpacking and removing 200 MB of small files on a busy disk took 30 s.
 mkdir -p "$root"
+mount -t tmpfs -o size=1536m,mode=755 tmpfs "$root"
+mounts+=("$root")
 tar -C "$root" -xf "$tarball"
 cp /etc/resolv.conf "$root/etc/resolv.conf" 2> /dev/null || true
 echo "deb $mirror $suite main" > "$root/etc/apt/sources.list"
@@ -138,13 +141,17 @@ bind "$cache/lists" "$root/var/lib/apt/lists"
 cp "$deb" "$root/tmp/"
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 "$@"; }
 
-# Only the runtime dependencies: what apt pulls for the package, no recommends.
-stamp "apt-get install ./$(basename "$deb") in the chroot"
+# Only the runtime dependencies: apt installs the packages the Depends field names
+# (no recommends), then `dpkg -i` installs fbsched itself.
+needs=$(sed -E 's/\([^)]*\)//g; s/\|[^,]*//g; s/,/ /g' <<< "$depends")
+stamp "apt-get install $needs; dpkg -i $(basename "$deb") in the chroot"
 in_root dpkg-query -W -f '${Package}\n' | sort > "$tmp/before.txt"
-export DEBIAN_FRONTEND=noninteractive
 in_root apt-get update -qq > "$tmp/apt.log" 2>&1 || { cat "$tmp/apt.log"; fail "apt-get update in the chroot"; }
-in_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-  "/tmp/$(basename "$deb")" >> "$tmp/apt.log" 2>&1 || { tail -30 "$tmp/apt.log"; fail "apt-get install ./fbsched.deb"; }
+# shellcheck disable=SC2086 # $needs is a list of package names
+in_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $needs \
+  >> "$tmp/apt.log" 2>&1 || { tail -30 "$tmp/apt.log"; fail "apt-get install of the Depends"; }
+in_root dpkg -i "/tmp/$(basename "$deb")" >> "$tmp/apt.log" 2>&1 || { tail -30 "$tmp/apt.log"; fail "dpkg -i"; }
+in_root apt-get check -qq >> "$tmp/apt.log" 2>&1 || { tail -30 "$tmp/apt.log"; fail "apt-get check after dpkg -i"; }
 in_root dpkg-query -W -f '${Package}\n' | sort > "$tmp/after.txt"
 added=$(comm -13 "$tmp/before.txt" "$tmp/after.txt" | tr '\n' ' ')
 echo "apt added: $added"
