@@ -23,7 +23,8 @@ such as deploy/scenarios/paper.yaml and tools/plot.py work and nothing writes
 into the real tree), where build/<preset> for every configure preset of
 CMakePresets.json is a link to the build under test, and with that build's bin/
 first on PATH (so `fbsched ...` runs it). A path under build/ that is not a
-preset's does not exist there, and the block fails. console blocks run their
+preset's does not exist there, and the block fails; such a path anywhere in the
+file, prose included, is an error too. console blocks run their
 `$ ` lines (a trailing backslash continues a command); the other lines are output
 and are not compared. Each block has 180 s; `<!-- run: timeout=SECONDS -->`
 before a block changes that.
@@ -150,6 +151,21 @@ def scratch_tree(source: str, build: str, into: str) -> None:
         os.symlink(os.path.abspath(build), os.path.join(into, "build", p))
 
 
+BUILD_PATH = re.compile(r"(?<![\w/.-])build/([a-z][a-z0-9_.-]*)")
+
+
+def check_build_paths(md: str, rel: str, names: list[str]) -> list[str]:
+    """Every build/<name> the file mentions (prose too) is a configure preset's."""
+    errors = []
+    with open(md, encoding="utf-8") as f:
+        for n, line in enumerate(f, 1):
+            for m in BUILD_PATH.finditer(line):
+                if m.group(1) not in names:
+                    errors.append(f"{rel}:{n}: build/{m.group(1)} is no preset's build directory "
+                                  f"(presets: {', '.join('build/' + p for p in names)})")
+    return errors
+
+
 def check_blocks(blocks: list[Block]) -> list[str]:
     errors = []
     for b in blocks:
@@ -203,7 +219,7 @@ def run_block(script: str, cwd: str, env: dict, timeout: float) -> tuple[int | N
 def run(source: str, build: str, md: str) -> int:
     rel = os.path.relpath(md, source)
     blocks = parse(md, rel)
-    errors = check_blocks(blocks)
+    errors = check_blocks(blocks) + check_build_paths(md, rel, presets(source))
     shell = [b for b in blocks if b.lang in SHELL]
     todo = [b for b in shell if b.not_run is None]
     for b in shell:
