@@ -7,8 +7,10 @@
 #   docs.cpp        compiles and links every C++ block of those files against this
 #                   build's libraries (fbsched_docs_samples, not part of `all`).
 # Any change to a Markdown file re-runs CMake, so the tests follow the docs.
-# The shipped deployments' domains (19..23) and the docs' --domain examples (24, 25)
-# are used by no other test; the docs.sh tests that launch share a resource lock.
+# As root, the blocks run in a private network namespace (docs_test.py), so their DDS
+# participants meet no other test's. Otherwise: the shipped deployments' domains
+# (19..23) and the docs' --domain examples (24, 25) are used by no other test, and the
+# docs.sh tests that launch share a resource lock.
 find_program(FBSCHED_DOCS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 find_program(FBSCHED_BASH bash REQUIRED)
 set(_docs_test ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py)

@@ -26,7 +26,11 @@ first on PATH (so `fbsched ...` runs it). A path under build/ that is not a
 preset's does not exist there, and the block fails; such a path anywhere in the
 file, prose included, is an error too. console blocks run their
 `$ ` lines (a trailing backslash continues a command); the other lines are output
-and are not compared. Each block has 180 s; `<!-- run: timeout=SECONDS -->`
+and are not compared. As root, each block runs in a private network namespace
+whose only interface is its own lo (unshare --net): the DDS runs of the docs can
+then meet no other test's participants whatever their domain ids, and reach no
+real interface; a block that needs the network is to be marked not-run anyway.
+FBSCHED_DOCS_NETNS=0 turns that off; not root, blocks use the host's loopback. Each block has 180 s; `<!-- run: timeout=SECONDS -->`
 before a block changes that.
 """
 
@@ -200,10 +204,24 @@ def stop_group(p: subprocess.Popen) -> None:
             time.sleep(0.05)
 
 
-def run_block(script: str, cwd: str, env: dict, timeout: float) -> tuple[int | None, str]:
+def private_network() -> list[str]:
+    """The command prefix that runs a block in its own network namespace, or []."""
+    if os.environ.get("FBSCHED_DOCS_NETNS", "1") == "0" or os.geteuid() != 0:
+        return []
+    unshare, ip = shutil.which("unshare"), shutil.which("ip")
+    if not unshare or not ip:
+        return []
+    probe = subprocess.run([unshare, "--net", ip, "link", "set", "lo", "up"], capture_output=True)
+    if probe.returncode != 0:
+        return []
+    return [unshare, "--net", "sh", "-c", f'{ip} link set lo up && exec "$@"', "sh"]
+
+
+def run_block(script: str, cwd: str, env: dict, timeout: float,
+              prefix: list[str]) -> tuple[int | None, str]:
     """Runs one block in its own process group; None on timeout. Nothing outlives it."""
     with tempfile.TemporaryFile(mode="w+") as log:
-        p = subprocess.Popen(["bash", "-e", "-o", "pipefail", "-c", script], cwd=cwd, env=env,
+        p = subprocess.Popen(prefix + ["bash", "-e", "-o", "pipefail", "-c", script], cwd=cwd, env=env,
                              stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
                              start_new_session=True)
         try:
@@ -244,11 +262,14 @@ def run(source: str, build: str, md: str) -> int:
         scratch_tree(source, build, root)
         env["HOME"] = tmp
         env["TMPDIR"] = tmp
+        netns = private_network()
+        if netns:
+            print(f"{rel}: blocks run in a private network namespace (only its own lo)")
         for b in todo:
             script = console_commands(b.text) if b.lang == "console" else b.text
             timeout = float(b.opts.get("timeout", DEFAULT_TIMEOUT))
             t0 = time.monotonic()
-            rc, out = run_block(script, root, env, timeout)
+            rc, out = run_block(script, root, env, timeout, netns)
             dt = time.monotonic() - t0
             if rc == 0:
                 print(f"{b.where()}: ok ({dt:.1f} s)")
