@@ -24,9 +24,11 @@ using fbsched::component::UsageError;
 
 void add_options(Cli& cli) {
   cli.positional("DEPLOYMENT", "deployment file (YAML, docs/deploy.md)")
-      .option("--domain", "N", "DDS domain id 0..232 for every process (replaces domain:)")
+      .option("--domain", "N",
+              "DDS domain id 0..232 for every process (before FBSCHED_DDS_DOMAIN and domain:)")
       .option("--dds-vendor", "V",
-              "DDS vendor for every process: fastdds | cyclonedds (replaces every vendor:)")
+              "DDS vendor for every process: fastdds | cyclonedds (before FBSCHED_DDS_VENDOR and "
+              "vendor:)")
       .option("--out", "DIR", "output directory, logs in DIR/logs (replaces out:)")
       .option("--grace", "S", "seconds between SIGTERM and SIGKILL when stopping (default 3)")
       .option("--timeout", "S", "wall-clock limit of the whole run (replaces timeout:)")
@@ -111,7 +113,7 @@ fs::path bin_dir(const char* argv0) {
 void print_dry_run(const launch::Deployment& d,
                    const std::optional<fbsched::config::Scenario>& scenario) {
   std::cout << "# deployment " << d.name << " (" << d.source.string() << "): domain " << d.domain
-            << ", out " << d.out.string();
+            << " (from " << d.domain_from << "), out " << d.out.string();
   if (d.timeout) std::cout << ", timeout " << *d.timeout << " s";
   if (!d.summary.empty()) std::cout << ", summary " << d.summary.string();
   std::cout << "\n";
@@ -124,7 +126,8 @@ void print_dry_run(const launch::Deployment& d,
     std::cout << "\n";
   }
   for (const auto& p : d.processes) {
-    std::cout << "# " << p.name << ": vendor " << p.vendor << ", until "
+    std::cout << "# " << p.name << ": vendor " << p.vendor << " (from " << p.vendor_from
+              << "), domain " << p.domain << " (from " << p.domain_from << "), until "
               << (p.until == launch::Until::exit ? "exit" : "stop") << ", start_delay "
               << p.start_delay << " s, log " << launch::log_file(d, p).string() << "\n";
     std::string line;

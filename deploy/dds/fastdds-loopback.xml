@@ -2,8 +2,11 @@
 <!--
   fbsched's default Fast DDS configuration: loopback only, no multicast, no
   shared memory. fbsched loads this content itself (load_XML_profiles_string)
-  and uses profile "fbsched_loopback", unless FASTRTPS_DEFAULT_PROFILES_FILE is
-  set, in which case that file's default participant profile is used instead.
+  and uses profile "fbsched_loopback", unless FASTDDS_DEFAULT_PROFILES_FILE or
+  FASTRTPS_DEFAULT_PROFILES_FILE names a file, in which case that file's
+  default participant profile is used instead. The profile below is marked
+  is_default_profile="true", so this file named by either variable (or used by
+  any Fast DDS program) keeps loopback only too.
   maxInitialPeersRange matches Cyclone's MaxAutoParticipantIndex: unicast
   discovery only reaches participant ids below it.
 -->
@@ -17,7 +20,7 @@
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="fbsched_loopback">
+    <participant profile_name="fbsched_loopback" is_default_profile="true">
       <rtps>
         <builtin>
           <discovery_config>

@@ -5,3 +5,5 @@ add_library(fbsched_launch src/deployment.cpp src/status.cpp src/supervisor.cpp)
 add_library(fbsched::launch ALIAS fbsched_launch)
 target_include_directories(fbsched_launch PUBLIC include)
 target_link_libraries(fbsched_launch PUBLIC fbsched::config PRIVATE fbsched::warnings)
+# FBSCHED_LAUNCH_DEFAULT_VENDOR (the vendor of a process that no flag, environment
+# or deployment names) is set by src/transport, where the build default is decided.

@@ -73,6 +73,11 @@ if(FBSCHED_TRANSPORT_VENDORS AND NOT FBSCHED_DEFAULT_DDS_VENDOR IN_LIST FBSCHED_
                       "(built: ${FBSCHED_TRANSPORT_VENDORS})")
 endif()
 message(STATUS "fbsched transport: backends ${FBSCHED_TRANSPORT_VENDORS}, default ${FBSCHED_DEFAULT_DDS_VENDOR}")
+# The launcher resolves each process's vendor itself, down to this same default.
+if(TARGET fbsched_launch AND FBSCHED_DEFAULT_DDS_VENDOR)
+  target_compile_definitions(fbsched_launch PRIVATE
+    FBSCHED_LAUNCH_DEFAULT_VENDOR="${FBSCHED_DEFAULT_DDS_VENDOR}")
+endif()
 
 # One registration call per enabled backend: the choice is by name at run time.
 set(FBSCHED_BACKEND_DECLS "")

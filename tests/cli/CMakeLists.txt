@@ -24,7 +24,7 @@ fbsched_cli_test(fbsched.fuzzy-table fbsched 0 "wrote @TMP@/t.txt"
 fbsched_cli_test(fbsched.policies fbsched 0 "^ffs +fuzzy feedback scheduler, look-up table"
   policies --)
 fbsched_cli_test(fbsched-launch fbsched-launch 0
-  "domain 113, && fbsched-executor .* --policy open .*--dds-domain 113"
+  "domain 113 \\(from --domain\\), && fbsched-executor .* --policy open .*--dds-domain 113"
   ${_deployment} -- --dry-run --domain=113 --set=policy=open)
 foreach(c plant executor scheduler logger)
   fbsched_cli_test(fbsched-${c} fbsched-${c} 1 "${_missing}" -- --scenario=@TMP@/none.yaml)

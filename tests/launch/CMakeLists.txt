@@ -14,3 +14,12 @@ target_compile_definitions(launch_tests PRIVATE
   FBSCHED_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 # Each case starts and reaps its own processes; the timeout is a backstop for a hang.
 gtest_discover_tests(launch_tests PROPERTIES TIMEOUT 30 LABELS launch)
+
+# Vendor and domain precedence under the launcher (flag > environment > deployment >
+# default): --dry-run cases, bad values, and one real mixed run on domain 116 (issue 14).
+find_program(FBSCHED_BASH bash REQUIRED)
+add_test(NAME launch.env_precedence
+  COMMAND ${FBSCHED_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/env_precedence.sh ${CMAKE_BINARY_DIR}/bin
+          ${PROJECT_SOURCE_DIR} 116 ${FBSCHED_DEFAULT_DDS_VENDOR})
+set_tests_properties(launch.env_precedence PROPERTIES LABELS "launch;dist" TIMEOUT 120
+  ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

@@ -280,7 +280,10 @@ TEST_F(LauncherTest, DryRunPrintsCommandLinesAndStartsNothing) {
             std::string::npos)
       << o;
   EXPECT_NE(o.find("'half way'"), std::string::npos) << o;
-  EXPECT_NE(o.find("# server: vendor fastdds, until stop"), std::string::npos) << o;
+  EXPECT_NE(o.find("# server: vendor fastdds (from --dds-vendor), domain 42 (from --domain), "
+                   "until stop"),
+            std::string::npos)
+      << o;
   EXPECT_FALSE(fs::exists(out()));
 }
 

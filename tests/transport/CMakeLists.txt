@@ -80,6 +80,14 @@ if(FBSCHED_STRACE)
   set_tests_properties(transport.loopback_only PROPERTIES
     ENVIRONMENT "FBSCHED_TEST_WRITER=${_w};FBSCHED_TEST_READER=${_r};FBSCHED_TEST_DOMAIN=69"
     TIMEOUT 180 LABELS "transport")
+  # The vendors' own variables (FASTRTPS_/FASTDDS_DEFAULT_PROFILES_FILE, CYCLONEDDS_URI)
+  # naming the shipped files: honoured, and still loopback only (issue 14).
+  add_test(NAME transport.profiles
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_profiles.sh ${FBSCHED_STRACE} ${PROJECT_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/bin 117
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(transport.profiles PROPERTIES TIMEOUT 120 LABELS "transport"
+    ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()
 
 if(FBSCHED_BUILD_BENCH)

@@ -10,12 +10,22 @@
 #include <cstdlib>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <utility>
+
+#ifndef FBSCHED_LAUNCH_DEFAULT_VENDOR
+#define FBSCHED_LAUNCH_DEFAULT_VENDOR "fastdds"  // a build without the DDS transport
+#endif
 
 namespace fbsched::launch {
 
 const std::vector<std::string>& known_vendors() {
   static const std::vector<std::string> v{"fastdds", "cyclonedds"};
   return v;
+}
+
+std::string default_vendor() {
+  return FBSCHED_LAUNCH_DEFAULT_VENDOR;
 }
 
 namespace {
@@ -142,9 +152,13 @@ class Parser {
       vars_[k] = v;
     }
 
-    if (const Node a = top["vendor"]) d_.vendor = vendor(a);
-    if (const Node a = top["domain"]) d_.domain = static_cast<int>(domain(a));
-    if (over_.domain) d_.domain = *over_.domain;
+    // Vendor and domain as in ROS 2: flag, environment, deployment, default.
+    env_vendor_ = env_vendor();
+    env_domain_ = env_domain();
+    if (const Node a = top["vendor"]) file_vendor_ = vendor(a);
+    if (const Node a = top["domain"]) file_domain_ = static_cast<int>(domain(a));
+    std::tie(d_.vendor, d_.vendor_from) = pick_vendor(env_vendor_, file_vendor_);
+    std::tie(d_.domain, d_.domain_from) = pick_domain(env_domain_);
     vars_["domain"] = std::to_string(d_.domain);
 
     if (const Node a = run ? run["scenario"] : top["scenario"]) {
@@ -268,17 +282,26 @@ class Parser {
       s.args.insert(s.args.end(), more.begin(), more.end());
     }
 
-    s.vendor = d_.vendor;
-    if (const Node a = p["vendor"]) s.vendor = vendor(a);
-    if (over_.vendor) s.vendor = *over_.vendor;
-
+    std::optional<std::string> own_env_vendor = env_vendor_;
+    std::optional<int> own_env_domain = env_domain_;
     if (const Node a = p["env"]) {
       if (!a.is_map()) a.fail("expected a mapping of NAME: value");
       for (const auto& [var, key, value] : a.entries()) {
         if (!is_env_name(var)) key.fail("'" + var + "' is not a valid environment variable name");
         s.env[var] = subst(value, value.text());
+        // The process's own environment beats the launcher's.
+        const std::string& v = s.env[var];
+        const auto bad = [&](const std::string& m) { value.fail(m); };
+        if (var == "FBSCHED_DDS_VENDOR" && !v.empty() && !over_.vendor)
+          own_env_vendor = checked_vendor(v, bad);
+        if (var == "FBSCHED_DDS_DOMAIN" && !v.empty() && !over_.domain)
+          own_env_domain = checked_domain(v, bad);
       }
     }
+    std::optional<std::string> own_vendor = file_vendor_;
+    if (const Node a = p["vendor"]) own_vendor = vendor(a);
+    std::tie(s.vendor, s.vendor_from) = pick_vendor(own_env_vendor, own_vendor);
+    std::tie(s.domain, s.domain_from) = pick_domain(own_env_domain);
 
     if (const Node a = p["until"])
       s.until = a.choice<Until>({{"exit", Until::exit}, {"stop", Until::stop}});
@@ -304,6 +327,60 @@ class Parser {
       if (!dir.empty() && is_executable_file(fs::path(dir) / word)) return word;
     }
     a.fail("command '" + word + "' not found on PATH");
+  }
+
+  // flag > environment > deployment > default.
+  std::pair<std::string, std::string> pick_vendor(const std::optional<std::string>& env,
+                                                  const std::optional<std::string>& file) const {
+    if (over_.vendor) return {*over_.vendor, "--dds-vendor"};
+    if (env) return {*env, "FBSCHED_DDS_VENDOR"};
+    if (file) return {*file, "deployment"};
+    return {default_vendor(), "default"};
+  }
+  std::pair<int, std::string> pick_domain(const std::optional<int>& env) const {
+    if (over_.domain) return {*over_.domain, "--domain"};
+    if (env) return {*env, "FBSCHED_DDS_DOMAIN"};
+    if (file_domain_) return {*file_domain_, "deployment"};
+    return {0, "default"};
+  }
+
+  // FBSCHED_DDS_VENDOR / FBSCHED_DDS_DOMAIN values; `fail` reports a bad one and does not return.
+  template <typename Fail>
+  static std::string checked_vendor(const std::string& v, Fail fail) {
+    for (const auto& k : known_vendors())
+      if (k == v) return v;
+    fail("unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");
+    return v;
+  }
+  template <typename Fail>
+  static int checked_domain(const std::string& v, Fail fail) {
+    int d = -1;
+    const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
+    if (ec != std::errc{} || p != v.data() + v.size() || d < 0 || d > kMaxDomain)
+      fail("'" + v + "' is not a domain id in 0.." + std::to_string(kMaxDomain));
+    return d;
+  }
+
+  // The launcher's own FBSCHED_DDS_VENDOR and FBSCHED_DDS_DOMAIN (empty counts as unset).
+  static std::optional<std::string> launcher_env(const char* name) {
+    const char* v = std::getenv(name);
+    if (v == nullptr || *v == '\0') return std::nullopt;
+    return std::string(v);
+  }
+  // Read only when no flag decides (as the components do): a flag wins over any value.
+  std::optional<std::string> env_vendor() const {
+    const auto v = over_.vendor ? std::nullopt : launcher_env("FBSCHED_DDS_VENDOR");
+    if (!v) return std::nullopt;
+    return checked_vendor(*v, [](const std::string& m) {
+      throw ConfigError("environment", 0, 0, "FBSCHED_DDS_VENDOR", m);
+    });
+  }
+  std::optional<int> env_domain() const {
+    const auto v = over_.domain ? std::nullopt : launcher_env("FBSCHED_DDS_DOMAIN");
+    if (!v) return std::nullopt;
+    return checked_domain(*v, [](const std::string& m) {
+      throw ConfigError("environment", 0, 0, "FBSCHED_DDS_DOMAIN", m);
+    });
   }
 
   static std::string vendor(const Node& a) {
@@ -364,6 +441,9 @@ class Parser {
   fs::path bin_;
   const Overrides& over_;
   Deployment d_;
+  // The launcher's FBSCHED_DDS_VENDOR / FBSCHED_DDS_DOMAIN and the top-level vendor: / domain:.
+  std::optional<std::string> env_vendor_, file_vendor_;
+  std::optional<int> env_domain_, file_domain_;
   std::map<std::string, std::string> vars_;
   bool has_scenario_ = false;
 };
@@ -426,7 +506,7 @@ std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p)
     }
   }
   if (p.fbsched_args) {
-    argv.insert(argv.end(), {"--dds-vendor", p.vendor, "--dds-domain", std::to_string(d.domain),
+    argv.insert(argv.end(), {"--dds-vendor", p.vendor, "--dds-domain", std::to_string(p.domain),
                              "--id", p.name});
   }
   return argv;

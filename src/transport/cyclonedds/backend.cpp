@@ -114,6 +114,8 @@ class Domains {
     const char* uri = std::getenv("CYCLONEDDS_URI");
     if (uri != nullptr && *uri != '\0') {
       entry.first = 0;  // Cyclone applies CYCLONEDDS_URI when the participant is created
+      detail::log("Cyclone DDS: domain " + std::to_string(id) +
+                  " configured by CYCLONEDDS_URI=" + uri);
       return;
     }
     const std::string config(detail::cyclonedds_loopback_xml);

@@ -16,6 +16,7 @@
 #include <fbsched/transport/backend.hpp>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "convert.hpp"
@@ -286,24 +287,53 @@ class FastReader final : public detail::ReaderImpl, private dds::DataReaderListe
   std::mutex mutex_;
 };
 
+// The participant QoS of the user's XML profiles file, if one is named:
+// FASTDDS_DEFAULT_PROFILES_FILE (Fast DDS 3's name, which 2.9 itself ignores),
+// else FASTRTPS_DEFAULT_PROFILES_FILE. The file's default participant profile
+// (is_default_profile="true") applies; without one, Fast DDS's own defaults do
+// (multicast on every interface), and fbsched says so. Loaded once per process.
+std::optional<dds::DomainParticipantQos> user_participant_qos(
+    dds::DomainParticipantFactory* factory) {
+  static std::once_flag once;
+  static std::optional<dds::DomainParticipantQos> qos;
+  static std::string error;
+  std::call_once(once, [&] {
+    const char* var = "FASTDDS_DEFAULT_PROFILES_FILE";
+    const char* file = std::getenv(var);
+    if (file == nullptr || *file == '\0') {
+      var = "FASTRTPS_DEFAULT_PROFILES_FILE";
+      file = std::getenv(var);
+    }
+    if (file == nullptr || *file == '\0') return;
+    const std::string named = std::string(var) + "=" + file;
+    // load_profiles() alone does not report a malformed file, and would fall
+    // back to multicast on every interface: parse the file explicitly first.
+    if (factory->load_XML_profiles_file(file) != RC::RETCODE_OK) {
+      error = "Fast DDS could not load the XML profiles in " + named +
+              " (malformed or unreadable; see Fast DDS's log above)";
+      return;
+    }
+    factory->load_profiles();
+    qos = factory->get_default_participant_qos();
+    if (*qos == dds::PARTICIPANT_QOS_DEFAULT) {
+      detail::log("warning: " + named +
+                  " has no participant profile marked is_default_profile=\"true\": Fast DDS's "
+                  "defaults apply (multicast, every interface), not loopback only");
+    } else {
+      detail::log("Fast DDS: participant QoS from the default profile of " + named);
+    }
+  });
+  if (!error.empty()) throw TransportError(error);
+  return qos;
+}
+
 class FastParticipant final : public detail::ParticipantImpl {
  public:
   explicit FastParticipant(const detail::ParticipantSpec& spec) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos qos;
-    const char* expert = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
-    if (expert != nullptr && *expert != '\0') {
-      // load_profiles() alone does not report a malformed file, and would fall
-      // back to multicast on every interface: parse the file explicitly first.
-      if (factory->load_XML_profiles_file(expert) != RC::RETCODE_OK) {
-        throw TransportError(std::string("Fast DDS could not load the XML profiles in "
-                                         "FASTRTPS_DEFAULT_PROFILES_FILE=") +
-                             expert + " (malformed or unreadable; see Fast DDS's log above)");
-      }
-      factory->load_profiles();
-      qos = factory->get_default_participant_qos();
-      detail::log(std::string("Fast DDS: participant QoS from FASTRTPS_DEFAULT_PROFILES_FILE=") +
-                  expert);
+    if (const auto user = user_participant_qos(factory)) {
+      qos = *user;
     } else {
       static std::once_flag once;
       static RC loaded = RC::RETCODE_ERROR;

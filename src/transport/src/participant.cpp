@@ -152,13 +152,19 @@ ParticipantOptions participant_options(const TransportArgs& args,
                                        std::optional<std::uint32_t> deployment_domain) {
   ParticipantOptions opts;
   opts.vendor = select_vendor(args.vendor, deployment_vendor).vendor;
+  // The domain in the vendor's order: flag, environment, deployment, 0.
+  const char* domain_from = "default";
   if (args.domain_id) {
     opts.domain_id = *args.domain_id;
+    domain_from = "--dds-domain";
   } else if (auto e = detail::env("FBSCHED_DDS_DOMAIN")) {
     opts.domain_id = parse_domain(*e, "FBSCHED_DDS_DOMAIN");
+    domain_from = "FBSCHED_DDS_DOMAIN";
   } else if (deployment_domain) {
     opts.domain_id = *deployment_domain;
+    domain_from = "deployment";
   }
+  detail::log("DDS domain: " + std::to_string(opts.domain_id) + " (from " + domain_from + ")");
   if (args.qos_file) {
     opts.qos = QosLibrary::load_file(*args.qos_file);
   } else if (auto q = detail::env("FBSCHED_QOS_FILE")) {

@@ -21,6 +21,8 @@ using config::ConfigError;
 /// Vendors a deployment may name. The launcher does not link them; it checks
 /// the spelling so that a typo fails before any process starts.
 [[nodiscard]] const std::vector<std::string>& known_vendors();
+/// The build's default vendor (CMake FBSCHED_DEFAULT_DDS_VENDOR), as the components have it.
+[[nodiscard]] std::string default_vendor();
 
 /// How a process takes part in ending the run.
 enum class Until {
@@ -40,8 +42,17 @@ struct ProcessSpec {
   std::string executable;
   /// Arguments after the executable, variables substituted, fbsched arguments not yet added.
   std::vector<std::string> args;
-  /// DDS vendor, after the deployment default and --dds-vendor.
+  /// DDS vendor, resolved as in ROS 2 (docs/deploy.md): --dds-vendor, then
+  /// FBSCHED_DDS_VENDOR (this process's env:, then the launcher's environment),
+  /// then this process's vendor:, then the top-level vendor:, then the build default.
   std::string vendor;
+  /// Where `vendor` came from: "--dds-vendor", "FBSCHED_DDS_VENDOR", "deployment", "default".
+  std::string vendor_from;
+  /// DDS domain id, resolved the same way: --domain, then FBSCHED_DDS_DOMAIN (this
+  /// process's env:, then the launcher's), then the top-level domain:, then 0.
+  int domain = 0;
+  /// Where `domain` came from: "--domain", "FBSCHED_DDS_DOMAIN", "deployment", "default".
+  std::string domain_from;
   /// Extra environment, on top of the launcher's own.
   std::map<std::string, std::string> env;
   Until until = Until::exit;
@@ -69,10 +80,14 @@ struct Deployment {
   std::filesystem::path source;
   /// Absolute directory of the file; relative paths in it are resolved against it.
   std::filesystem::path deployment_dir;
-  /// Default vendor of every process.
-  std::string vendor = "fastdds";
-  /// DDS domain id, 0..232.
+  /// Vendor of a process that names none, resolved like ProcessSpec::vendor
+  /// with the launcher's environment: --dds-vendor, FBSCHED_DDS_VENDOR, the
+  /// top-level vendor:, the build default (default_vendor()).
+  std::string vendor;
+  std::string vendor_from;
+  /// DDS domain id 0..232 and `${domain}`: --domain, FBSCHED_DDS_DOMAIN, domain:, 0.
   int domain = 0;
+  std::string domain_from;
   /// Absolute scenario path (`run.scenario`, or the older top-level `scenario`);
   /// empty when the deployment names none.
   std::filesystem::path scenario;
@@ -102,8 +117,10 @@ struct Overrides {
 
 /// Reads and validates a deployment. `bin_dir` is where the component
 /// executables live (the launcher's own directory). Checks that every
-/// executable exists and is executable. Throws ConfigError naming the file,
-/// line and key; the message is one line.
+/// executable exists and is executable. Reads FBSCHED_DDS_VENDOR and
+/// FBSCHED_DDS_DOMAIN from the environment (see ProcessSpec::vendor). Throws
+/// ConfigError naming the file, line and key (or the environment variable);
+/// the message is one line.
 [[nodiscard]] Deployment load_deployment(const std::filesystem::path& file,
                                          const std::filesystem::path& bin_dir,
                                          const Overrides& overrides = {});
@@ -127,7 +144,8 @@ struct Overrides {
 
 /// The full argv of a process: executable, args, then the run arguments if
 /// run_args is on (each one the process's own args do not already give), then
-/// `--dds-vendor V --dds-domain N --id NAME` if fbsched_args is on.
+/// `--dds-vendor V --dds-domain N --id NAME` (the resolved vendor and domain) if
+/// fbsched_args is on.
 [[nodiscard]] std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p);
 
 /// Log file of a process: `<out>/logs/<name>.log`.
