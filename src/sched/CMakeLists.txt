@@ -25,4 +25,4 @@ target_sources(fbsched_sched PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/paper_table2.cp
 # <bin>/../share/fbsched/data next to the programs: in the build tree, a link to data/.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/fbsched)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data ${CMAKE_BINARY_DIR}/share/fbsched/data SYMBOLIC)
-target_link_libraries(fbsched_sched PRIVATE fbsched::warnings)
+target_link_libraries(fbsched_sched PRIVATE fbsched::yaml fbsched::warnings)

@@ -125,7 +125,7 @@ TEST(FuzzyDesign, FllTextLoadsUnderTheGivenSourceName) {
 
 TEST(FuzzyDesignErrors, MissingFileNamesTheFile) {
   const std::string msg = error_of("/nonexistent/design.fll");
-  EXPECT_EQ(msg, "/nonexistent/design.fll: cannot open design file");
+  EXPECT_EQ(msg, "/nonexistent/design.fll: cannot open design file (no such file or unreadable)");
 }
 
 TEST(FuzzyDesignErrors, UnknownExtensionIsRejected) {

@@ -147,6 +147,12 @@ TEST(QosLibrary, DurationsParse) {
   EXPECT_EQ(tr::parse_duration("infinite"), tr::kInfinite);
   EXPECT_THROW(tr::parse_duration("-1s"), std::invalid_argument);
   EXPECT_THROW(tr::parse_duration("10"), std::invalid_argument);
+  // Issue 11 (fuzzing): numbers that would overflow integer nanoseconds.
+  EXPECT_THROW(tr::parse_duration("infs"), std::invalid_argument);
+  EXPECT_THROW(tr::parse_duration("nanms"), std::invalid_argument);
+  EXPECT_THROW(tr::parse_duration("1e300s"), std::invalid_argument);
+  EXPECT_EQ(tr::parse_duration("31536000s"), std::chrono::seconds(31536000));  // one year
+  EXPECT_THROW(tr::parse_duration("31536001s"), std::invalid_argument);
 }
 
 // ---- programs given bad input exit non-zero with a clear message ----

@@ -6,6 +6,7 @@ add_executable(fbsched_unit_tests
   kernel_test.cpp
   policies_test.cpp
   config_test.cpp
+  limits_test.cpp
   model_test.cpp
   reproduction_test.cpp
   host_test.cpp

@@ -89,8 +89,10 @@ TEST(Scenario, MalformedYamlNamesFileAndLine) {
 }
 
 TEST(Scenario, NegativeOrZeroPeriodIsRejected) {
-  expect_error(with("period: 0.003", "period: -0.003"), 13, "tasks[0].period", "must be > 0");
-  expect_error(with("period: 0.003", "period: 0"), 13, "tasks[0].period", "must be > 0");
+  expect_error(with("period: 0.003", "period: -0.003"), 13, "tasks[0].period",
+               "must be in [1e-5 s, 1000 s], got -0.003");
+  expect_error(with("period: 0.003", "period: 0"), 13, "tasks[0].period",
+               "must be in [1e-5 s, 1000 s], got 0");
 }
 
 TEST(Scenario, UrOutsideUnitIntervalIsRejected) {

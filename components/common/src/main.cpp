@@ -60,7 +60,7 @@ RunOptions run_options(const Cli& a) {
   o.overrides.policy = a.get("--policy");
   o.overrides.noise = a.number("--noise", 0.0, 1.0);
   o.overrides.seed = a.uint("--seed");
-  o.overrides.duration = a.number("--duration", 1e-3, 1e6);
+  o.overrides.duration = a.number("--duration", 1e-3, config::Limits::max_duration);
   return o;
 }
 

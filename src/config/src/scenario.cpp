@@ -2,6 +2,7 @@
 #include "fbsched/config/scenario.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <set>
 
@@ -15,6 +16,40 @@ bool positive(double v) {
 bool non_negative(double v) {
   return v >= 0.0;
 }
+
+// A figure for messages, 6 significant digits: 1e7, 86400, 0.001, 1e-5, 6.5535e7.
+std::string figure(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  std::string s = buf;
+  // Exponents without '+' and leading zeros: 1e+07 -> 1e7, 1e-05 -> 1e-5.
+  if (const auto e = s.find('e'); e != std::string::npos) {
+    std::size_t i = e + 1;
+    if (s[i] == '+') {
+      s.erase(i, 1);
+    } else if (s[i] == '-') {
+      ++i;
+    }
+    while (i + 1 < s.size() && s[i] == '0') s.erase(i, 1);
+  }
+  return s;
+}
+
+// Seconds, as the limits name them: "1e-5 s", "0.001 s".
+std::string seconds(double v) {
+  return figure(v) + " s";
+}
+
+bool period_ok(double v) {
+  return v >= Limits::min_period && v <= Limits::max_period;
+}
+const std::string& period_rule() {
+  static const std::string r =
+      "must be in [" + seconds(Limits::min_period) + ", " + seconds(Limits::max_period) + "]";
+  return r;
+}
+
+constexpr std::int64_t kMinPriority = -1'000'000, kMaxPriority = 1'000'000;
 
 class Parser {
  public:
@@ -35,8 +70,10 @@ class Parser {
     try {
       if (tf) {
         tf.expect_map({"num", "den"});
-        return core::from_transfer_function(tf["num"].require().numbers(),
-                                            tf["den"].require().numbers());
+        // A plant of order n has n + 1 denominator coefficients.
+        return core::from_transfer_function(
+            tf["num"].require().expect_list(Limits::max_states + 1).numbers(),
+            tf["den"].require().expect_list(Limits::max_states + 1).numbers());
       }
       ss.expect_map({"A", "B", "C", "D"});
       core::StateSpace m;
@@ -46,6 +83,10 @@ class Parser {
       const Node d = ss["D"];
       m.D = d ? matrix(d) : Eigen::MatrixXd::Zero(m.C.rows(), m.B.cols());
       core::validate(m);
+      if (m.B.cols() > static_cast<Eigen::Index>(Limits::max_signals))
+        ss["B"].fail("at most " + std::to_string(Limits::max_signals) + " inputs");
+      if (m.C.rows() > static_cast<Eigen::Index>(Limits::max_signals))
+        ss["C"].fail("at most " + std::to_string(Limits::max_signals) + " outputs");
       return m;
     } catch (const core::ModelError& e) {
       a.fail(e.what());
@@ -55,8 +96,9 @@ class Parser {
   static Eigen::MatrixXd matrix(const Node& a) {
     a.require();
     if (!a.is_sequence() || a.size() == 0) a.fail("expected a list of rows");
+    a.expect_list(Limits::max_states);
     std::vector<std::vector<double>> rows;
-    for (const Node& r : a.items()) rows.push_back(r.numbers());
+    for (const Node& r : a.items()) rows.push_back(r.expect_list(Limits::max_states).numbers());
     Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
                       static_cast<Eigen::Index>(rows[0].size()));
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -90,7 +132,8 @@ class Parser {
     a.expect_map({"times", "mean"});
     const Node times = a["times"];
     const Node mean = a["mean"].require();
-    const std::vector<double> m = mean.numbers();
+    if (times) times.expect_list(Limits::max_segments);
+    const std::vector<double> m = mean.expect_list(Limits::max_segments).numbers();
     const std::vector<double> t = times ? times.numbers() : std::vector<double>{0.0};
     if (t.size() != m.size())
       a.fail("times and mean must have the same length (" + std::to_string(t.size()) + " vs " +
@@ -130,6 +173,7 @@ class Parser {
     }
     if (const Node w = a["waypoints"]) {
       if (!w.is_sequence() || w.size() == 0) w.fail("expected a list of {t, p}");
+      w.expect_list(Limits::max_waypoints);
       std::vector<core::Waypoint> pts;
       for (const Node& it : w.items()) {
         it.expect_map({"t", "p"});
@@ -161,12 +205,14 @@ class Parser {
     if (const Node p = top["plant"]) default_plant = plant(p, true);
     const Node loops = top["loops"].require();
     if (!loops.is_sequence() || loops.size() == 0) loops.fail("expected a non-empty list");
+    loops.expect_list(Limits::max_loops);
     std::set<std::string> names;
     for (std::size_t i = 0; i < loops.size(); ++i) {
       const Node l = loops[i];
       l.expect_map({"name", "transfer_function", "state_space", "initial_state"});
       LoopSpec ls;
-      ls.name = l["name"].text_or("loop" + std::to_string(i));
+      ls.name = l["name"].is_null() ? "loop" + std::to_string(i)
+                                    : l["name"].name(Limits::max_name, "loop name");
       if (!names.insert(ls.name).second) l["name"].fail("duplicate loop name '" + ls.name + "'");
       if (l["transfer_function"] || l["state_space"]) {
         ls.plant = plant(l, false);
@@ -189,20 +235,22 @@ class Parser {
     if (const Node p = top["pid"]) default_pid = pid(p, default_pid);
     const Node tasks = top["tasks"].require();
     if (!tasks.is_sequence() || tasks.size() == 0) tasks.fail("expected a non-empty list");
+    tasks.expect_list(Limits::max_tasks);
     std::set<std::string> names;
     std::vector<bool> loop_used(sc.loops.size(), false);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       const Node t = tasks[i];
       t.expect_map({"name", "kind", "loop", "period", "h_max", "priority", "exec_time", "pid"});
       TaskSpec ts;
-      ts.name = t["name"].text_or("task" + std::to_string(i + 1));
+      ts.name = t["name"].is_null() ? "task" + std::to_string(i + 1)
+                                    : t["name"].name(Limits::max_name, "task name");
       if (!names.insert(ts.name).second) t["name"].fail("duplicate task name '" + ts.name + "'");
       if (const Node k = t["kind"])
         ts.kind = k.choice<TaskKind>({{"control", TaskKind::control}, {"other", TaskKind::other}});
-      ts.period = t["period"].require().number([](double v) { return v > 0.0 && v <= 1e3; },
-                                               "period must be > 0 (and at most 1000 s)");
+      ts.period = t["period"].require().number(period_ok, period_rule());
       const Node prio = t["priority"];
-      ts.priority = prio ? static_cast<int>(prio.integer()) : static_cast<int>(i + 1);
+      ts.priority = prio ? static_cast<int>(prio.integer(kMinPriority, kMaxPriority))
+                         : static_cast<int>(i + 1);
       ts.exec = exec(t["exec_time"].require(), variance);
       if (ts.kind == TaskKind::control) {
         const Node l = t["loop"].require("a control task needs a loop");
@@ -210,13 +258,13 @@ class Parser {
         std::size_t idx = sc.loops.size();
         for (std::size_t k = 0; k < sc.loops.size(); ++k)
           if (sc.loops[k].name == ln) idx = k;
-        if (idx == sc.loops.size()) l.fail("no loop named '" + ln + "'");
-        if (loop_used[idx]) l.fail("loop '" + ln + "' already has a control task");
+        if (idx == sc.loops.size()) l.fail("no loop named " + quote(ln));
+        if (loop_used[idx]) l.fail("loop " + quote(ln) + " already has a control task");
         loop_used[idx] = true;
         ts.loop = idx;
         ts.h_max = t["h_max"].number_or(
-            ts.period, [&](double v) { return v >= ts.period; },
-            "h_max must be >= the nominal period");
+            ts.period, [&](double v) { return v >= ts.period && v <= Limits::max_period; },
+            "h_max must be >= the nominal period and at most " + seconds(Limits::max_period));
         ts.pid = default_pid;
         if (const Node p = t["pid"]) ts.pid = pid(p, default_pid);
       } else {
@@ -238,11 +286,12 @@ class Parser {
     if (const Node n = s["policy"]) sc.scheduler.policy_line = n.line();
     p.u_ref = s["u_ref"].number_or(
         p.u_ref, [](double v) { return v > 0.0 && v <= 1.0; }, "U_R must lie in (0, 1]");
-    sc.scheduler.period = s["period"].number_or(sc.scheduler.period, positive, "must be > 0");
+    sc.scheduler.period = s["period"].number_or(sc.scheduler.period, period_ok, period_rule());
     sc.scheduler.exec_time = s["exec_time"].number_or(
         sc.scheduler.exec_time, [&](double v) { return v >= 0.0 && v < sc.scheduler.period; },
         "must be >= 0 and below the scheduler period");
-    if (const Node pr = s["priority"]) sc.scheduler.priority = static_cast<int>(pr.integer());
+    if (const Node pr = s["priority"])
+      sc.scheduler.priority = static_cast<int>(pr.integer(kMinPriority, kMaxPriority));
     if (const Node n = s["first_ec"])
       p.first_ec = n.choice<sched::FirstEc>(
           {{"zero", sched::FirstEc::zero}, {"error", sched::FirstEc::error}});
@@ -282,10 +331,10 @@ class Parser {
     sw.expect_map({"policies", "noise", "seeds"});
     if (const Node ps = sw["policies"]) {
       if (!ps.is_sequence()) ps.fail("expected a list of policy names");
-      sc.sweep.policies = ps.texts();
+      sc.sweep.policies = ps.expect_list(Limits::max_sweep_values).texts();
     }
     if (const Node n = sw["noise"]) {
-      sc.sweep.noise = n.numbers();
+      sc.sweep.noise = n.expect_list(Limits::max_sweep_values).numbers();
       for (std::size_t i = 0; i < sc.sweep.noise.size(); ++i)
         if (!(sc.sweep.noise[i] >= 0.0 && sc.sweep.noise[i] <= 1.0))
           n[i].fail("noise r must be in [0, 1]");
@@ -298,9 +347,11 @@ class Parser {
     top.expect_map({"name", "duration", "seed", "scheduling", "noise", "exec_noise_variance",
                     "metrics", "plant", "loops", "pid", "target", "tasks", "scheduler", "sweep"});
     Scenario sc;
-    sc.name = top["name"].text_or(sc.name);
+    if (const Node n = top["name"]; !n.is_null())
+      sc.name = n.name(Limits::max_scenario_name, "scenario name");
     sc.duration = top["duration"].number_or(
-        sc.duration, [](double v) { return v > 0.0 && v <= 1e6; }, "must be in (0, 1e6] seconds");
+        sc.duration, [](double v) { return v > 0.0 && v <= Limits::max_duration; },
+        "must be in (0, " + figure(Limits::max_duration) + "] seconds");
     if (const Node s = top["seed"]) sc.seed = static_cast<std::uint64_t>(s.integer(0));
     if (const Node s = top["scheduling"]) scheduling(s, sc);
     sc.utilisation_noise = top["noise"].number_or(
@@ -311,14 +362,16 @@ class Parser {
 
     if (const Node m = top["metrics"]) {
       m.expect_map({"sample_period", "window"});
-      sc.sample_period = m["sample_period"].number_or(sc.sample_period, positive, "must be > 0");
+      sc.sample_period = m["sample_period"].number_or(
+          sc.sample_period, [](double v) { return v >= Limits::min_sample_period; },
+          "must be at least " + seconds(Limits::min_sample_period));
       sc.window = m["window"].number_or(
           sc.window,
           [](double v) {
             const double k = std::round(1.0 / v);
-            return v > 0.0 && v <= 1.0 && std::abs(k * v - 1.0) < 1e-9;
+            return v >= Limits::min_window && v <= 1.0 && std::abs(k * v - 1.0) < 1e-9;
           },
-          "must divide 1 s");
+          "must divide 1 s and be at least " + seconds(Limits::min_window));
     }
     if (sc.sample_period > sc.duration)
       top["metrics"]["sample_period"].fail("exceeds the duration");
@@ -329,6 +382,17 @@ class Parser {
     if (const Node s = top["scheduler"]) scheduler(s, sc);
     for (std::size_t i : sc.control_tasks()) sc.scheduler.policy.h_max.push_back(sc.tasks[i].h_max);
     if (const Node sw = top["sweep"]) sweep(sw, sc);
+    if (const std::string why = run_size_problem(sc); !why.empty()) {
+      // At the duration if the file gives one (the message names the other factor),
+      // else at the metrics key that makes the run too large, else at the tasks.
+      const Node d = top["duration"];
+      const Node sp = top["metrics"]["sample_period"];
+      const Node w = top["metrics"]["window"];
+      if (d.defined()) d.fail(why);
+      if (why.find("grid points") != std::string::npos && sp.defined()) sp.fail(why);
+      if (why.find("windows") != std::string::npos && w.defined()) w.fail(why);
+      top["tasks"].fail(why);
+    }
     return sc;
   }
 
@@ -364,11 +428,42 @@ Scenario parse_scenario(const std::string& yaml, const std::string& name,
   return Parser(base_dir).scenario(parse_yaml(yaml, name));
 }
 
+std::string run_size_problem(const Scenario& sc) {
+  const double d = sc.duration;
+  const auto over = [&](double n, double max, const std::string& what) {
+    return "a run of " + figure(d) + " s " + what + " (" + figure(n) + "), at most " + figure(max) +
+           " are allowed: shorten the run";
+  };
+  if (const double n = d / sc.sample_period; n > Limits::max_grid_points)
+    return over(
+        n, Limits::max_grid_points,
+        "at metrics.sample_period " + seconds(sc.sample_period) + " has too many grid points");
+  if (const double n = d / sc.window; n > Limits::max_windows)
+    return over(n, Limits::max_windows,
+                "at metrics.window " + seconds(sc.window) + " has too many utilisation windows");
+  // At the nominal periods, with the FS task whatever the policy (an override may change it).
+  double rate = 1.0 / sc.scheduler.period;
+  for (const auto& t : sc.tasks) rate += 1.0 / t.period;
+  if (const double n = d * rate; n > Limits::max_jobs)
+    return over(n, Limits::max_jobs, "at the nominal task periods releases too many jobs") +
+           " or lengthen the periods";
+  return {};
+}
+
 void apply(Scenario& sc, const RunOverrides& o) {
   if (o.policy) sc.scheduler.policy.name = *o.policy;
   if (o.noise) sc.utilisation_noise = *o.noise;
   if (o.seed) sc.seed = *o.seed;
-  if (o.duration) sc.duration = *o.duration;
+  if (o.duration) {
+    const auto bad = [&](const std::string& why) {
+      throw ConfigError(sc.source.string(), 0, 0, "duration",
+                        "overridden to " + figure(*o.duration) + " s: " + why);
+    };
+    if (!(*o.duration > 0.0 && *o.duration <= Limits::max_duration))
+      bad("must be in (0, " + figure(Limits::max_duration) + "] seconds");
+    sc.duration = *o.duration;
+    if (const std::string why = run_size_problem(sc); !why.empty()) bad(why);
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {

@@ -11,7 +11,29 @@
 
 namespace fbsched::config {
 
+namespace {
+
+// A safety net under quote(): no key path or message is repeated without end.
+constexpr std::size_t kMaxKeyBytes = 200;
+constexpr std::size_t kMaxMessageBytes = 2000;
+
+std::string cut(std::string s, std::size_t max) {
+  if (s.size() > max) {
+    const std::size_t n = s.size();
+    s.resize(max);
+    s += "... (" + std::to_string(n) + " bytes)";
+  }
+  return s;
+}
+
+}  // namespace
+
 ConfigError::ConfigError(std::string file, int line, int column, std::string key,
+                         std::string message)
+    : ConfigError(Cut{}, std::move(file), line, column, cut(std::move(key), kMaxKeyBytes),
+                  cut(std::move(message), kMaxMessageBytes)) {}
+
+ConfigError::ConfigError(Cut, std::string file, int line, int column, std::string key,
                          std::string message)
     : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : "") +
                          (line > 0 && column > 0 ? ":" + std::to_string(column) : "") + ": " +
@@ -199,8 +221,8 @@ void Node::fail(std::string_view message) const {
 
 void Node::fail_choice(const std::string& got, const std::string& list,
                        std::string_view prefix) const {
-  if (prefix.empty()) fail("'" + got + "' is not one of: " + list);
-  fail(std::string(prefix) + " '" + got + "' (expected one of: " + list + ")");
+  if (prefix.empty()) fail(quote(got) + " is not one of: " + list);
+  fail(std::string(prefix) + " " + quote(got) + " (expected one of: " + list + ")");
 }
 
 std::string Node::text() const {
@@ -212,8 +234,8 @@ double Node::number() const {
   if (!is_scalar()) fail("expected a number");
   double v = 0.0;
   if (!YAML::convert<double>::decode(impl_->node, v))
-    fail("expected a number, got '" + impl_->node.Scalar() + "'");
-  if (!std::isfinite(v)) fail("must be finite, got '" + impl_->node.Scalar() + "'");
+    fail("expected a number, got " + quote(impl_->node.Scalar()));
+  if (!std::isfinite(v)) fail("must be finite, got " + quote(impl_->node.Scalar()));
   return v;
 }
 
@@ -233,7 +255,7 @@ std::int64_t Node::integer() const {
   std::int64_t v = 0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc{} || p != s.data() + s.size() || s.empty())
-    fail("expected an integer, got '" + s + "'");
+    fail("expected an integer, got " + quote(s));
   return v;
 }
 
@@ -268,6 +290,22 @@ std::vector<std::string> Node::texts() const {
   return v;
 }
 
+std::string Node::name(std::size_t max_bytes, std::string_view what) const {
+  std::string s = text();
+  if (!is_name(s, max_bytes))
+    fail(quote(s) + " is not a valid " + std::string(what) +
+         " (letters, digits, '_', '-', '.'; at most " + std::to_string(max_bytes) + " bytes)");
+  return s;
+}
+
+const Node& Node::expect_list(std::size_t max_items) const {
+  if (!is_sequence()) fail("expected a list");
+  if (size() > max_items)
+    fail("has " + std::to_string(size()) + " items, at most " + std::to_string(max_items) +
+         " allowed");
+  return *this;
+}
+
 std::string Node::text_or(std::string fallback) const {
   return is_null() ? std::move(fallback) : text();
 }
@@ -292,14 +330,61 @@ Node parse_yaml(std::string_view text, const std::string& file) {
   return Node(make(&root, name, "", 1, 1));
 }
 
+std::string read_input_file(const std::filesystem::path& file, std::string_view what) {
+  const auto refuse = [&](const std::string& why) -> std::string {
+    throw ConfigError(file.string(), 0, 0, "", why);
+  };
+  const std::string cap = std::to_string(kMaxInputFileBytes / 1024) + " KiB";
+  std::error_code ec;
+  const auto st = std::filesystem::status(file, ec);  // follows symbolic links
+  if (ec || !std::filesystem::exists(st))
+    refuse("cannot open " + std::string(what) + " (no such file or unreadable)");
+  if (!std::filesystem::is_regular_file(st))
+    refuse(std::string(what) +
+           " is not a regular file (a device, FIFO or directory cannot be read)");
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxInputFileBytes)
+    refuse(std::string(what) + " is too large (" + std::to_string(size) + " bytes, at most " + cap +
+           ")");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) refuse("cannot open " + std::string(what) + " (no such file or unreadable)");
+  // Read at most one byte over the cap, so that a file that grew since stat() is refused too.
+  std::string text(static_cast<std::size_t>(kMaxInputFileBytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) refuse("cannot read " + std::string(what));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxInputFileBytes)
+    refuse(std::string(what) + " is too large (over " + cap + ")");
+  return text;
+}
+
+std::string quote(std::string_view value) {
+  constexpr std::size_t kShown = 60;
+  std::string out = "'";
+  for (const char c : value.substr(0, kShown)) {
+    const auto u = static_cast<unsigned char>(c);
+    out += u < 0x20 || u == 0x7f ? '?' : c;
+  }
+  out += "'";
+  if (value.size() > kShown) {
+    out.insert(out.size() - 1, "...");
+    out += " (" + std::to_string(value.size()) + " bytes)";
+  }
+  return out;
+}
+
+bool is_name(std::string_view s, std::size_t max_bytes) {
+  if (s.empty() || s.size() > max_bytes || s.front() == '.' || s.front() == '-') return false;
+  for (const char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 Node load_yaml(const std::filesystem::path& file, std::string_view what) {
-  std::ifstream in(file);
-  if (!in)
-    throw ConfigError(file.string(), 0, 0, "",
-                      "cannot open " + std::string(what) + " (no such file or unreadable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_yaml(ss.str(), file.string());
+  return parse_yaml(read_input_file(file, what), file.string());
 }
 
 }  // namespace fbsched::config

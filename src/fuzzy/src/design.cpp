@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "fbsched/config/yaml.hpp"  // read_input_file
 #include "fbsched/sched/fuzzy_table.hpp"
 
 namespace fbsched::fuzzy {
@@ -23,12 +24,13 @@ std::string clean(const std::string& what) {
   return msg;
 }
 
+// A regular file of at most 1 MiB (config::read_input_file).
 std::string read_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw DesignError(file.string() + ": cannot open design file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return config::read_input_file(file, "design file");
+  } catch (const config::ConfigError& e) {
+    throw DesignError(e.what());
+  }
 }
 
 template <class Import>

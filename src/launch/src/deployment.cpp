@@ -39,14 +39,12 @@ constexpr int kMaxDomain = 232;
 // The run parameters, in the order they are read and passed on.
 constexpr std::array<const char*, 4> kRunParameters{"policy", "noise", "seed", "duration"};
 
+// Names of deployments, processes, variables, components and policies: they
+// become file names, environment values and log prefixes.
+constexpr std::size_t kMaxWord = 64;
+
 bool is_word(const std::string& s) {
-  if (s.empty() || s.front() == '.' || s.front() == '-') return false;
-  for (const char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-' || c == '.';
-    if (!ok) return false;
-  }
-  return true;
+  return config::is_name(s, kMaxWord);
 }
 
 bool is_env_name(const std::string& s) {
@@ -115,7 +113,8 @@ class Parser {
     if (const Node a = top["name"]) {
       d_.name = a.text();
       if (!is_word(d_.name))
-        a.fail("'" + d_.name + "' is not a valid name (letters, digits, '_', '-', '.')");
+        a.fail(config::quote(d_.name) + " is not a valid name (letters, digits, '_', '-', '.'; " +
+               "at most 64 bytes)");
     } else {
       d_.name = fs::path(file_).stem().string();
     }
@@ -127,7 +126,7 @@ class Parser {
     if (const Node a = top["vars"]) {
       if (!a.is_map()) a.fail("expected a mapping of NAME: value");
       for (const auto& [k, key, value] : a.entries()) {
-        if (!is_word(k)) key.fail("'" + k + "' is not a valid variable name");
+        if (!is_word(k)) key.fail(config::quote(k) + " is not a valid variable name");
         if (vars_.count(k) || k == "domain" || k == "scenario" || k == "out")
           key.fail("'" + k + "' is a built-in variable");
         if (run && is_run_parameter(k))
@@ -227,19 +226,20 @@ class Parser {
     };
     RunParameters& r = *d_.run;
     if (key == "policy") {
-      if (!is_word(text)) bad("'" + text + "' is not a valid policy name");
+      if (!is_word(text)) bad(config::quote(text) + " is not a valid policy name");
       r.policy = text;
     } else if (key == "seed") {
       r.seed = parse_whole<std::uint64_t>(text);
-      if (!r.seed) bad("expected an integer >= 0, got '" + text + "'");
+      if (!r.seed) bad("expected an integer >= 0, got " + config::quote(text));
     } else {
       const auto v = parse_whole<double>(text);
-      if (!v || !std::isfinite(*v)) bad("expected a number, got '" + text + "'");
+      if (!v || !std::isfinite(*v)) bad("expected a number, got " + config::quote(text));
       if (key == "noise") {
         if (!(*v >= 0.0 && *v <= 1.0)) bad("utilisation noise r must be in [0, 1]");
         r.noise = v;
       } else {
-        if (!(*v >= 1e-3 && *v <= 1e6)) bad("must be in [0.001, 1e6] seconds");
+        if (!(*v >= 1e-3 && *v <= config::Limits::max_duration))
+          bad("must be in [0.001, " + number_text(config::Limits::max_duration) + "] seconds");
         r.duration = v;
       }
     }
@@ -255,7 +255,8 @@ class Parser {
     const Node name = p["name"].require("missing key");
     s.name = name.text();
     if (!is_word(s.name))
-      name.fail("'" + s.name + "' is not a valid process name (letters, digits, '_', '-', '.')");
+      name.fail(config::quote(s.name) +
+                " is not a valid process name (letters, digits, '_', '-', '.'; at most 64 bytes)");
 
     const Node comp = p["component"];
     const Node cmd = p["command"];
@@ -263,7 +264,8 @@ class Parser {
     if (!comp && !cmd) p.fail("missing key 'component' (or 'command')");
     if (comp) {
       s.component = comp.text();
-      if (!is_word(s.component)) comp.fail("'" + s.component + "' is not a valid component name");
+      if (!is_word(s.component))
+        comp.fail(config::quote(s.component) + " is not a valid component name");
       const fs::path exe = bin_ / ("fbsched-" + s.component);
       if (!is_executable_file(exe))
         comp.fail("component '" + s.component + "': executable " + exe.string() + " not found");
@@ -287,7 +289,8 @@ class Parser {
     if (const Node a = p["env"]) {
       if (!a.is_map()) a.fail("expected a mapping of NAME: value");
       for (const auto& [var, key, value] : a.entries()) {
-        if (!is_env_name(var)) key.fail("'" + var + "' is not a valid environment variable name");
+        if (!is_env_name(var))
+          key.fail(config::quote(var) + " is not a valid environment variable name");
         s.env[var] = subst(value, value.text());
         // The process's own environment beats the launcher's.
         const std::string& v = s.env[var];
@@ -326,7 +329,7 @@ class Parser {
     for (std::string dir; std::getline(dirs, dir, ':');) {
       if (!dir.empty() && is_executable_file(fs::path(dir) / word)) return word;
     }
-    a.fail("command '" + word + "' not found on PATH");
+    a.fail("command " + config::quote(word) + " not found on PATH");
   }
 
   // flag > environment > deployment > default.
@@ -387,7 +390,8 @@ class Parser {
     std::string v = a.text();  // not const: returned by (implicit) move
     for (const auto& k : known_vendors())
       if (k == v) return v;
-    a.fail("unknown vendor '" + v + "' (available: " + join_list(known_vendors()) + ")");
+    a.fail("unknown vendor " + config::quote(v) + " (available: " + join_list(known_vendors()) +
+           ")");
   }
 
   static std::int64_t domain(const Node& a) {
@@ -416,7 +420,7 @@ class Parser {
         continue;
       }
       const std::size_t end = s.find('}', i + 2);
-      if (end == std::string::npos) a.fail("unterminated '${' in '" + s + "'");
+      if (end == std::string::npos) a.fail("unterminated '${' in " + config::quote(s));
       const std::string var = s.substr(i + 2, end - i - 2);
       const auto it = vars_.find(var);
       if (it == vars_.end()) {

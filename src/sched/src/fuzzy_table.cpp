@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "fbsched/config/yaml.hpp"  // read_input_file, quoted
+
 namespace fbsched::sched {
 
 int quantise(double x, double gain, int levels) noexcept {
@@ -47,7 +49,7 @@ LookupTable parse_table(std::istream& in, const std::string& origin) {
       int q = 0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), q);
       if (ec != std::errc{} || ptr != cell.data() + cell.size())
-        throw TableError(std::string(where).append("'").append(cell).append("' is not an integer"));
+        throw TableError(where + config::quote(cell) + " is not an integer");
       if (q < -kOutputLevels || q > kOutputLevels)
         throw TableError(where + "entry " + std::to_string(q) + " outside -7..7");
       if (col >= kTableSize)
@@ -69,8 +71,13 @@ LookupTable parse_table(std::istream& in, const std::string& origin) {
 }  // namespace
 
 LookupTable LookupTable::load(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw TableError(file.string() + ": cannot open look-up table file");
+  std::string text;
+  try {
+    text = config::read_input_file(file, "look-up table file");  // regular, at most 1 MiB
+  } catch (const config::ConfigError& e) {
+    throw TableError(e.what());
+  }
+  std::istringstream in(text);
   return parse_table(in, file.string());
 }
 

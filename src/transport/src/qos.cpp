@@ -10,14 +10,18 @@
 
 namespace fbsched::transport {
 
+namespace {
+constexpr double kMaxFiniteDuration = 365.0 * 86400.0 * 1e9;  // ns
+}  // namespace
+
 Duration parse_duration(std::string_view text) {
   if (text == "infinite") return kInfinite;
   double value = 0.0;
   const char* end = text.data() + text.size();
   auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || value < 0.0) {
-    throw std::invalid_argument("bad duration '" + std::string(text) +
-                                "' (expected e.g. 100ms, 1.5s, 250us or infinite)");
+  if (ec != std::errc() || !(value >= 0.0)) {
+    throw std::invalid_argument("bad duration " + config::quote(text) +
+                                " (expected e.g. 100ms, 1.5s, 250us or infinite)");
   }
   const std::string_view unit(ptr, static_cast<std::size_t>(end - ptr));
   double scale = 0.0;
@@ -30,9 +34,15 @@ Duration parse_duration(std::string_view text) {
   else if (unit == "s")
     scale = 1e9;
   else
-    throw std::invalid_argument("bad duration unit in '" + std::string(text) +
-                                "' (expected ns, us, ms or s)");
-  return Duration(static_cast<Duration::rep>(value * scale));
+    throw std::invalid_argument("bad duration unit in " + config::quote(text) +
+                                " (expected ns, us, ms or s)");
+  // Finite and within a year ("inf" and "1e300s" parse as numbers; converting
+  // them to integer nanoseconds would overflow).
+  const double ns = value * scale;
+  if (!(ns <= kMaxFiniteDuration))
+    throw std::invalid_argument("bad duration " + config::quote(text) +
+                                " (at most one year; use infinite for no limit)");
+  return Duration(static_cast<Duration::rep>(ns));
 }
 
 namespace {
@@ -135,7 +145,7 @@ std::shared_ptr<const QosLibrary> QosLibrary::from(const config::Node& root) {
     for (const auto& [topic, key, value] : topics.entries()) {
       const std::string name = value.text();
       if (lib->profiles_.find(name) == lib->profiles_.end())
-        value.fail("unknown QoS profile '" + name + "'");
+        value.fail("unknown QoS profile " + config::quote(name));
       lib->topics_.emplace(topic, name);
     }
   }

@@ -19,6 +19,34 @@
 
 namespace fbsched::config {
 
+/// Limits on every scenario value that sizes memory or run time, each checked
+/// at its key with a file:line:key error (docs/reliability.md, "Input limits",
+/// gives the reasons). A one-hour run of the paper's case study (3.6e6 grid
+/// points, 3e6 jobs) is well inside them.
+struct Limits {
+  static constexpr double max_duration = 86400.0;  ///< s: one day
+  /// Task and FS periods and h_max, s. 10 us: a job every 10 us is already
+  /// beyond any control loop, and a period of a few ns would release jobs
+  /// without end.
+  static constexpr double min_period = 1e-5;
+  static constexpr double max_period = 1e3;
+  static constexpr double min_sample_period = 1e-6;  ///< s: the tracking-error grid
+  static constexpr double min_window = 1e-3;         ///< s: the utilisation window
+  /// What one run may produce (each costs memory while it runs and a CSV line).
+  static constexpr double max_grid_points = 1e7;  ///< duration / metrics.sample_period
+  static constexpr double max_windows = 1e7;      ///< duration / metrics.window
+  static constexpr double max_jobs = 1e7;         ///< duration x the sum of 1/period, FS included
+  static constexpr std::size_t max_tasks = 16;    ///< the wire's MAX_TASKS
+  static constexpr std::size_t max_loops = 16;    ///< one control task each
+  static constexpr std::size_t max_name = 32;     ///< bytes: loop and task names (MAX_NAME)
+  static constexpr std::size_t max_scenario_name = 64;  ///< bytes; it names the output folder
+  static constexpr std::size_t max_states = 8;          ///< plant order (MAX_STATE)
+  static constexpr std::size_t max_signals = 4;         ///< plant inputs and outputs (MAX_SIGNALS)
+  static constexpr std::size_t max_segments = 10000;    ///< exec_time.times entries
+  static constexpr std::size_t max_waypoints = 100000;  ///< target.waypoints entries
+  static constexpr std::size_t max_sweep_values = 100;  ///< sweep.policies and sweep.noise entries
+};
+
 struct LoopSpec {
   /// Loop name, e.g. "x"; used in trace column names.
   std::string name;
@@ -101,8 +129,14 @@ struct RunOverrides {
   std::optional<double> duration;     ///< the run length [s]
 };
 /// Applies the overrides that are set. The one place that does, so the
-/// launcher and every component compute the same scenario.
+/// launcher and every component compute the same scenario. A duration is
+/// checked against Limits as the file's would be: ConfigError at key
+/// "duration" of sc.source.
 void apply(Scenario& sc, const RunOverrides& o);
+
+/// Why `sc` exceeds a run-size limit (grid points, windows, jobs), or empty.
+/// load_scenario() and apply() fail with it.
+[[nodiscard]] std::string run_size_problem(const Scenario& sc);
 
 /// Reads and validates a scenario file. Relative paths inside it (fuzzy
 /// table, design) are resolved against the file's directory. Throws

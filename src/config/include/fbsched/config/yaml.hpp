@@ -24,6 +24,8 @@ namespace fbsched::config {
 
 /// A configuration error with where it happened: "file:line:col: key: message".
 /// Line and column are 1-based, 0 when unknown (then left out of what()).
+/// A key path over 200 bytes or a message over 2000 is cut (values in messages
+/// are quote() and far shorter).
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string file, int line, int column, std::string key, std::string message);
@@ -36,6 +38,8 @@ class ConfigError : public std::runtime_error {
   [[nodiscard]] const std::string& message() const noexcept { return message_; }
 
  private:
+  struct Cut {};
+  ConfigError(Cut, std::string file, int line, int column, std::string key, std::string message);
   std::string file_, key_, message_;
   int line_, column_;
 };
@@ -109,6 +113,12 @@ class Node {
   [[nodiscard]] std::vector<double> numbers() const;
   /// A list of strings; fails "expected a list of strings".
   [[nodiscard]] std::vector<std::string> texts() const;
+  /// A name (is_name): fails "'x' is not a valid <what> (letters, digits, '_', '-', '.';
+  /// at most N bytes)".
+  [[nodiscard]] std::string name(std::size_t max_bytes, std::string_view what = "name") const;
+  /// A list of at most `max_items` items; fails "has N items, at most M allowed" otherwise,
+  /// and "expected a list" if this is no sequence.
+  const Node& expect_list(std::size_t max_items) const;
   /// One of the given words, mapped to its value. Fails "'x' is not one of: a, b",
   /// or with `prefix`: "<prefix> 'x' (expected one of: a, b)".
   template <class T>
@@ -146,12 +156,35 @@ T Node::choice(std::initializer_list<std::pair<std::string_view, T>> options,
   fail_choice(got, list, prefix);
 }
 
+/// Input files (scenarios, deployments, QoS profiles, run summaries, FLL/FIS
+/// designs, look-up tables) are at most this large: every one shipped is under
+/// 16 KiB, and a cap keeps a mistaken path (a log, a core dump) from being read.
+inline constexpr std::uintmax_t kMaxInputFileBytes = 1024 * 1024;  // 1 MiB
+
+/// Reads a whole input file. Refuses, with ConfigError naming the file: a
+/// missing or unreadable one ("cannot open <what> (no such file or
+/// unreadable)"), one that is not a regular file (a device, FIFO, socket or
+/// directory: "<what> is not a regular file"; `fbsched simulate /dev/zero`
+/// would otherwise never return), and one over kMaxInputFileBytes. The size is
+/// checked on what is read too, so a file that grows while read is refused.
+[[nodiscard]] std::string read_input_file(const std::filesystem::path& file,
+                                          std::string_view what = "configuration file");
+
+/// A value quoted for a message: 'text', cut to its first 60 bytes and then
+/// "...' (N bytes)" when longer, with control bytes shown as '?', so that an
+/// error never repeats a megabyte of input.
+[[nodiscard]] std::string quote(std::string_view value);
+
+/// Whether `s` is a name: 1 to `max_bytes` of letters, digits, '_', '-' and
+/// '.', not starting with '.' or '-' (safe in file names, CSV headers and JSON).
+[[nodiscard]] bool is_name(std::string_view s, std::size_t max_bytes);
+
 /// Parses YAML text; `file` names it in messages. Throws ConfigError for
 /// malformed YAML ("malformed YAML: ...") and for a key given twice in one
 /// mapping ("duplicate key (first at line N)", at the second one).
 [[nodiscard]] Node parse_yaml(std::string_view text, const std::string& file);
-/// Reads and parses a file; `what` names it in the message if it cannot be
-/// read: "cannot open <what> (no such file or unreadable)".
+/// Reads (read_input_file: regular files up to 1 MiB only) and parses a file;
+/// `what` names it in the message if it cannot be read.
 [[nodiscard]] Node load_yaml(const std::filesystem::path& file,
                              std::string_view what = "configuration file");
 
