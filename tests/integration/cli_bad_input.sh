@@ -62,7 +62,7 @@ check sweep-bad-threshold "--threshold: -1 is outside" sweep "$paper" --policies
 
 # Issue 11: the cases an outside fuzzer found (accepted, then a hang, std::bad_alloc
 # naming no key, or gigabytes written); each is now refused at its key within seconds.
-check dev-zero "^fbsched: /dev/zero: scenario file is not a regular file" simulate /dev/zero --out "$tmp/o"
+check dev-zero "^fbsched( simulate)?: /dev/zero: scenario file is not a regular file" simulate /dev/zero --out "$tmp/o"
 mkfifo "$tmp/fifo.yaml"
 check fifo "fifo.yaml: scenario file is not a regular file" simulate "$tmp/fifo.yaml" --out "$tmp/o"
 { cat "$paper"; head -c 1100000 /dev/zero | tr '\0' '#'; echo; } > "$tmp/big.yaml"
