@@ -22,9 +22,12 @@ set(_fbsched_libs
   fbsched_core       core
   fbsched_kernel     kernel
   fbsched_sched      sched
+  fbsched_plugin_api plugin
+  fbsched_plugin     -
   fbsched_yaml       config
   fbsched_config     config
   fbsched_fuzzy      fuzzy
+  fbsched_policies   -
   fbsched_sim        sim
   fbsched_report     report
   fbsched_launch     launch

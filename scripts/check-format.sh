@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # clang-format (the repo's .clang-format) over every tracked *.cpp, *.hpp and *.h in src/,
-# components/ and tests/: prints each file that is not formatted and fails if any is.
+# components/, tests/, python/ and examples/: prints each file that is not formatted and fails
+# if any is.
 # Fix with: git ls-files -- 'src/*' ... | xargs clang-format -i  (see the line below).
 # Exits 77 (ctest: skipped) when clang-format or a git checkout is missing.
 set -euo pipefail
@@ -10,7 +11,8 @@ fmt="${CLANG_FORMAT:-$(command -v clang-format-14 || command -v clang-format || 
 cd "$root"
 git rev-parse --git-dir >/dev/null 2>&1 || { echo "check-format.sh: not a git checkout"; exit 77; }
 mapfile -t files < <(git ls-files -- 'src/*.cpp' 'src/*.hpp' 'src/*.h' 'components/*.cpp' \
-  'components/*.hpp' 'components/*.h' 'tests/*.cpp' 'tests/*.hpp' 'tests/*.h')
+  'components/*.hpp' 'components/*.h' 'tests/*.cpp' 'tests/*.hpp' 'tests/*.h' 'python/*.cpp' \
+  'examples/*.cpp')
 existing=()
 for f in "${files[@]}"; do
   [ -f "$f" ] && existing+=("$f")  # a file deleted in the work tree is still in the index

@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(kernel)
 add_subdirectory(sched)
+add_subdirectory(plugin)
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(report)

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     for (const auto& f : component::split_list(cli.get("--scenarios").value_or("")))
       if (!f.empty()) scenarios.push_back(run.load(f));
     if (scenarios.empty()) scenarios.push_back(run.load());
-    const auto registry = nodes::policy_registry();
+    const auto registry = nodes::policy_registry(scenarios);
     nodes::ExecutorNode node(std::move(scenarios), registry, opt);
     auto participant = component::make_participant(cli, opt.id);
     return component::run_nodes("fbsched-executor", participant, {&node});

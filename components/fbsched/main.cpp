@@ -52,6 +52,9 @@ void add_simulate(Cli& c) {
   c.positional("SCENARIO", "scenario file (YAML)")
       .option("--policy", "NAME",
               "scheduling policy (see fbsched policies), replaces the scenario's")
+      .option("--policy-plugin", "FILE",
+              "policy plug-in (shared library, docs/plugins.md): the run uses its policy unless "
+              "--policy names another")
       .option("--noise", "R", "utilisation noise r in [0, 1], replaces the scenario's")
       .option("--seed", "N", "random seed, replaces the scenario's")
       .option("--out", "DIR", "output directory (default results/<scenario>-<policy>)")
@@ -60,9 +63,18 @@ void add_simulate(Cli& c) {
       .flag("--quiet", "print nothing on success (no results table)");
 }
 
+// --policy-plugin FILE (docs/plugins.md): loaded with the registry; the run
+// uses its policy unless --policy names another.
+void apply_plugin_option(const Cli& a, Scenario& sc) {
+  fbsched::config::RunOverrides o;
+  o.policy_plugin = a.get("--policy-plugin");
+  fbsched::config::apply(sc, o);
+}
+
 int cmd_simulate(const Cli& a) {
   Scenario sc = fbsched::config::load_scenario(*a.get("SCENARIO"));
-  const auto reg = fbsched::nodes::policy_registry();
+  apply_plugin_option(a, sc);
+  const auto reg = fbsched::nodes::policy_registry(sc);
   if (auto p = a.get("--policy")) sc.scheduler.policy.name = *p;
   check_policy(sc, reg, a.has("--policy") ? "--policy" : nullptr);
   if (auto r = a.number("--noise", 0.0, 1.0)) sc.utilisation_noise = *r;
@@ -95,6 +107,9 @@ int cmd_simulate(const Cli& a) {
 void add_sweep(Cli& c) {
   c.positional("SCENARIO", "scenario file (YAML) with a sweep: block")
       .option("--policies", "A,B,...", "policies to compare, replaces sweep.policies")
+      .option("--policy-plugin", "FILE",
+              "policy plug-in (docs/plugins.md): its policy joins the sweep's policies unless "
+              "--policies is given")
       .option("--noise", "R1,R2,...", "noise levels in [0, 1], replaces sweep.noise")
       .option("--seeds", "N", "seeds per (policy, noise) cell, replaces sweep.seeds")
       .option("--jobs", "J", "parallel runs, 1..64 (default: min(2, cores))")
@@ -106,10 +121,16 @@ void add_sweep(Cli& c) {
 }
 
 int cmd_sweep(const Cli& a) {
-  const Scenario base = fbsched::config::load_scenario(*a.get("SCENARIO"));
-  const auto reg = fbsched::nodes::policy_registry();
+  Scenario base = fbsched::config::load_scenario(*a.get("SCENARIO"));
+  apply_plugin_option(a, base);
+  const auto reg = fbsched::nodes::policy_registry(base);
   auto policies = base.sweep.policies;
-  if (auto p = a.get("--policies")) policies = fbsched::component::split_list(*p);
+  if (auto p = a.get("--policies"))
+    policies = fbsched::component::split_list(*p);
+  else if (!base.scheduler.policy_plugin.empty() &&
+           std::find(policies.begin(), policies.end(), base.scheduler.policy.name) ==
+               policies.end())
+    policies.push_back(base.scheduler.policy.name);  // the plug-in's policy joins the sweep
   for (const auto& p : policies)
     if (!reg.contains(p)) {
       Scenario probe = base;
@@ -163,7 +184,9 @@ int cmd_sweep(const Cli& a) {
 }
 
 int cmd_policies(const Cli& a) {
-  const auto names = fbsched::nodes::policy_registry().names();
+  Scenario sc;
+  apply_plugin_option(a, sc);
+  const auto names = fbsched::nodes::policy_registry(sc).names();
   if (a.has("--names")) {
     for (const auto& n : names) std::cout << n << '\n';
     return 0;
@@ -197,7 +220,8 @@ int main(int argc, char** argv) {
   fbsched::cli::add_fuzzy_table(fuzzy_table);
   auto policies =
       cli.subcommand("policies", "List the scheduling policies, one per line with a description");
-  policies.flag("--names", "print only the names (for scripts)");
+  policies.flag("--names", "print only the names (for scripts)")
+      .option("--policy-plugin", "FILE", "also list a policy plug-in's policy (docs/plugins.md)");
   return fbsched::component::run(cli, argc, argv, [&] {
     if (simulate.chosen()) return cmd_simulate(simulate);
     if (sweep.chosen()) return cmd_sweep(sweep);

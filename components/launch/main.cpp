@@ -120,9 +120,12 @@ void print_dry_run(const launch::Deployment& d,
   if (scenario) {
     std::cout << "# scenario " << scenario->name << " (" << d.scenario.string() << ") checked";
     if (d.run)  // what every component will run: the scenario with the run block applied
-      std::cout << ": policy " << scenario->scheduler.policy.name << ", noise "
-                << scenario->utilisation_noise << ", seed " << scenario->seed << ", duration "
-                << scenario->duration << " s";
+      std::cout << ": policy "
+                << (scenario->scheduler.policy.name.empty()  // named by its plug-in when loaded
+                        ? "from plug-in " + scenario->scheduler.policy_plugin.string()
+                        : scenario->scheduler.policy.name)
+                << ", noise " << scenario->utilisation_noise << ", seed " << scenario->seed
+                << ", duration " << scenario->duration << " s";
     std::cout << "\n";
   }
   for (const auto& p : d.processes) {

@@ -12,9 +12,9 @@ int main(int argc, char** argv) {
       "writes it (docs/deploy.md).");
   component::add_logger_options(cli);
   return component::guarded_main(cli, argc, argv, [&] {
-    const auto sc = component::run_options(cli).load();
+    auto sc = component::run_options(cli).load();
     const auto opt = component::logger_options(cli);
-    const bool fs = nodes::policy_registry().create(sc.scheduler.policy)->invoked();
+    const bool fs = nodes::policy_registry(sc).create(sc.scheduler.policy)->invoked();
     nodes::LoggerNode node(sc, fs, opt);
     auto participant = component::make_participant(cli, opt.id);
     return component::run_nodes("fbsched-logger", participant, {&node});

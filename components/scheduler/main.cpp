@@ -12,9 +12,9 @@ int main(int argc, char** argv) {
       "periods from the scenario's policy (docs/deploy.md).");
   component::add_scheduler_options(cli);
   return component::guarded_main(cli, argc, argv, [&] {
-    const auto sc = component::run_options(cli).load();
+    auto sc = component::run_options(cli).load();
     const auto opt = component::scheduler_options(cli);
-    const auto registry = nodes::policy_registry();
+    const auto registry = nodes::policy_registry(sc);
     nodes::SchedulerNode node(sc, registry, opt);
     auto participant = component::make_participant(cli, opt.id);
     return component::run_nodes("fbsched-scheduler", participant, {&node});

@@ -63,6 +63,27 @@ TEST(RunBlock, IsPassedToEveryComponentOnce) {
   EXPECT_EQ(command_line(d, d.processes[3]), (std::vector<std::string>{"sh"}));
 }
 
+TEST(RunBlock, APolicyPluginIsPassedToEveryComponentAsAnAbsolutePath) {
+  // Any existing file stands in for the plug-in: the components load it, not the launcher.
+  const Deployment d = parse(
+      "run: {scenario: scenario.yaml, policy_plugin: scenario.yaml}\n"
+      "processes:\n  - {name: a, component: test-child}\n");
+  const std::string scenario = (kData / "scenario.yaml").string();
+  EXPECT_EQ(d.run->policy_plugin, kData / "scenario.yaml");
+  EXPECT_EQ(command_line(d, d.processes[0]),
+            (std::vector<std::string>{(kBin / "fbsched-test-child").string(), "--scenario",
+                                      scenario, "--policy-plugin", scenario, "--dds-vendor",
+                                      "fastdds", "--dds-domain", "0", "--id", "a"}));
+  const auto sc = load_run_scenario(d);
+  ASSERT_TRUE(sc);
+  EXPECT_EQ(sc->scheduler.policy_plugin, kData / "scenario.yaml");
+  EXPECT_EQ(sc->scheduler.policy.name, "");  // the plug-in names it when a component loads it
+  EXPECT_EQ(error_of("run: {scenario: scenario.yaml, policy_plugin: nope.so}\n"
+                     "processes:\n  - {name: a, component: test-child}\n"),
+            "d.yaml:1:47: run.policy_plugin: policy plug-in file " + (kData / "nope.so").string() +
+                " not found");
+}
+
 TEST(RunBlock, SetReplacesARunParameterAndItsVariable) {
   Overrides o;
   o.vars = {{"policy", "open"}, {"duration", "2.5"}};

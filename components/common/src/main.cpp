@@ -41,6 +41,9 @@ Cli component_cli(const std::string& program, const std::string& description) {
   Cli cli(program, description);
   cli.option("--scenario", "FILE", "scenario file (YAML; required to run)")
       .option("--policy", "NAME", "scheduling policy, replaces the scenario's scheduler.policy")
+      .option("--policy-plugin", "FILE",
+              "policy plug-in (shared library, docs/plugins.md): the run uses its policy unless "
+              "--policy names another")
       .option("--noise", "R", "utilisation noise r in [0, 1], replaces the scenario's noise")
       .option("--seed", "N", "random seed, replaces the scenario's seed")
       .option("--duration", "S", "simulated seconds, replaces the scenario's duration")
@@ -58,6 +61,7 @@ RunOptions run_options(const Cli& a) {
   if (!s) throw UsageError("--scenario is required");
   o.scenario = *s;
   o.overrides.policy = a.get("--policy");
+  if (auto p = a.get("--policy-plugin")) o.overrides.policy_plugin = *p;
   o.overrides.noise = a.number("--noise", 0.0, 1.0);
   o.overrides.seed = a.uint("--seed");
   o.overrides.duration = a.number("--duration", 1e-3, config::Limits::max_duration);

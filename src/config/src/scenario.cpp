@@ -282,8 +282,19 @@ class Parser {
     s.expect_map({"policy", "u_ref", "period", "exec_time", "priority", "table", "design", "gains",
                   "first_ec"});
     auto& p = sc.scheduler.policy;
-    p.name = s["policy"].text_or(p.name);
-    if (const Node n = s["policy"]) sc.scheduler.policy_line = n.line();
+    if (const Node n = s["policy"]) {
+      sc.scheduler.policy_line = n.line();
+      if (n.is_map()) {
+        // {plugin: FILE}: the plug-in names the policy when it is loaded.
+        n.expect_map({"plugin"});
+        const std::string file = n["plugin"].require("expected {plugin: FILE}").text();
+        if (file.empty()) n["plugin"].fail("expected the plug-in's file");
+        sc.scheduler.policy_plugin = path(file);
+        p.name.clear();
+      } else {
+        p.name = n.text();
+      }
+    }
     p.u_ref = s["u_ref"].number_or(
         p.u_ref, [](double v) { return v > 0.0 && v <= 1.0; }, "U_R must lie in (0, 1]");
     sc.scheduler.period = s["period"].number_or(sc.scheduler.period, period_ok, period_rule());
@@ -451,6 +462,10 @@ std::string run_size_problem(const Scenario& sc) {
 }
 
 void apply(Scenario& sc, const RunOverrides& o) {
+  if (o.policy_plugin) {
+    sc.scheduler.policy_plugin = *o.policy_plugin;
+    sc.scheduler.policy.name.clear();
+  }
   if (o.policy) sc.scheduler.policy.name = *o.policy;
   if (o.noise) sc.utilisation_noise = *o.noise;
   if (o.seed) sc.seed = *o.seed;

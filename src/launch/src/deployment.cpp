@@ -37,7 +37,8 @@ using config::Node;
 constexpr int kMaxDomain = 232;
 
 // The run parameters, in the order they are read and passed on.
-constexpr std::array<const char*, 4> kRunParameters{"policy", "noise", "seed", "duration"};
+constexpr std::array<const char*, 5> kRunParameters{"policy", "policy_plugin", "noise", "seed",
+                                                    "duration"};
 
 // Names of deployments, processes, variables, components and policies: they
 // become file names, environment values and log prefixes.
@@ -104,7 +105,7 @@ class Parser {
                     "timeout", "processes"});
     d_.source = file_;
     const Node run = top["run"];
-    if (run) run.expect_map({"scenario", "policy", "noise", "seed", "duration"});
+    if (run) run.expect_map({"scenario", "policy", "policy_plugin", "noise", "seed", "duration"});
     if (run && top["scenario"])
       run["scenario"].fail("give the scenario once: under run: or at top level, not both");
     has_scenario_ = top["scenario"] || run["scenario"];
@@ -228,6 +229,15 @@ class Parser {
     if (key == "policy") {
       if (!is_word(text)) bad(config::quote(text) + " is not a valid policy name");
       r.policy = text;
+    } else if (key == "policy_plugin") {
+      // docs/plugins.md; relative to the deployment's directory (to the working one for --set).
+      const fs::path file = set != over_.vars.end() ? absolute_normal(text)
+                                                    : absolute_normal(d_.deployment_dir / text);
+      std::error_code ec;
+      if (text.empty() || !fs::is_regular_file(file, ec))
+        bad("policy plug-in file " + file.string() + " not found");
+      r.policy_plugin = file;
+      text = file.string();
     } else if (key == "seed") {
       r.seed = parse_whole<std::uint64_t>(text);
       if (!r.seed) bad("expected an integer >= 0, got " + config::quote(text));
@@ -490,6 +500,7 @@ std::vector<std::string> run_arguments(const Deployment& d) {
   const RunParameters& r = *d.run;
   add("--scenario", d.scenario.string());
   if (r.policy) add("--policy", *r.policy);
+  if (r.policy_plugin) add("--policy-plugin", r.policy_plugin->string());
   if (r.noise) add("--noise", number_text(*r.noise));
   if (r.seed) add("--seed", std::to_string(*r.seed));
   if (r.duration) add("--duration", number_text(*r.duration));

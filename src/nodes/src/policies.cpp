@@ -4,6 +4,7 @@
 #include <map>
 
 #include "fbsched/fuzzy/online_policy.hpp"
+#include "fbsched/plugin/loader.hpp"
 #include "fbsched/sched/policies.hpp"
 
 namespace fbsched::nodes {
@@ -22,6 +23,21 @@ std::string policy_description(std::string_view name) {
       {"ffs-online", "fuzzy feedback scheduler, Mamdani inference at every invocation (fuzzylite)"},
   };
   const auto it = kDescriptions.find(name);
-  return it == kDescriptions.end() ? std::string() : it->second;
+  return it == kDescriptions.end() ? plugin::loaded_description(name) : it->second;
+}
+
+// The extension point: policies from plug-ins, after the ones built in.
+sched::PolicyRegistry policy_registry(std::span<config::Scenario> scenarios) {
+  auto reg = policy_registry();
+  for (auto& sc : scenarios) {
+    if (sc.scheduler.policy_plugin.empty()) continue;
+    const std::string name = plugin::add_policy_plugin(reg, sc.scheduler.policy_plugin);
+    if (sc.scheduler.policy.name.empty()) sc.scheduler.policy.name = name;
+  }
+  return reg;
+}
+
+sched::PolicyRegistry policy_registry(config::Scenario& scenario) {
+  return policy_registry(std::span<config::Scenario>(&scenario, 1));
 }
 }  // namespace fbsched::nodes

@@ -7,14 +7,6 @@
 
 namespace fbsched::sched {
 
-void RescalingPolicy::decide(const Observation& obs, std::span<double> next) noexcept {
-  const double eta = rescale(obs);
-  for (std::size_t i = 0; i < next.size(); ++i) {
-    const double h_max = i < spec_.h_max.size() ? spec_.h_max[i] : obs.periods[i];
-    next[i] = std::min(h_max, eta * obs.periods[i]);
-  }
-}
-
 void OpenLoopPolicy::decide(const Observation& obs, std::span<double> next) noexcept {
   std::copy(obs.periods.begin(), obs.periods.end(), next.begin());
 }

@@ -82,6 +82,10 @@ struct SchedulerSpec {
   int priority = 0;
   /// Line of the `policy` key in the file (0 if absent), for messages about it.
   int policy_line = 0;
+  /// A policy plug-in to load (docs/plugins.md): `policy: {plugin: FILE}` in
+  /// the file (resolved against its directory; policy.name is then empty
+  /// until the plug-in is loaded and names its policy), or --policy-plugin.
+  std::filesystem::path policy_plugin;
 };
 
 using TargetSpec =
@@ -127,6 +131,8 @@ struct RunOverrides {
   std::optional<double> noise;        ///< the utilisation noise r
   std::optional<std::uint64_t> seed;  ///< the scenario seed
   std::optional<double> duration;     ///< the run length [s]
+  /// scheduler.policy_plugin; without `policy`, the run uses the plug-in's policy.
+  std::optional<std::filesystem::path> policy_plugin;
 };
 /// Applies the overrides that are set. The one place that does, so the
 /// launcher and every component compute the same scenario. A duration is

@@ -6,6 +6,7 @@
 // tasks' next periods. It never reads a clock and does no I/O, so the same
 // object runs in-process, inside the scheduler component, or in a benchmark.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -94,7 +95,15 @@ class Policy {
 class RescalingPolicy : public Policy {
  public:
   explicit RescalingPolicy(PolicySpec spec) : spec_(std::move(spec)) {}
-  void decide(const Observation& obs, std::span<double> next) noexcept final;
+  // Inline, like the rest of the interface, so that a policy plug-in links no
+  // fbsched library (docs/plugins.md).
+  void decide(const Observation& obs, std::span<double> next) noexcept final {
+    const double eta = rescale(obs);
+    for (std::size_t i = 0; i < next.size(); ++i) {
+      const double h_max = i < spec_.h_max.size() ? spec_.h_max[i] : obs.periods[i];
+      next[i] = std::min(h_max, eta * obs.periods[i]);
+    }
+  }
   /// eta(j), the period rescaling factor.
   [[nodiscard]] virtual double rescale(const Observation& obs) noexcept = 0;
   [[nodiscard]] const PolicySpec& spec() const noexcept { return spec_; }
