@@ -40,6 +40,12 @@ add_subdirectory(components)
 fbsched_write_version_header()
 # Every executable answers --version through fbsched::cli (components/common).
 
+# The Python package (pybind11), when pybind11 is found.
+option(FBSCHED_BUILD_PYTHON "Build the fbsched Python module (needs pybind11-dev, python3-dev)" ON)
+if(FBSCHED_BUILD_PYTHON AND TARGET fbsched_policies)
+  add_subdirectory(python)
+endif()
+
 # cmake --install, the fbsched CMake package and fbsched.pc.
 include(cmake/FbschedInstall.cmake)
 

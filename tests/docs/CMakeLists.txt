@@ -66,7 +66,7 @@ function(fbsched_docs_sample name file has_main where)
   target_link_libraries(docs_sample_${name} PRIVATE
     fbsched::nodes fbsched::node fbsched::wire fbsched::transport fbsched::msg fbsched::launch
     fbsched::report fbsched::sim fbsched::fuzzy fbsched::config fbsched::sched fbsched::kernel
-    fbsched::core fbsched::version)
+    fbsched::core fbsched::version fbsched::policies fbsched::plugin fbsched::plugin_api)
   set_target_properties(docs_sample_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${_samples_dir})
   add_dependencies(fbsched_docs_samples docs_sample_${name})
 endfunction()

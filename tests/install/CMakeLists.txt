@@ -4,12 +4,15 @@ find_program(FBSCHED_BASH bash REQUIRED)
 
 # Installs this build into a temporary prefix, builds tests/install/consumer
 # against it with find_package(fbsched), runs it, and runs the installed fbsched
-# with no FBSCHED_DATA_DIR.
+# with no FBSCHED_DATA_DIR; builds examples/policy-plugin the same way and runs
+# its policy in the installed fbsched, Python module and a distributed lockstep
+# run (DDS domain 131, loopback: label distributed).
 add_test(NAME install.find_package
   COMMAND ${FBSCHED_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
           ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${PROJECT_VERSION}
-          ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
-set_tests_properties(install.find_package PROPERTIES LABELS install TIMEOUT 240
+          ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}/examples/policy-plugin
+          $<TARGET_FILE:fbsched_example_load_ratio> 131 ${FBSCHED_PYTHON_EXECUTABLE})
+set_tests_properties(install.find_package PROPERTIES LABELS "install;distributed" TIMEOUT 300
   RUN_SERIAL TRUE)
 
 # Every executable's --version: exit 0, the project version and both vendors.

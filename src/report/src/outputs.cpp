@@ -55,20 +55,6 @@ class Csv {
   std::ofstream out_;
 };
 
-const char* outcome(sim::Invocation::Outcome o) {
-  switch (o) {
-    case sim::Invocation::Outcome::applied:
-      return "applied";
-    case sim::Invocation::Outcome::no_answer:
-      return "no_answer";
-    case sim::Invocation::Outcome::rejected:
-      return "rejected";
-    case sim::Invocation::Outcome::held:
-      return "held";
-  }
-  return "?";
-}
-
 }  // namespace
 
 std::string summary_json(const sim::Summary& s) {
@@ -126,7 +112,7 @@ void write_outputs(const sim::RunResult& r, const std::filesystem::path& dir) {
     for (const auto& inv : r.invocations) {
       std::string row = std::to_string(inv.seq) + "," + num(kernel::to_seconds(inv.t)) + "," +
                         num(inv.measured_utilisation) + "," + num(inv.actual_utilisation) + "," +
-                        outcome(inv.outcome);
+                        sim::to_string(inv.outcome);
       for (double p : inv.periods) row += "," + num(p);
       c << row + "\n";
     }

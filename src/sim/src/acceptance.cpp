@@ -5,6 +5,20 @@
 
 namespace fbsched::sim {
 
+const char* to_string(Outcome o) noexcept {
+  switch (o) {
+    case Outcome::applied:
+      return "applied";
+    case Outcome::no_answer:
+      return "no_answer";
+    case Outcome::rejected:
+      return "rejected";
+    case Outcome::held:
+      return "held";
+  }
+  return "?";
+}
+
 CommandAcceptance::CommandAcceptance(std::vector<double> h_max, AcceptanceSettings settings)
     : h_max_(std::move(h_max)), settings_(settings) {}
 

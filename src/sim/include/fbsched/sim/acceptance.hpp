@@ -27,6 +27,8 @@ struct AcceptanceSettings {
 /// no new command came since the last invocation, so the periods stay.
 /// Invocation::outcome, and CommandAcceptance::resolve()'s result.
 enum class Outcome : std::uint8_t { applied, no_answer, rejected, held };
+/// "applied", "no_answer", "rejected" or "held", as scheduler.csv writes it.
+[[nodiscard]] const char* to_string(Outcome o) noexcept;
 
 /// What a scheduler port found for one report.
 struct Answer {
