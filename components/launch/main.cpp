@@ -33,8 +33,8 @@ void add_options(Cli& cli) {
       .option("--grace", "S", "seconds between SIGTERM and SIGKILL when stopping (default 3)")
       .option("--timeout", "S", "wall-clock limit of the whole run (replaces timeout:)")
       .repeatable("--set", "NAME=VALUE",
-                  "replace a variable declared under vars:, or a run parameter: policy, noise, "
-                  "seed, duration (repeatable)")
+                  "replace a variable declared under vars:, or a run parameter: policy, "
+                  "policy_plugin, noise, seed, duration (repeatable)")
       .flag("--quiet", "print only errors and the final results table (no live status)")
       .flag("--dry-run", "print each process's command line and environment, start nothing")
       .footer(
