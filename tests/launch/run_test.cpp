@@ -109,8 +109,8 @@ TEST(RunBlock, BadValuesNameTheirKey) {
             "d.yaml:1:38: run.seed: expected an integer >= 0, got '-1'");
   EXPECT_EQ(error_of("run: {scenario: scenario.yaml, speed: 2}\nprocesses: [{name: a, "
                      "component: test-child}]\n"),
-            "d.yaml:1:32: run.speed: unknown key (allowed: scenario, policy, noise, seed, "
-            "duration)");
+            "d.yaml:1:32: run.speed: unknown key (allowed: scenario, policy, policy_plugin, noise, "
+            "seed, duration)");
   EXPECT_EQ(error_of("run: {policy: ffs}\nprocesses: [{name: a, component: test-child}]\n"),
             "d.yaml:1:6: run: names no scenario (run.scenario: the scenario file)");
   EXPECT_EQ(error_of("scenario: scenario.yaml\nrun: {scenario: scenario.yaml}\n"

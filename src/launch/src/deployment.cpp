@@ -209,7 +209,7 @@ class Parser {
  private:
   static bool positive(double v) { return v > 0.0; }
 
-  // policy, noise, seed or duration: from --set, else from the file; checked here so
+  // policy, policy_plugin, noise, seed or duration: from --set, else from the file; checked here so
   // that a bad value fails before anything starts, then ${name} and passed to every component.
   void run_parameter(const Node& a, const std::string& key) {
     std::string text;

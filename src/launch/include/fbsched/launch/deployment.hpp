@@ -111,7 +111,7 @@ struct Overrides {
   std::optional<std::filesystem::path> out;
   std::optional<double> timeout;
   /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`,
-  /// or, with a `run:` block, a run parameter (policy, noise, seed, duration).
+  /// or, with a `run:` block, a run parameter (policy, policy_plugin, noise, seed, duration).
   std::map<std::string, std::string> vars;
 };
 
