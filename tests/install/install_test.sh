@@ -155,7 +155,9 @@ timeout -s KILL 150 "$prefix/bin/fbsched-launch" "$tmp/deploy.yaml" --out "$tmp/
   > "$tmp/launch.log" 2>&1 || {
   cat "$tmp/launch.log"; for f in "$tmp"/dist/logs/*.log; do echo "== $f"; tail -n 20 "$f"; done
   fail "fbsched-launch with the plug-in"; }
-run_plugin "$tmp/p-1s" "$tmp/plugin.yaml" --duration 1.0
+# fbsched simulate has no --duration: the same scenario, 1 s long.
+sed "s|^duration: .*|duration: 1.0|" "$tmp/plugin.yaml" > "$tmp/plugin-1s.yaml"
+run_plugin "$tmp/p-1s" "$tmp/plugin-1s.yaml"
 grep -q '"policy": "load-ratio"' "$tmp/dist/summary.json" || fail "distributed: policy is not load-ratio"
 same_files "$tmp/p-1s" "$tmp/dist" "distributed against simulate"
 echo "plug-in load-ratio: the distributed run (fastdds + cyclonedds) equals simulate byte for byte"
