@@ -141,6 +141,23 @@ class InProcess(unittest.TestCase):
                 np.testing.assert_array_equal(r["summaries"][i]["error"]["per_second"],
                                               alone.summary["error"]["per_second"])
 
+    def test_the_notebook_session_of_the_docs_runs(self):
+        # docs/python.md's python block, as written, from the source root.
+        with open(os.path.join(SOURCE, "docs", "python.md")) as f:
+            text = f.read()
+        block = text.split("```python\n", 1)[1].split("```", 1)[0]
+        os.environ.setdefault("MPLBACKEND", "Agg")
+        cwd = os.getcwd()
+        os.chdir(SOURCE)
+        try:
+            scope = {}
+            exec(compile(block, "docs/python.md", "exec"), scope)
+        finally:
+            os.chdir(cwd)
+        self.assertEqual(scope["run"].summary["policy"], "ffs")
+        self.assertEqual(scope["ideal"].summary["seed"], 3)
+        self.assertEqual(len(scope["lower"].jobs["t"]), 0)
+
     def test_bad_input_raises_naming_the_problem(self):
         with self.assertRaises(fbsched.ConfigError) as e:
             fbsched.simulate(yaml="name: x\nduration: -1\n", name="bad.yaml")
