@@ -105,7 +105,7 @@ if cmp -s "$tmp/run/scheduler.csv" "$tmp/p-flag/scheduler.csv"; then fail "the p
 if "$prefix/bin/fbsched" simulate "$paper" --policy-plugin "$tmp/nonexistent.so" > "$tmp/bad.log" 2>&1; then
   fail "a missing plug-in exits 0"
 fi
-[ "$(cat "$tmp/bad.log")" = "fbsched: $tmp/nonexistent.so: no such policy plug-in file" ] ||
+[ "$(cat "$tmp/bad.log")" = "fbsched simulate: $tmp/nonexistent.so: no such policy plug-in file" ] ||
   fail "missing plug-in: $(cat "$tmp/bad.log")"
 echo "plug-in load-ratio: simulate by flag, by scenario and in-tree agree byte for byte"
 
