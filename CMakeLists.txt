@@ -10,6 +10,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FBSCHED_WERROR "Treat warnings as errors" OFF)
 option(FBSCHED_BUILD_TESTS "Build the test suite" ON)
 option(FBSCHED_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets in tests/fuzz (clang only; the `sanitize` preset turns it on).
+option(FBSCHED_FUZZ "Build the libFuzzer targets (needs clang and -fsanitize=fuzzer-no-link)" OFF)
+if(FBSCHED_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "FBSCHED_FUZZ needs clang (libFuzzer); use the `sanitize` preset")
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

@@ -9,6 +9,9 @@ foreach(dir fuzzy plugin python transport node integration bench launch docs cli
     add_subdirectory(${dir})
   endif()
 endforeach()
+if(FBSCHED_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Style: clang-format over every tracked source (scripts/check-format.sh), and clang-tidy
 # (scripts/tidy.sh) over the light translation units of src/ and components/. The whole tree

@@ -304,7 +304,10 @@ class Parser {
         s.env[var] = subst(value, value.text());
         // The process's own environment beats the launcher's.
         const std::string& v = s.env[var];
-        const auto bad = [&](const std::string& m) { value.fail(m); };
+        // Captured through a reference: clang 14 (the sanitize preset) cannot capture a
+        // structured binding.
+        const Node& at = value;
+        const auto bad = [&](const std::string& m) { at.fail(m); };
         if (var == "FBSCHED_DDS_VENDOR" && !v.empty() && !over_.vendor)
           own_env_vendor = checked_vendor(v, bad);
         if (var == "FBSCHED_DDS_DOMAIN" && !v.empty() && !over_.domain)

@@ -1,0 +1,11 @@
+# The worker fails with status 3 after a line on stderr.
+name: fail
+timeout: 20
+processes:
+  - name: server
+    component: test-child
+    until: stop
+    args: [pidfile, "${out}/server.pid", wait]
+  - name: worker
+    component: test-child
+    args: [pidfile, "${out}/worker.pid", say, "first line", sleep, "0.2", err, "boom: the plant diverged", exit, "3"]

@@ -1,0 +1,35 @@
+# The paper's case study in real time (issue 6): virtual time follows the wall
+# clock at `speed` (1 = real time, 4 s); the plant integrates in real time and
+# publishes its outputs at `rate` Hz; the executor never waits on the
+# scheduler, and a command applies at the first FS boundary after it arrives.
+# Results are not byte-identical to lockstep; docs/realtime.md gives the
+# measured difference. Run: fbsched-launch deploy/realtime.yaml [--dds-vendor cyclonedds]
+name: realtime
+vars:
+  speed: "1"
+  rate: "1000"
+  plant_qos: sample_realtime   # best-effort keep-last 1, 50 ms lifespan; or `lockstep` (reliable)
+vendor: fastdds
+domain: 22
+run:                           # passed to every component: --scenario, --policy, --noise, --seed
+  scenario: scenarios/paper.yaml
+  policy: ffs
+  noise: 0.1
+  seed: 1
+out: results/realtime-${policy}
+summary: ${out}/summary.json
+timeout: 120
+processes:
+  - name: logger
+    component: logger
+    args: [--out, "${out}"]
+  - name: plant
+    component: plant
+    args: [--mode, realtime, --rate, "${rate}", --qos, "${plant_qos}"]
+  - name: scheduler
+    component: scheduler
+    until: stop
+  - name: executor
+    component: executor
+    args: [--mode, realtime, --plant, dds, --plant-qos, "${plant_qos}", --speed, "${speed}", --step, "0.001",
+           --out, "${out}/executor"]

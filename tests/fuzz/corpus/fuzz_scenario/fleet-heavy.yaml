@@ -1,0 +1,65 @@
+# A fleet variant of the paper scenario: a heavier non-control task that
+# overloads the CPU for longer. Used by deploy/fleet-100.yaml. Units: seconds.
+name: fleet-heavy
+duration: 4.0
+seed: 201
+scheduling: fixed-priority
+# r: standard deviation of the utilisation measurement noise delta (variance r^2).
+noise: 0.0
+# Variance of eps in c = (1 + eps) * c_bar (paper: 0.01).
+exec_noise_variance: 0.01
+
+metrics:
+  sample_period: 0.001   # tracking-error grid
+  window: 0.02           # actual-utilisation window
+
+# G(s) = 1000 / (0.5 s^2 + s), i.e. p'' = -2 p' + 2000 u, for both axes.
+plant:
+  transfer_function: {num: [1000], den: [0.5, 1, 0]}
+loops:
+  - name: x
+  - name: y
+
+# Half circle, centre (1, 0), radius 1, from (0, 0) at t = 0 to (2, 0) at t = 4 s.
+target:
+  arc: {centre: [1, 0], radius: 1, start_angle: 180, end_angle: 0, start_time: 0, duration: 4}
+
+# TrueTime's pidcalc form; see docs/results.md, "PID settings".
+pid: {K: 0.96, Ti: 0.7, Td: 0.07, beta: 1.0, N: 10, derivative: error}
+
+# Priorities: smaller is more urgent. FS (0) > tau3 (1) > tau1 (2) > tau2 (3).
+tasks:
+  - name: tau1
+    kind: control
+    loop: x
+    period: 0.003
+    h_max: 0.007
+    priority: 2
+    exec_time: {times: [0, 1, 2, 3], mean: [0.0006, 0.0012, 0.0012, 0.0012]}
+  - name: tau2
+    kind: control
+    loop: y
+    period: 0.004
+    h_max: 0.007
+    priority: 3
+    exec_time: {times: [0, 1, 2, 3], mean: [0.0004, 0.0004, 0.0012, 0.0012]}
+  - name: tau3
+    kind: other
+    period: 0.005
+    priority: 1
+    exec_time: {times: [0, 1, 3, 6], mean: [0.0015, 0.0025, 0.0022, 0.0018]}
+
+scheduler:
+  policy: ffs          # open | ideal | ffs | ffs-online
+  u_ref: 0.85
+  period: 0.020        # T_FS
+  exec_time: 0.0001
+  priority: 0
+  table: paper         # the shipped Table 2, or a path to a generated table
+  design: ../../data/fuzzy/paper.fll
+  gains: {ge: 20, gec: 20, grf: 0.07142857142857142}
+
+sweep:
+  policies: [open, ideal, ffs]
+  noise: [0, 0.05, 0.1, 0.2]
+  seeds: 10
