@@ -161,6 +161,13 @@ TEST(Limits, AnErrorNeverRepeatsAHugeValue) {
   EXPECT_LT(error_of(kValid + key + ": 1\n").size(), 400u);
 }
 
+TEST(Limits, AKeyWithALineBreakGivesAOneLineMessage) {
+  // Found by fuzz_deployment: yaml-cpp reads a NUL in a plain key as a line break.
+  EXPECT_EQ(error_of(kValid + "\"a\\nb\": 1\n"),
+            "s.yaml:18:1: a?b: unknown key (allowed: name, duration, seed, scheduling, noise, "
+            "exec_noise_variance, metrics, plant, loops, pid, target, tasks, scheduler, sweep)");
+}
+
 TEST(Limits, TooManyTasksLoopsOrPlantStatesAreRefused) {
   std::string tasks = "tasks:\n";
   for (int i = 0; i < 17; ++i)

@@ -17,7 +17,11 @@ namespace {
 constexpr std::size_t kMaxKeyBytes = 200;
 constexpr std::size_t kMaxMessageBytes = 2000;
 
+// Also masks control bytes: a key can hold a line break (YAML quoted keys, or a NUL that
+// yaml-cpp reads as one), and a message must stay one line.
 std::string cut(std::string s, std::size_t max) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
   if (s.size() > max) {
     const std::size_t n = s.size();
     s.resize(max);

@@ -89,11 +89,29 @@ struct FromWire {
   }
 };
 
+// The generated deserialize() catches only NotEnoughMemoryException; fastcdr
+// throws BadParamException too (e.g. a non-zero first encapsulation byte), and
+// that escaped a reader's take() and ended the process (found by
+// tests/fuzz/cdr_fastdds_fuzz.cpp). A sample that cannot be decoded is dropped.
+template <class PubSub>
+class CheckedType : public PubSub {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSub::deserialize(payload, data);
+    } catch (const std::exception&) {  // fastcdr's exceptions and std::bad_alloc
+      return false;
+    }
+  }
+};
+
 struct MakeOps {
   template <class T>
   TypeOps operator()() const {
     using Bind = Wire<T>;
-    return {[]() -> eprosima::fastdds::dds::TopicDataType* { return new typename Bind::pubsub(); },
+    return {[]() -> eprosima::fastdds::dds::TopicDataType* {
+              return new CheckedType<typename Bind::pubsub>();
+            },
             [](const void* dom, void* wire) { detail::to_wire<Bind, T>(dom, wire, ToWire{}); },
             [](const void* wire, void* dom) { detail::from_wire<Bind, T>(wire, dom, FromWire{}); }};
   }
