@@ -11,8 +11,10 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/ddsi_serdata_default.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "cyclonedds/convert.hpp"  // src/transport
@@ -64,13 +66,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 0x0001:
       xcdr = CDR_ENC_VERSION_1;
       break;  // CDR_LE
-    case 0x0006:
-      big_endian = true;
-      xcdr = CDR_ENC_VERSION_2;
-      break;  // CDR2_BE
-    case 0x0007:
-      xcdr = CDR_ENC_VERSION_2;
-      break;  // CDR2_LE
+    // XCDR2 (0x0006, 0x0007) is not fuzzed: Cyclone 0.10.2's normalizer checks only 4
+    // bytes for an 8-byte value in XCDR2 (check_align_prim, fixed upstream in 11.0.0 by
+    // 9dd9e7527 "Fix in cdrstream check_align for XCDR2"), so a truncated XCDR2 sample is
+    // read up to 4 bytes past its end. Found by this target; docs/reliability.md.
     default:
       return 0;  // other encodings (PL, delimited) are refused for a @final type
   }
@@ -78,7 +77,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint32_t body = static_cast<std::uint32_t>(size - 5);
   if (body < pad) return 0;
   // Cyclone copies the payload into an 8-byte aligned serdata before normalising in place.
-  std::vector<std::uint64_t> buf((body + 7) / 8 + 1);
+  std::vector<std::uint64_t> buf(std::max<std::size_t>(1, (body + 7) / 8));  // never null
   std::memcpy(buf.data(), data + 5, body);
   const bool bswap = big_endian != (DDSRT_ENDIAN == DDSRT_BIG_ENDIAN);
   std::uint32_t actual = 0;
