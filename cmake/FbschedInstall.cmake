@@ -26,10 +26,10 @@ set(_fbsched_libs
   fbsched_plugin     -
   fbsched_yaml       config
   fbsched_config     config
-  fbsched_fuzzy      fuzzy
-  fbsched_policies   -
   fbsched_sim        sim
   fbsched_report     report
+  fbsched_fuzzy      fuzzy
+  fbsched_policies   -
   fbsched_launch     launch
   fbsched_msg        transport
   fbsched_transport_core -

@@ -22,7 +22,7 @@ looks in /usr/lib/python3/dist-packages)")
 # A shared module links the static libraries, so they are position-independent
 # (this also lets a plug-in link them). The linker names any that is missing.
 foreach(t fbsched_core fbsched_kernel fbsched_sched fbsched_plugin fbsched_yaml fbsched_config
-          fbsched_fuzzy fbsched_sim fbsched_policies)
+          fbsched_fuzzy fbsched_sim fbsched_report fbsched_policies)
   set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
 

@@ -82,6 +82,7 @@ int cmd_simulate(const Cli& a) {
   const std::filesystem::path out =
       a.get("--out").value_or("results/" + sc.name + "-" + sc.scheduler.policy.name);
   fbsched::sim::RunResult result;
+  const fbsched::report::RunContext context;  // started now
   if (a.has("--composed")) {
     // The component nodes on one runtime over the in-process transport; their
     // logger writes the outputs.
@@ -95,7 +96,7 @@ int cmd_simulate(const Cli& a) {
     result = std::move(*composed.result);
   } else {
     result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
-    fbsched::report::write_outputs(result, out);
+    fbsched::report::write_outputs(result, out, context);
   }
   if (!a.has("--quiet")) {
     fbsched::report::print_run(std::cout, result.summary);

@@ -9,7 +9,7 @@ target_compile_features(fbsched_fuzzy PUBLIC cxx_std_20)
 # fuzzylite stays out of the public headers, so consumers need not see it.
 target_link_libraries(fbsched_fuzzy
   PUBLIC fbsched::sched
-  PRIVATE PkgConfig::FUZZYLITE fbsched::yaml fbsched::warnings)
+  PRIVATE PkgConfig::FUZZYLITE fbsched::yaml fbsched::report fbsched::warnings)
 
 add_executable(fbsched-fuzzy-table tools/fuzzy_table.cpp)
 target_link_libraries(fbsched-fuzzy-table PRIVATE fbsched::fuzzy_table_cli fbsched::warnings)

@@ -22,4 +22,5 @@ add_library(fbsched::nodes ALIAS fbsched_nodes)
 target_include_directories(fbsched_nodes PUBLIC include)
 target_link_libraries(fbsched_nodes
   PUBLIC fbsched::node fbsched::wire fbsched::sim fbsched::sched fbsched::config fbsched::policies
-  PRIVATE fbsched::fuzzy fbsched::report fbsched::warnings)
+    fbsched::report
+  PRIVATE fbsched::fuzzy fbsched::warnings)

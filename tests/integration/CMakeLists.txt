@@ -10,6 +10,12 @@ add_test(NAME scripts.compare_policies
 set_tests_properties(scripts.compare_policies PROPERTIES
   ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS "integration;script" TIMEOUT 300)
 
+# ---- Checked writes (issue 11, Deliver 5): a full disk is an error naming the file ----
+add_test(NAME output.full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.sh
+  ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(output.full_disk PROPERTIES
+  ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS "integration;output" TIMEOUT 120)
+
 # ---- Composition (issue 9): the nodes in one process over the in-process transport ----
 foreach(case "ffs;0.1" "ideal;0" "open;0")
   list(GET case 0 policy)
@@ -59,6 +65,16 @@ foreach(victim plant executor scheduler logger)
   add_test(NAME dist.launcher_kill.${victim} COMMAND ${FBSCHED_DEBIAN_PYTHON}
     ${CMAKE_CURRENT_SOURCE_DIR}/launcher_kill.py ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${victim})
   set_tests_properties(dist.launcher_kill.${victim} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 120)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
+
+# The logger of a distributed run on a full disk, per vendor setup.
+set(_domain 125)
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  add_test(NAME dist.full_disk.${deployment} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.sh
+    ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ${_domain})
+  set_tests_properties(dist.full_disk.${deployment} PROPERTIES
+    ENVIRONMENT "${_env}" LABELS "distributed;output" TIMEOUT 180)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
 

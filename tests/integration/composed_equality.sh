@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Issue 9: a composed run (the component nodes on one runtime over the
-# in-process transport) writes the same bytes as `fbsched simulate`.
+# in-process transport) writes the same bytes as `fbsched simulate` (all but
+# the provenance member of summary.json: same_outputs.sh, docs/outputs.md).
 # usage: composed_equality.sh BIN_DIR SOURCE_DIR POLICY NOISE
 set -u
 bin=$1 src=$2 policy=$3 noise=$4
@@ -14,13 +15,7 @@ timeout -s KILL 60 "$bin/fbsched" simulate "$scenario" --policy "$policy" --nois
   --out "$tmp/composed" --composed > "$tmp/composed.out" 2>&1 || {
   echo "FAIL: fbsched simulate --composed"; cat "$tmp/composed.out"; exit 1; }
 fail=0
-for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv summary.json; do
-  if cmp -s "$tmp/ref/$f" "$tmp/composed/$f"; then
-    echo "same bytes: $f ($(wc -c < "$tmp/ref/$f") bytes)"
-  else
-    echo "FAIL: $f differs"; diff "$tmp/ref/$f" "$tmp/composed/$f" | head -n 5; fail=1
-  fi
-done
+"$(dirname "$0")/same_outputs.sh" "$tmp/ref" "$tmp/composed" || fail=1
 # The composed logger also writes events.csv, as a distributed one does.
 [ -s "$tmp/composed/events.csv" ] || { echo "FAIL: no events.csv"; fail=1; }
 grep -E "mean tracking error" "$tmp/composed.out"

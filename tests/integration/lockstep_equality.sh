@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Issue 5: a distributed lockstep run (fbsched-launch DEPLOYMENT) writes the
-# same bytes as `fbsched simulate` for the same scenario, policy and seed.
+# same bytes as `fbsched simulate` for the same scenario, policy and seed (all
+# but the provenance member of summary.json: same_outputs.sh, docs/outputs.md).
 # usage: lockstep_equality.sh BIN_DIR SOURCE_DIR DEPLOYMENT POLICY NOISE DOMAIN
 set -u
 bin=$1 src=$2 deployment=$3 policy=$4 noise=$5 domain=$6
@@ -20,12 +21,6 @@ fi
 "$bin/fbsched" simulate "$src/deploy/scenarios/paper.yaml" --policy "$policy" --noise "$noise" \
   --out "$tmp/ref" --quiet || { echo "FAIL: fbsched simulate"; exit 1; }
 fail=0
-for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv summary.json; do
-  if cmp -s "$tmp/ref/$f" "$tmp/dist/$f"; then
-    echo "same bytes: $f ($(wc -c < "$tmp/ref/$f") bytes)"
-  else
-    echo "FAIL: $f differs"; diff "$tmp/ref/$f" "$tmp/dist/$f" | head -n 5; fail=1
-  fi
-done
+"$(dirname "$0")/same_outputs.sh" "$tmp/ref" "$tmp/dist" || fail=1
 grep -E "mean tracking error" "$tmp/launch.out"
 exit $fail

@@ -286,9 +286,11 @@ TEST(ScenarioChoices, ExplicitDefaultsReproduceTodaysOutputsByteForByte) {
     fbsched::report::write_outputs(run(expl, policy, r, 1, true), dir / "b");
     std::size_t files = 0;
     for (const auto& f : std::filesystem::directory_iterator(dir / "a")) {
-      const std::string a = read_text(f.path());
+      // summary.json: all but its provenance (when and where), docs/outputs.md.
+      const std::string a(fbsched::report::comparable_summary(read_text(f.path())));
       EXPECT_FALSE(a.empty());
-      EXPECT_EQ(a, read_text(dir / "b" / f.path().filename())) << policy << " " << f.path();
+      EXPECT_EQ(a, fbsched::report::comparable_summary(read_text(dir / "b" / f.path().filename())))
+          << policy << " " << f.path();
       ++files;
     }
     EXPECT_EQ(files, 6u);

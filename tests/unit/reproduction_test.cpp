@@ -99,9 +99,10 @@ TEST(Reproduction, SameSeedGivesBitIdenticalOutputs) {
   fbsched::report::write_outputs(fbsched::sim::simulate(sc, reg), dir / "c");
   for (const char* f : {"trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv",
                         "jobs.csv", "summary.json"}) {
-    const std::string a = read(dir / "a" / f);
+    // summary.json: all but its provenance (when and where), docs/outputs.md.
+    const std::string a(fbsched::report::comparable_summary(read(dir / "a" / f)));
     EXPECT_FALSE(a.empty()) << f;
-    EXPECT_EQ(a, read(dir / "b" / f)) << f;
+    EXPECT_EQ(a, fbsched::report::comparable_summary(read(dir / "b" / f))) << f;
   }
   EXPECT_NE(read(dir / "a" / "trajectory.csv"), read(dir / "c" / "trajectory.csv"));
   std::filesystem::remove_all(dir);

@@ -1,43 +1,42 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/fuzzy/cli.hpp"
 
-#include <fstream>
 #include <optional>
 #include <ostream>
 
 #include "fbsched/fuzzy/design.hpp"
 #include "fbsched/fuzzy/table_gen.hpp"
+#include "fbsched/report/csv.hpp"
 
 namespace fbsched::fuzzy {
 namespace {
 
 void write_csv(Design& design, const GeneratedTable& g, const sched::LookupTable& reference,
                const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
-  const auto open = [&](const char* name) {
-    std::ofstream f(dir / name);
-    if (!f) throw std::runtime_error((dir / name).string() + ": cannot write");
-    f.precision(10);
-    return f;
-  };
-  auto mf = open("fuzzy-mf.csv");
-  mf << "variable,term,x,membership\n";
+  report::create_output_dir(dir);
+  report::CsvWriter mf(dir / "fuzzy-mf.csv");
+  mf.text("variable").text("term").text("x").text("membership").end();
   constexpr int kSamples = 601;
   for (const auto variable : {kErrorVariable, kChangeVariable, kOutputVariable}) {
     const auto [lo, hi] = design.range(variable);
     for (const auto& term : design.terms(variable))
       for (int i = 0; i < kSamples; ++i) {
         const double x = lo + (hi - lo) * i / (kSamples - 1);
-        mf << variable << ',' << term << ',' << x << ',' << design.membership(variable, term, x)
-           << '\n';
+        mf.text(variable).text(term).number(x).number(design.membership(variable, term, x)).end();
       }
   }
-  auto table = open("fuzzy-table.csv");
-  table << "e,ec,raw,generated,reference\n";
+  mf.close();
+  report::CsvWriter table(dir / "fuzzy-table.csv");
+  table.text("e").text("ec").text("raw").text("generated").text("reference").end();
   for (int qe = -sched::kInputLevels; qe <= sched::kInputLevels; ++qe)
     for (int qec = -sched::kInputLevels; qec <= sched::kInputLevels; ++qec)
-      table << qe << ',' << qec << ',' << g.raw_at(qe, qec) << ',' << g.table.at(qe, qec) << ','
-            << reference.at(qe, qec) << '\n';
+      table.integer(std::int64_t{qe})
+          .integer(std::int64_t{qec})
+          .number(g.raw_at(qe, qec))
+          .integer(std::int64_t{g.table.at(qe, qec)})
+          .integer(std::int64_t{reference.at(qe, qec)})
+          .end();
+  table.close();
 }
 
 }  // namespace

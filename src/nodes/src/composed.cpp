@@ -26,6 +26,8 @@ ComposedResult run_composed(const config::Scenario& sc, const sched::PolicyRegis
   SchedulerNode scheduler(sc, registry, {});
   LoggerOptions lo;
   lo.out = std::move(options.out);
+  lo.program = "fbsched simulate --composed";
+  lo.execution = "composed";
   LoggerNode logger(sc, fs, lo);
   ExecutorOptions eo;
   eo.log_jobs = options.log_jobs;

@@ -2,14 +2,15 @@
 #include "fbsched/nodes/executor.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 
 #include "fbsched/nodes/scheduler.hpp"
+#include "fbsched/report/csv.hpp"
 #include "fbsched/report/outputs.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/wire/wire.hpp"
@@ -396,16 +397,26 @@ void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
     // A logger that does not confirm is warned about inside; the outputs are written anyway.
     if (!stopped) (void)ctx.await_logger_done(*peers_, 15.0);
   }
-  if (!opt_.out.empty() && start_wall_ != 0) write_fleet_outputs();
+  if (!opt_.out.empty() && start_wall_ != 0) write_fleet_outputs(ctx);
   if (ctx.error().empty())
     ctx.status().set(msg::ComponentState::stopped, horizon_, fleet_text("done"));
 }
 
-void ExecutorNode::write_fleet_outputs() {
-  std::filesystem::create_directories(opt_.out);
-  std::ofstream csv(opt_.out / "fleet.csv");
-  csv << "executor_id,scenario,seed,mean_error,reports,missed_decisions,applied,held,fallback,"
-         "deadline_misses\n";
+void ExecutorNode::write_fleet_outputs(node::NodeContext& ctx) {
+  report::RunContext context;
+  context.program = "fbsched-executor";
+  context.execution = "distributed";
+  context.vendor = ctx.participant().vendor();
+  context.domain = ctx.participant().domain_id();
+  context.speed = opt_.speed;
+  context.started =
+      std::chrono::system_clock::now() - std::chrono::nanoseconds(ctx.now() - start_wall_);
+  report::create_output_dir(opt_.out);
+  report::CsvWriter csv(opt_.out / "fleet.csv");
+  for (const char* h : {"executor_id", "scenario", "seed", "mean_error", "reports",
+                        "missed_decisions", "applied", "held", "fallback", "deadline_misses"})
+    csv.text(h);
+  csv.end();
   for (const auto& in : fleet_) {
     std::uint64_t applied = 0, held = 0, fallback = 0, dmiss = 0;
     for (const auto& inv : in->ex->record().invocations) {
@@ -417,29 +428,33 @@ void ExecutorNode::write_fleet_outputs() {
         ++fallback;
     }
     for (const auto& t : in->ex->record().totals) dmiss += t.deadline_misses;
-    double mean_error = std::numeric_limits<double>::quiet_NaN();
+    std::optional<double> mean_error;  // missing without a local plant
     if (in->local_plant) {
       std::vector<std::vector<double>> grid;
       for (std::size_t l = 0; l < in->local_plant->loops(); ++l)
         grid.push_back(in->local_plant->recorded(l));
       const auto result =
           sim::collect(in->sc, in->fs, in->ex->record(), grid, in->local_plant->grid_period());
-      report::write_outputs(result, opt_.out / ("executor-" + std::to_string(in->id)));
+      report::write_outputs(result, opt_.out / ("executor-" + std::to_string(in->id)), context);
       mean_error = result.summary.mean_error;
     }
-    char row[256];
-    std::snprintf(row, sizeof row, "%u,%s,%llu,%.10g,%llu,%llu,%llu,%llu,%llu,%llu\n", in->id,
-                  in->sc.name.c_str(), static_cast<unsigned long long>(in->sc.seed), mean_error,
-                  static_cast<unsigned long long>(in->rt_sched->reports()),
-                  static_cast<unsigned long long>(in->rt_sched->missed()),
-                  static_cast<unsigned long long>(applied), static_cast<unsigned long long>(held),
-                  static_cast<unsigned long long>(fallback),
-                  static_cast<unsigned long long>(dmiss));
-    csv << row;
+    csv.integer(std::uint64_t{in->id})
+        .text(in->sc.name)
+        .integer(std::uint64_t{in->sc.seed})
+        .number(mean_error)
+        .integer(std::uint64_t{in->rt_sched->reports()})
+        .integer(std::uint64_t{in->rt_sched->missed()})
+        .integer(applied)
+        .integer(held)
+        .integer(fallback)
+        .integer(dmiss)
+        .end();
   }
-  std::ofstream lat(opt_.out / "latency.csv");
-  lat << "latency_s\n";
-  for (double l : all_latencies_) lat << l << "\n";
+  csv.close();
+  report::CsvWriter lat(opt_.out / "latency.csv");
+  lat.text("latency_s").end();
+  for (const double l : all_latencies_) lat.number(l).end();
+  lat.close();
 }
 
 void ExecutorNode::shutdown(node::NodeContext&) {

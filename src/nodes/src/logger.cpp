@@ -1,20 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/nodes/logger.hpp"
 
-#include <cstdio>
-#include <fstream>
+#include <cmath>
 
+#include "fbsched/report/csv.hpp"
 #include "fbsched/report/outputs.hpp"
 #include "fbsched/wire/wire.hpp"
 
 namespace fbsched::nodes {
 namespace {
-
-std::string csv_text(std::string s) {
-  for (char& c : s)
-    if (c == ',' || c == '\n') c = ';';
-  return s;
-}
 
 // Heartbeats come every 200 ms; a second of silence names the lost component.
 constexpr std::int64_t kSilence = 1'000'000'000;
@@ -24,17 +18,37 @@ constexpr std::int64_t kSilence = 1'000'000'000;
 LoggerNode::LoggerNode(const config::Scenario& sc, bool fs_task, LoggerOptions options)
     : sc_(sc), opt_(std::move(options)), assembler_(sc, fs_task) {}
 
-void LoggerNode::event(const std::string& component, const std::string& what, double virtual_time) {
-  char head[64];
-  std::snprintf(head, sizeof head, "%.6f,%.6f,", static_cast<double>(clock_->now() - t0_) * 1e-9,
-                virtual_time);
+void LoggerNode::event(const std::string& component, const std::string& what,
+                       std::optional<double> virtual_time) {
+  const double wall = static_cast<double>(clock_->now() - t0_) * 1e-9;
   const std::lock_guard lock(events_mutex_);
-  events_.push_back(head + csv_text(component) + "," + csv_text(what));
+  events_.push_back({wall, virtual_time, component, what});
+}
+
+void LoggerNode::write_events() const {
+  report::CsvWriter c(opt_.out / "events.csv");
+  c.text("wall_s").text("virtual_s").text("component").text("event").end();
+  const std::lock_guard lock(events_mutex_);
+  for (const auto& e : events_) {
+    // Microseconds, as before: the wall clock is not more exact than that.
+    c.number(std::round(e.wall * 1e6) / 1e6);
+    if (e.virtual_time)
+      c.number(std::round(*e.virtual_time * 1e6) / 1e6);
+    else
+      c.missing();
+    c.text(e.component).text(e.what).end();
+  }
+  c.close();
 }
 
 void LoggerNode::configure(node::NodeContext& ctx) {
   clock_ = &ctx.clock();
   t0_ = ctx.now();
+  context_.program = opt_.program;
+  context_.execution = opt_.execution;
+  context_.vendor = ctx.participant().vendor();
+  context_.domain = ctx.participant().domain_id();
+  context_.started = std::chrono::system_clock::now();
   grid_.emplace(ctx.reader<msg::PlantTrace>(transport::topics::plant_trace));
   invocations_.emplace(ctx.reader<msg::InvocationRecord>(transport::topics::invocation_record));
   windows_.emplace(ctx.reader<msg::JobStatistics>(transport::topics::job_statistics));
@@ -47,9 +61,9 @@ void LoggerNode::configure(node::NodeContext& ctx) {
           event("heartbeat",
                 "liveliness changed: " + std::to_string(e.alive_count) + " alive, " +
                     std::to_string(e.not_alive_count) + " not alive",
-                -1.0);
+                std::nullopt);
         else if (e.kind == transport::EventKind::deadline_missed)
-          event("heartbeat", "a component missed its heartbeat deadline", -1.0);
+          event("heartbeat", "a component missed its heartbeat deadline", std::nullopt);
       }}));
 }
 
@@ -104,6 +118,8 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
       if (!s.info.valid_data || s.data.executor_id != e) continue;
       if (s.data.kind == msg::TimeControlKind::run_start) {
         started_ = true;
+        context_.speed = s.data.speed;
+        context_.run_id = s.data.run_id;
         ctx.status().set(msg::ComponentState::running, 0.0);
       } else if (s.data.kind == msg::TimeControlKind::run_end) {
         assembler_.end(wire::run_end(s.data));
@@ -164,11 +180,9 @@ void LoggerNode::deactivate(node::NodeContext& ctx, bool aborted) {
   }
   result_ = assembler_.result();
   if (!opt_.out.empty()) {
-    report::write_outputs(*result_, opt_.out);
-    std::ofstream ev(opt_.out / "events.csv");
-    ev << "wall_s,virtual_s,component,event\n";
-    const std::lock_guard lock(events_mutex_);
-    for (const auto& line : events_) ev << line << "\n";
+    // A write that fails (a full disk) fails the logger, naming the file.
+    report::write_outputs(*result_, opt_.out, context_);
+    write_events();
   }
   ctx.status().set(msg::ComponentState::stopped, sc_.duration, "wrote " + opt_.out.string());
 }

@@ -1,148 +1,294 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/report/outputs.hpp"
 
+#include <openssl/evp.h>
+
 #include <cmath>
-#include <cstdio>
+#include <ctime>
 #include <fstream>
-#include <stdexcept>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "fbsched/report/csv.hpp"
+#include "fbsched/report/file.hpp"
+#include "fbsched/version.hpp"
 
 namespace fbsched::report {
 
 namespace {
 
-// Fixed formatting keeps outputs byte-identical across runs and processes.
-std::string num(double v) {
-  if (std::isnan(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+using Json = nlohmann::ordered_json;  // members stay in the order written
+
+// A non-finite number is null (docs/outputs.md); the summary says why with a flag.
+Json number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+Json numbers(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (const double x : v) a.push_back(number(x));
+  return a;
+}
+Json text(std::string_view s) {
+  return valid_utf8(s);
+}
+Json text_or_null(std::string_view s) {
+  return s.empty() ? Json(nullptr) : text(s);
+}
+
+std::string utc(std::chrono::system_clock::time_point t) {
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count();
+  const std::time_t s = static_cast<std::time_t>(ms / 1000);
+  std::tm tm{};
+  (void)::gmtime_r(&s, &tm);
+  char buf[40];
+  const std::size_t n = std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  std::snprintf(buf + n, sizeof buf - n, ".%03dZ", static_cast<int>(ms % 1000));
   return buf;
 }
 
-std::string json_num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
+Json results(const sim::Summary& s) {
+  Json j;
+  j["scenario"] = text(s.scenario);
+  j["policy"] = text(s.policy);
+  j["noise"] = number(s.noise);
+  j["seed"] = s.seed;
+  j["duration"] = number(s.duration);
+  // A plant that blew up leaves an infinite or NaN error: written as null, and flagged.
+  j["diverged"] = !std::isfinite(s.mean_error);
+  j["error"] = {{"mean", number(s.mean_error)},
+                {"max", number(s.max_error)},
+                {"per_second", numbers(s.error_per_second)}};
+  j["utilisation"] = {{"actual_per_second", numbers(s.actual_utilisation_per_second)},
+                      {"measured_per_second", numbers(s.measured_utilisation_per_second)}};
+  Json tasks = Json::array();
+  for (const auto& t : s.tasks)
+    tasks.push_back({{"name", text(t.name)},
+                     {"jobs", t.jobs},
+                     {"completed", t.completed},
+                     {"deadline_misses", t.deadline_misses},
+                     {"misses_per_second", t.misses_per_second}});
+  j["tasks"] = std::move(tasks);
+  j["scheduler"] = {{"invocations", s.invocations},
+                    {"rejected_commands", s.rejected_commands},
+                    {"unanswered_reports", s.unanswered_reports},
+                    {"foreign_commands", s.foreign_commands}};
+  return j;
 }
 
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
+// The scenario file's name alone: equal runs may read it from different directories.
+Json file_name(const std::string& path) {
+  return path.empty() ? Json(nullptr) : text(std::filesystem::path(path).filename().string());
 }
 
-template <typename T, typename F>
-std::string json_list(const std::vector<T>& v, F f) {
-  std::string o = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) o += (i ? ", " : "") + f(v[i]);
-  return o + "]";
+Json parameters(const config::Scenario& sc, const RunContext& ctx) {
+  Json j;
+  j["time_model"] = ctx.speed > 0.0 ? "realtime" : "virtual";
+  j["speed"] = ctx.speed > 0.0 ? number(ctx.speed) : Json(nullptr);
+  j["scheduling"] = sc.scheduling == kernel::Scheduling::edf ? "edf" : "fixed-priority";
+  j["set_period"] = sc.set_period == kernel::SetPeriod::retime ? "retime" : "keep-release";
+  j["exec_noise_variance"] =
+      sc.tasks.empty() ? Json(nullptr) : number(sc.tasks.front().exec.noise_variance);
+  j["sample_period"] = number(sc.sample_period);
+  j["window"] = number(sc.window);
+  const auto& p = sc.scheduler.policy;
+  j["scheduler"] = {
+      {"u_ref", number(p.u_ref)},
+      {"period", number(sc.scheduler.period)},
+      {"exec_time", number(sc.scheduler.exec_time)},
+      {"priority", sc.scheduler.priority},
+      {"table", p.table == "paper" ? Json("paper") : file_name(p.table)},
+      {"design", file_name(p.design)},
+      {"ge", number(p.ge)},
+      {"gec", number(p.gec)},
+      {"grf", number(p.grf)},
+      {"first_ec", p.first_ec == sched::FirstEc::error ? "error" : "zero"},
+  };
+  Json tasks = Json::array();
+  for (const auto& t : sc.tasks) {
+    const bool control = t.kind == config::TaskKind::control;
+    tasks.push_back({
+        {"name", text(t.name)},
+        {"kind", control ? "control" : "other"},
+        {"loop", control && t.loop < sc.loops.size() ? text(sc.loops[t.loop].name) : Json(nullptr)},
+        {"period", number(t.period)},
+        {"h_max", control ? number(t.h_max) : Json(nullptr)},
+        {"priority", t.priority},
+    });
+  }
+  j["tasks"] = std::move(tasks);
+  return j;
 }
 
-class Csv {
- public:
-  explicit Csv(const std::filesystem::path& p) : out_(p) {
-    if (!out_) throw std::runtime_error(p.string() + ": cannot write");
-  }
-  Csv& operator<<(const std::string& s) {
-    out_ << s;
-    return *this;
-  }
+// Every number with a unit; "1" is dimensionless, the unlisted numbers are counts.
+Json units() {
+  return {
+      {"noise", "1"},
+      {"duration", "s"},
+      {"error.mean", "m"},
+      {"error.max", "m"},
+      {"error.per_second", "m"},
+      {"utilisation.actual_per_second", "1"},
+      {"utilisation.measured_per_second", "1"},
+      {"parameters.speed", "1"},
+      {"parameters.exec_noise_variance", "1"},
+      {"parameters.sample_period", "s"},
+      {"parameters.window", "s"},
+      {"parameters.scheduler.u_ref", "1"},
+      {"parameters.scheduler.period", "s"},
+      {"parameters.scheduler.exec_time", "s"},
+      {"parameters.scheduler.ge", "1"},
+      {"parameters.scheduler.gec", "1"},
+      {"parameters.scheduler.grf", "1"},
+      {"parameters.tasks.period", "s"},
+      {"parameters.tasks.h_max", "s"},
+  };
+}
 
- private:
-  std::ofstream out_;
-};
+std::string absolute(const std::string& path) {
+  if (path.empty()) return path;
+  std::error_code ec;
+  const auto p = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+  return ec ? std::filesystem::absolute(path).lexically_normal().string() : p.string();
+}
+
+Json provenance(const config::Scenario& sc, const RunContext& ctx) {
+  Json j;
+  j["fbsched_version"] = std::string(kVersion);
+  j["git_commit"] = std::string(kGitCommit);
+  j["vendors"] = {{"fastdds", std::string(kFastddsVersion)},
+                  {"cyclonedds", std::string(kCycloneddsVersion)}};
+  j["program"] = text(ctx.program);
+  j["execution"] = text(ctx.execution);
+  j["transport"] = ctx.vendor.empty()
+                       ? Json(nullptr)
+                       : Json{{"vendor", text(ctx.vendor)},
+                              {"domain", ctx.domain ? Json(*ctx.domain) : Json(nullptr)}};
+  j["run_id"] = text_or_null(ctx.run_id);
+  const std::string source = absolute(sc.source.string());
+  j["scenario_file"] = text_or_null(source);
+  const std::string hash = source.empty() ? "" : file_sha256(source);
+  j["scenario_sha256"] = text_or_null(hash);
+  const auto& p = sc.scheduler.policy;
+  j["table_file"] = p.table == "paper" ? Json(nullptr) : text_or_null(absolute(p.table));
+  j["design_file"] = text_or_null(absolute(p.design));
+  j["started_at"] = utc(ctx.started);
+  j["written_at"] = utc(std::chrono::system_clock::now());
+  return j;
+}
+
+std::string dump(const Json& j, int indent) {
+  // Names are made valid UTF-8 already; `replace` is the backstop that keeps the JSON valid.
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
 
 }  // namespace
 
 std::string summary_json(const sim::Summary& s) {
-  const auto nums = [](const std::vector<double>& v) { return json_list(v, json_num); };
-  const auto ints = [](const std::vector<std::uint64_t>& v) {
-    return json_list(v, [](std::uint64_t x) { return std::to_string(x); });
-  };
-  std::string o = "{\n";
-  o += "  \"scenario\": " + json_str(s.scenario) + ",\n";
-  o += "  \"policy\": " + json_str(s.policy) + ",\n";
-  o += "  \"noise\": " + json_num(s.noise) + ",\n";
-  o += "  \"seed\": " + std::to_string(s.seed) + ",\n";
-  o += "  \"duration\": " + json_num(s.duration) + ",\n";
-  o += "  \"error\": {\"mean\": " + json_num(s.mean_error) + ", \"max\": " + json_num(s.max_error) +
-       ", \"per_second\": " + nums(s.error_per_second) + "},\n";
-  o += "  \"utilisation\": {\"actual_per_second\": " + nums(s.actual_utilisation_per_second) +
-       ", \"measured_per_second\": " + nums(s.measured_utilisation_per_second) + "},\n";
-  o += "  \"tasks\": [";
-  for (std::size_t i = 0; i < s.tasks.size(); ++i) {
-    const auto& t = s.tasks[i];
-    o += std::string(i ? ",\n" : "\n") + "    {\"name\": " + json_str(t.name) +
-         ", \"jobs\": " + std::to_string(t.jobs) +
-         ", \"completed\": " + std::to_string(t.completed) +
-         ", \"deadline_misses\": " + std::to_string(t.deadline_misses) +
-         ", \"misses_per_second\": " + ints(t.misses_per_second) + "}";
-  }
-  o += "\n  ],\n";
-  o += "  \"scheduler\": {\"invocations\": " + std::to_string(s.invocations) +
-       ", \"rejected_commands\": " + std::to_string(s.rejected_commands) +
-       ", \"unanswered_reports\": " + std::to_string(s.unanswered_reports) +
-       ", \"foreign_commands\": " + std::to_string(s.foreign_commands) + "}\n}\n";
-  return o;
+  return dump(results(s), 2) + "\n";
 }
 
-void write_outputs(const sim::RunResult& r, const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
+std::string summary_document(const sim::RunResult& r, const RunContext& context) {
+  Json j;
+  j["schema_version"] = kSummarySchemaVersion;
+  j["complete"] = true;  // write_outputs is given whole runs only
+  Json res = results(r.summary);
+  for (auto& [k, v] : res.items()) j[k] = std::move(v);
+  j["parameters"] = parameters(r.scenario, context);
+  j["units"] = units();
+  j["provenance"] = provenance(r.scenario, context);  // last: comparable_summary() cuts here
+  return dump(j, 2) + "\n";
+}
+
+std::string_view comparable_summary(std::string_view text) {
+  const auto at = text.find("\n  \"provenance\": ");
+  return at == std::string_view::npos ? text : text.substr(0, at + 1);
+}
+
+std::string file_sha256(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return "";
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), md, &n, EVP_sha256(), nullptr) != 1) return "";
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < n; ++i) {
+    hex += kHex[md[i] >> 4];
+    hex += kHex[md[i] & 0xF];
+  }
+  return hex;
+}
+
+void write_outputs(const sim::RunResult& r, const std::filesystem::path& dir,
+                   const RunContext& context) {
+  create_output_dir(dir);
   {
-    Csv c(dir / "trajectory.csv");
-    std::string h = "t";
-    for (const auto& l : r.loop_names) h += ",pos_" + l;
-    for (const auto& l : r.loop_names) h += ",ref_" + l;
-    c << h + ",err\n";
+    CsvWriter c(dir / "trajectory.csv");
+    c.text("t");
+    for (const auto& l : r.loop_names) c.text("pos_" + l);
+    for (const auto& l : r.loop_names) c.text("ref_" + l);
+    c.text("err").end();
     for (std::size_t k = 0; k < r.grid_t.size(); ++k) {
-      std::string row = num(kernel::to_seconds(r.grid_t[k]));
-      for (const auto& p : r.position) row += "," + num(p[k]);
-      for (const auto& p : r.reference) row += "," + num(p[k]);
-      c << row + "," + num(r.error[k]) + "\n";
+      c.number(kernel::to_seconds(r.grid_t[k]));
+      for (const auto& p : r.position) c.number(p[k]);
+      for (const auto& p : r.reference) c.number(p[k]);
+      c.number(r.error[k]).end();
     }
+    c.close();
   }
   {
-    Csv c(dir / "scheduler.csv");
-    std::string h = "seq,t,u_measured,u_actual,outcome";
-    for (const auto& n : r.control_names) h += ",h_" + n;
-    c << h + "\n";
+    CsvWriter c(dir / "scheduler.csv");
+    c.text("seq").text("t").text("u_measured").text("u_actual").text("outcome");
+    for (const auto& n : r.control_names) c.text("h_" + n);
+    c.end();
     for (const auto& inv : r.invocations) {
-      std::string row = std::to_string(inv.seq) + "," + num(kernel::to_seconds(inv.t)) + "," +
-                        num(inv.measured_utilisation) + "," + num(inv.actual_utilisation) + "," +
-                        sim::to_string(inv.outcome);
-      for (double p : inv.periods) row += "," + num(p);
-      c << row + "\n";
+      c.integer(inv.seq)
+          .number(kernel::to_seconds(inv.t))
+          .number(inv.measured_utilisation)
+          .number(inv.actual_utilisation)
+          .text(sim::to_string(inv.outcome));
+      for (const double p : inv.periods) c.number(p);
+      c.end();
     }
+    c.close();
   }
   {
-    Csv c(dir / "periods.csv");
-    std::string h = "t";
-    for (const auto& n : r.control_names) h += ",h_" + n;
-    c << h + "\n";
+    CsvWriter c(dir / "periods.csv");
+    c.text("t");
+    for (const auto& n : r.control_names) c.text("h_" + n);
+    c.end();
     for (const auto& p : r.periods) {
-      std::string row = num(kernel::to_seconds(p.t));
-      for (double v : p.periods) row += "," + num(v);
-      c << row + "\n";
+      c.number(kernel::to_seconds(p.t));
+      for (const double v : p.periods) c.number(v);
+      c.end();
     }
+    c.close();
   }
   {
-    Csv c(dir / "utilisation.csv");
-    c << "t0,t1,u_actual\n";
+    CsvWriter c(dir / "utilisation.csv");
+    c.text("t0").text("t1").text("u_actual").end();
     for (const auto& w : r.windows)
-      c << num(kernel::to_seconds(w.t0)) + "," + num(kernel::to_seconds(w.t1)) + "," +
-               num(w.busy_fraction) + "\n";
+      c.number(kernel::to_seconds(w.t0))
+          .number(kernel::to_seconds(w.t1))
+          .number(w.busy_fraction)
+          .end();
+    c.close();
   }
   {
-    Csv c(dir / "jobs.csv");
-    c << "t,task,job,event\n";
+    CsvWriter c(dir / "jobs.csv");
+    c.text("t").text("task").text("job").text("event").end();
     for (const auto& e : r.jobs)
-      c << num(kernel::to_seconds(e.t)) + "," + r.task_names.at(e.task) + "," +
-               std::to_string(e.job) + "," + kernel::to_string(e.kind) + "\n";
+      c.number(kernel::to_seconds(e.t))
+          .text(r.task_names.at(e.task))
+          .integer(std::uint64_t{e.job})
+          .text(kernel::to_string(e.kind))
+          .end();
+    c.close();
   }
-  std::ofstream(dir / "summary.json") << summary_json(r.summary);
+  write_file(dir / "summary.json", summary_document(r, context));
 }
 
 }  // namespace fbsched::report

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "fbsched/config/yaml.hpp"
+#include "fbsched/report/outputs.hpp"
 #include "fbsched/report/table.hpp"
 
 namespace fbsched::report {
@@ -29,6 +30,8 @@ std::uint64_t count(const Node& n) {
 sim::Summary read_summary(const std::filesystem::path& file) {
   try {
     const Node j = config::load_yaml(file, "summary file");  // JSON is YAML
+    // Version 1 (before 0.2) had no schema_version and the same results.
+    if (const Node v = j["schema_version"]) (void)v.integer(1, kSummarySchemaVersion);
     sim::Summary s;
     s.scenario = j["scenario"].require().text();
     s.policy = j["policy"].require().text();

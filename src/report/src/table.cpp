@@ -3,15 +3,23 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
+
+#include "fbsched/report/csv.hpp"
 
 namespace fbsched::report {
 namespace {
 
+// A non-finite number is never printed as one: "n/a", in the same width.
 std::string fmt(const char* f, double v) {
-  if (std::isnan(v)) return "-";
   char buf[64];
+  if (!std::isfinite(v)) {
+    std::string spec(f);  // "%-9.3f" -> "%-9s"
+    const auto end = spec.find_first_of(".gfe", 1);
+    spec = spec.substr(0, end) + "s";
+    std::snprintf(buf, sizeof buf, spec.c_str(), "n/a");
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
@@ -37,8 +45,11 @@ Stat stat(const std::vector<sim::Summary>& runs, F f) {
 void print_run(std::ostream& os, const sim::Summary& s) {
   os << "results: scenario " << s.scenario << ", policy " << s.policy
      << ", r = " << fmt("%g", s.noise) << ", seed " << s.seed << "\n";
-  os << "  mean tracking error   " << fmt("%.4f", s.mean_error * 1e3) << " mm   (max "
-     << fmt("%.3f", s.max_error * 1e3) << " mm)\n";
+  if (std::isfinite(s.mean_error))
+    os << "  mean tracking error   " << fmt("%.4f", s.mean_error * 1e3) << " mm   (max "
+       << fmt("%.3f", s.max_error * 1e3) << " mm)\n";
+  else
+    os << "  mean tracking error   diverged (the tracking error is not finite)\n";
   os << "  error per second      ";
   for (std::size_t i = 0; i < s.error_per_second.size(); ++i)
     os << i << "-" << i + 1 << "s: " << fmt("%.4f", s.error_per_second[i] * 1e3) << "  ";
@@ -88,9 +99,14 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
   os << "\n";
   for (const auto& r : rows) {
     const Stat e = stat(r.runs, [](const sim::Summary& s) { return s.mean_error * 1e3; });
-    std::snprintf(line, sizeof line, "%-10s  %-4s  %8.4f ± %-8.4f  ", r.policy.c_str(),
-                  r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise).c_str(),
-                  e.mean, e.sd);
+    const std::string r_text =
+        r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise);
+    if (std::isfinite(e.mean) && std::isfinite(e.sd))
+      std::snprintf(line, sizeof line, "%-10s  %-4s  %8.4f ± %-8.4f  ", r.policy.c_str(),
+                    r_text.c_str(), e.mean, e.sd);
+    else  // one diverged seed makes the cell's mean meaningless
+      std::snprintf(line, sizeof line, "%-10s  %-4s  %-19s  ", r.policy.c_str(), r_text.c_str(),
+                    "diverged");
     os << line;
     for (std::size_t i = 0; i < seconds; ++i) {
       const Stat es =
@@ -115,27 +131,29 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
 }
 
 void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
-  out << "policy,noise,seed,mean_error,max_error";
+  if (file.has_parent_path()) create_output_dir(file.parent_path());
+  CsvWriter c(file);
+  c.text("policy").text("noise").text("seed").text("diverged").text("mean_error").text("max_error");
   const auto* first = rows.empty() || rows[0].runs.empty() ? nullptr : &rows[0].runs[0];
   if (first) {
-    for (std::size_t i = 0; i < first->error_per_second.size(); ++i) out << ",error_s" << i;
+    for (std::size_t i = 0; i < first->error_per_second.size(); ++i)
+      c.text("error_s" + std::to_string(i));
     for (std::size_t i = 0; i < first->actual_utilisation_per_second.size(); ++i)
-      out << ",u_actual_s" << i;
-    for (const auto& t : first->tasks) out << ",misses_" << t.name;
+      c.text("u_actual_s" + std::to_string(i));
+    for (const auto& t : first->tasks) c.text("misses_" + t.name);
   }
-  out << "\n";
+  c.end();
   for (const auto& r : rows)
     for (const auto& s : r.runs) {
-      out << r.policy << "," << fmt("%g", r.noise) << "," << s.seed << ","
-          << fmt("%.10g", s.mean_error) << "," << fmt("%.10g", s.max_error);
-      for (double v : s.error_per_second) out << "," << fmt("%.10g", v);
-      for (double v : s.actual_utilisation_per_second) out << "," << fmt("%.10g", v);
-      for (const auto& t : s.tasks) out << "," << t.deadline_misses;
-      out << "\n";
+      c.text(r.policy).number(r.noise).integer(s.seed);
+      c.integer(std::uint64_t{std::isfinite(s.mean_error) ? 0u : 1u});
+      c.number(s.mean_error).number(s.max_error);
+      for (const double v : s.error_per_second) c.number(v);
+      for (const double v : s.actual_utilisation_per_second) c.number(v);
+      for (const auto& t : s.tasks) c.integer(t.deadline_misses);
+      c.end();
     }
+  c.close();
 }
 
 }  // namespace fbsched::report

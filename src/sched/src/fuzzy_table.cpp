@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/sched/fuzzy_table.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string_view>
+#include <system_error>
 
 #include "fbsched/config/yaml.hpp"  // read_input_file, quoted
 
@@ -105,7 +107,13 @@ void LookupTable::save(const std::filesystem::path& file, const std::string& com
     }
     out << '\n';
   }
-  if (!out) throw TableError(file.string() + ": write failed");
+  // The bytes reach the file at the close: a full disk shows only there.
+  errno = 0;
+  out.close();
+  if (!out)
+    throw TableError(file.string() + ": cannot write look-up table file" +
+                     (errno != 0 ? ": " + std::error_code(errno, std::generic_category()).message()
+                                 : std::string()));
 }
 
 std::filesystem::path data_dir() {

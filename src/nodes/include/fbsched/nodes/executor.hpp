@@ -91,7 +91,7 @@ class ExecutorNode final : public node::Node {
   void start_realtime(node::NodeContext& ctx);
   void end_lockstep(node::NodeContext& ctx, bool aborted);
   void end_realtime(node::NodeContext& ctx, bool aborted);
-  void write_fleet_outputs();
+  void write_fleet_outputs(node::NodeContext& ctx);
   [[nodiscard]] std::string fleet_text(const char* head) const;
   void publish_time(msg::TimeControl tc, const char* what, bool must);
 

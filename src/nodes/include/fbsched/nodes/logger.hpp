@@ -14,6 +14,7 @@
 
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/node/node.hpp"
+#include "fbsched/report/outputs.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/sim/trace.hpp"
 
@@ -29,6 +30,9 @@ struct LoggerOptions {
   double drain_timeout = 10.0;
   /// How long to wait for a run to start [s].
   double start_timeout = 60.0;
+  /// summary.json's provenance: the program, and how the run is executed.
+  std::string program = "fbsched-logger";
+  std::string execution = "distributed";
 };
 
 class LoggerNode final : public node::Node {
@@ -48,7 +52,10 @@ class LoggerNode final : public node::Node {
   [[nodiscard]] const std::optional<sim::RunResult>& result() const noexcept { return result_; }
 
  private:
-  void event(const std::string& component, const std::string& what, double virtual_time);
+  /// `virtual_time` nullopt: the event has none (a middleware callback's).
+  void event(const std::string& component, const std::string& what,
+             std::optional<double> virtual_time);
+  void write_events() const;
 
   const config::Scenario& sc_;
   LoggerOptions opt_;
@@ -61,8 +68,14 @@ class LoggerNode final : public node::Node {
   std::optional<transport::Reader<msg::ComponentStatus>> statuses_;
   std::optional<transport::Reader<msg::Heartbeat>> heartbeats_;
   // Liveliness and deadline events arrive on middleware threads.
-  std::mutex events_mutex_;
-  std::vector<std::string> events_;
+  struct Event {
+    double wall;                         // since the logger started [s]
+    std::optional<double> virtual_time;  // [s]
+    std::string component, what;
+  };
+  mutable std::mutex events_mutex_;
+  std::vector<Event> events_;
+  report::RunContext context_;
   std::int64_t t0_ = 0, end_seen_ = 0;
   bool listening_ = false, started_ = false;
   struct Seen {
