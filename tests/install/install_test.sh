@@ -26,6 +26,8 @@ for f in bin/fbsched bin/fbsched-launch bin/fbsched-plant bin/fbsched-executor \
          include/fbsched/version.hpp include/fbsched/sim/simulate.hpp \
          include/fbsched/transport/transport.hpp \
          share/fbsched/data/fuzzy/paper.fll share/fbsched/data/fuzzy/paper-table2.txt \
+         share/fbsched/data/schemas/summary.schema.json share/fbsched/data/schemas/scenario.schema.json \
+         share/fbsched/data/schemas/deployment.schema.json \
          share/fbsched/deploy/scenarios/paper.yaml share/fbsched/deploy/paper-fastdds.yaml \
          share/fbsched/deploy/qos/fbsched-qos.yaml share/fbsched/deploy/dds/fastdds-loopback.xml \
          share/doc/fbsched/architecture.md include/fbsched/plugin/policy_plugin.hpp \
@@ -51,6 +53,12 @@ cd "$tmp"
 "$prefix/bin/fbsched" simulate "$prefix/share/fbsched/deploy/scenarios/paper.yaml" --quiet \
   --out "$tmp/run" > "$tmp/simulate.log" 2>&1 || { cat "$tmp/simulate.log"; fail "fbsched simulate"; }
 [ -s "$tmp/run/summary.json" ] || fail "fbsched simulate wrote no summary.json"
+# The installed schema describes what the installed program writes.
+if /usr/bin/python3 -c 'import jsonschema' 2> /dev/null; then
+  /usr/bin/python3 -m jsonschema -i "$tmp/run/summary.json" \
+    "$prefix/share/fbsched/data/schemas/summary.schema.json" ||
+    fail "summary.json does not validate against the installed summary.schema.json"
+fi
 # 'paper' and ffs-online read share/fbsched/data/fuzzy/paper.fll through sched::data_dir().
 "$prefix/bin/fbsched-fuzzy-table" paper --out "$tmp/table.txt" > "$tmp/table.log" 2>&1 ||
   { cat "$tmp/table.log"; fail "fbsched-fuzzy-table paper"; }

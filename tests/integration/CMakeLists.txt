@@ -16,6 +16,13 @@ add_test(NAME output.full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.sh
 set_tests_properties(output.full_disk PROPERTIES
   ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS "integration;output" TIMEOUT 120)
 
+# ---- Documented outputs (issue 14, Deliver 5): schemas, round trips, NaN, plot.py ----
+find_program(FBSCHED_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME output.documented COMMAND ${FBSCHED_DEBIAN_PYTHON}
+  ${CMAKE_CURRENT_SOURCE_DIR}/outputs_check.py ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(output.documented PROPERTIES
+  ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS "integration;output" TIMEOUT 120)
+
 # ---- Composition (issue 9): the nodes in one process over the in-process transport ----
 foreach(case "ffs;0.1" "ideal;0" "open;0")
   list(GET case 0 policy)
