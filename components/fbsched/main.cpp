@@ -180,7 +180,7 @@ int cmd_sweep(const Cli& a) {
   std::cout << "\n";
   fbsched::sim::print_tails(std::cout, stats, threshold);
   if (auto out = a.get("--out")) fbsched::report::write_sweep_csv(*out, rows);
-  if (auto file = a.get("--stats")) fbsched::sim::write_stats_csv(*file, stats, threshold);
+  if (auto file = a.get("--stats")) fbsched::report::write_stats_csv(*file, stats, threshold);
   return 0;
 }
 

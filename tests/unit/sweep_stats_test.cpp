@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "fbsched/report/table.hpp"
+
 using namespace fbsched::sim;
 
 namespace {
@@ -176,6 +178,18 @@ TEST(SweepStats, TheTailTableIsInMillimetres) {
             "      0.7000  1\n");
 }
 
+TEST(SweepStats, ADivergedRunPrintsDivergedNeverInf) {
+  SweepRow row{"ffs", 0.1, {}};
+  row.runs.push_back(run(0.0005, {0.85}, {0, 0, 0}));
+  row.runs.push_back(run(kInf, {0.85}, {0, 0, 0}));
+  std::ostringstream os;
+  print_tails(os, sweep_stats({row}, 0.85), std::nullopt);
+  const std::string line = os.str().substr(os.str().rfind("ffs"));
+  EXPECT_EQ(line,
+            "ffs         0.10       2    diverged           -    diverged    diverged    diverged"
+            "    diverged\n");
+}
+
 TEST(SweepStats, TheStatsFileHasOneLinePerCell) {
   SweepRow row{"ffs", 0.1, {}};
   row.runs.push_back(run(0.0005, {0.5, 0.9}, {1, 2, 0}));
@@ -185,7 +199,7 @@ TEST(SweepStats, TheStatsFileHasOneLinePerCell) {
                     ("fbsched-stats-test-" +
                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".csv");
 
-  write_stats_csv(file, cells, 0.0006);
+  fbsched::report::write_stats_csv(file, cells, 0.0006);
 
   std::ifstream in(file);
   std::stringstream text;
@@ -196,13 +210,13 @@ TEST(SweepStats, TheStatsFileHasOneLinePerCell) {
             "runs_above,threshold,misses_mean_tau1,misses_mean_tau2,misses_mean_tau3,"
             "misses_max_tau1,misses_max_tau2,misses_max_tau3,u_error,u_worst_after_1s,"
             "u_worst_mean_after_1s\n"
-            "ffs,0.1,2,inf,nan,inf,inf,inf,inf,1,0.0006,2,3,0,3,4,0,0.15,0.05,0.05\n");
+            "ffs,0.1,2,,,,,,,1,0.0006,2,3,0,3,4,0,0.15,0.05,0.05\n");  // non-finite: empty
 }
 
 TEST(SweepStats, AnUnwritableStatsFileIsAnErrorNamingIt) {
   const auto cells = sweep_stats({}, 0.85);
   try {
-    write_stats_csv("/proc/fbsched-no-such-dir/stats.csv", cells);
+    fbsched::report::write_stats_csv("/proc/fbsched-no-such-dir/stats.csv", cells);
     FAIL() << "expected an error";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/fbsched-no-such-dir"), std::string::npos)

@@ -156,4 +156,30 @@ void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepR
   c.close();
 }
 
+void write_stats_csv(const std::filesystem::path& file, const std::vector<sim::CellStats>& cells,
+                     std::optional<double> threshold) {
+  if (file.has_parent_path()) create_output_dir(file.parent_path());
+  CsvWriter c(file);
+  for (const char* h : {"policy", "noise", "runs", "error_mean", "error_sd", "error_median",
+                        "error_p95", "error_p99", "error_max", "runs_above", "threshold"})
+    c.text(h);
+  const std::vector<std::string> no_tasks;
+  const auto& names = cells.empty() ? no_tasks : cells.front().task_names;
+  for (const auto& t : names) c.text("misses_mean_" + t);
+  for (const auto& t : names) c.text("misses_max_" + t);
+  c.text("u_error").text("u_worst_after_1s").text("u_worst_mean_after_1s").end();
+  for (const auto& cell : cells) {
+    if (cell.task_names != names)
+      throw std::logic_error("write_stats_csv: cells have different tasks");
+    const auto& e = cell.error;
+    c.text(cell.policy).number(cell.noise).integer(std::uint64_t{e.n});
+    c.number(e.mean).number(e.sd).number(e.median).number(e.p95).number(e.p99).number(e.max);
+    c.integer(std::uint64_t{e.above}).number(threshold);
+    for (const double m : cell.misses_mean) c.number(m);
+    for (const double m : cell.misses_max) c.number(m);
+    c.number(cell.u_error).number(cell.u_worst_after_1s).number(cell.u_worst_mean_after_1s).end();
+  }
+  c.close();
+}
+
 }  // namespace fbsched::report

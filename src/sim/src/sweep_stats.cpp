@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
@@ -33,21 +32,13 @@ double sorted_quantile(const std::vector<double>& x, double q) {
   return a + frac * (b - a);
 }
 
-// A number for a table: "-" for NaN, "inf" for infinity (never as digits).
+// A number for a table, never a non-finite one: "-" for NaN (no value), and
+// "diverged" for an infinite error (a run whose plant blew up).
 std::string fmt(const char* f, double v) {
   if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isinf(v)) return "diverged";
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-// A number for the CSV, exact enough to recompute from.
-std::string csv(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
 
@@ -161,33 +152,6 @@ void print_tails(std::ostream& os, const std::vector<CellStats>& cells,
     if (threshold) os << "  " << e.above;
     os << "\n";
   }
-}
-
-void write_stats_csv(const std::filesystem::path& file, const std::vector<CellStats>& cells,
-                     std::optional<double> threshold) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
-  out << "policy,noise,runs,error_mean,error_sd,error_median,error_p95,error_p99,error_max,"
-         "runs_above,threshold";
-  const std::vector<std::string> no_tasks;
-  const auto& names = cells.empty() ? no_tasks : cells.front().task_names;
-  for (const auto& t : names) out << ",misses_mean_" << t;
-  for (const auto& t : names) out << ",misses_max_" << t;
-  out << ",u_error,u_worst_after_1s,u_worst_mean_after_1s\n";
-  for (const auto& c : cells) {
-    if (c.task_names != names)
-      throw std::logic_error("write_stats_csv: cells have different tasks");
-    const auto& e = c.error;
-    out << c.policy << "," << csv(c.noise) << "," << e.n << "," << csv(e.mean) << "," << csv(e.sd)
-        << "," << csv(e.median) << "," << csv(e.p95) << "," << csv(e.p99) << "," << csv(e.max)
-        << "," << e.above << "," << (threshold ? csv(*threshold) : "");
-    for (double m : c.misses_mean) out << "," << csv(m);
-    for (double m : c.misses_max) out << "," << csv(m);
-    out << "," << csv(c.u_error) << "," << csv(c.u_worst_after_1s) << ","
-        << csv(c.u_worst_mean_after_1s) << "\n";
-  }
-  if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 
 }  // namespace fbsched::sim

@@ -3,11 +3,10 @@
 // Statistics of a sweep cell over its seeds: the tail of the mean tracking
 // error (median, p95, p99, max, runs above a threshold), deadline misses and
 // the utilisation error. `fbsched sweep` prints them after the main table and
-// writes them with --stats; scripts/compare-policies.sh builds the comparison
-// tables of docs/results.md from that file.
+// writes them with --stats (report::write_stats_csv); scripts/compare-policies.sh builds the
+// comparison tables of docs/results.md from that file.
 
 #include <cstddef>
-#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -63,16 +62,9 @@ struct CellStats {
 
 /// The tail table, errors in mm:
 /// policy, r, runs, mean, sd, median, p95, p99, max (and "> T mm" with a threshold).
+/// A NaN prints "-", an infinite error "diverged". report::write_stats_csv() writes the same as
+/// CSV.
 void print_tails(std::ostream& os, const std::vector<CellStats>& cells,
                  std::optional<double> threshold = std::nullopt);
-
-/// One CSV line per cell: policy, noise, runs, then the error statistics [m]
-/// (error_mean, error_sd, error_median, error_p95, error_p99, error_max,
-/// runs_above, threshold; threshold empty without one), misses_mean_<task> and
-/// misses_max_<task> per task, u_error, u_worst_after_1s, u_worst_mean_after_1s.
-/// Non-finite values are written as "nan" or "inf". Throws std::runtime_error
-/// naming the file if it cannot be written.
-void write_stats_csv(const std::filesystem::path& file, const std::vector<CellStats>& cells,
-                     std::optional<double> threshold = std::nullopt);
 
 }  // namespace fbsched::sim
