@@ -149,35 +149,40 @@ try:
     check(not errors(scenario_schema, sc), "the renamed scenario validates")
     out = os.path.join(tmp, "names")
     r = run([fbsched, "simulate", sc_path, "--policy", "ffs", "--noise", "0.1", "--out", out, "--quiet"])
-    check(r.returncode == 0, f"fbsched simulate of the renamed scenario exits 0 {r.stderr.strip()}")
-    s = strict_json(os.path.join(out, "summary.json"))
-    check(not errors(summary_schema, s), "its summary.json validates")
-    check(s["scenario"] == name, f"the scenario name reads back equal ({s['scenario']!r})")
-    check([t["name"] for t in s["tasks"]] == tasks and [t["name"] for t in s["parameters"]["tasks"]] == tasks,
-          f"the task names read back equal ({[t['name'] for t in s['tasks']]!r})")
-    files = {f: read_csv(os.path.join(out, f)) for f in
-             ["trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv", "jobs.csv"]}
-    for f, rows in files.items():
-        widths = {len(row) for row in rows}
-        check(len(widths) == 1, f"{f}: every record has the header's {len(rows[0])} fields")
-    check(files["trajectory.csv"][0] == ["t", "pos_x,1", "pos_y", "ref_x,1", "ref_y", "err"],
-          f"trajectory.csv's header reads back ({files['trajectory.csv'][0]!r})")
-    check(files["scheduler.csv"][0] == ["seq", "t", "u_measured", "u_actual", "outcome",
-                                        "h_tau,1", 'h_say "hi"'],
-          f"scheduler.csv's header reads back ({files['scheduler.csv'][0]!r})")
-    check(files["periods.csv"][0] == ["t", "h_tau,1", 'h_say "hi"'], "periods.csv's header reads back")
-    check({row[1] for row in files["jobs.csv"][1:]} == set(tasks) | {"FS"},
-          "jobs.csv's task column reads back every task name")
-    check(len(files["scheduler.csv"]) - 1 == s["scheduler"]["invocations"],
-          "scheduler.csv has a row per invocation of the summary")
-    for t in s["tasks"]:
-        misses = sum(1 for row in files["jobs.csv"][1:] if row[1] == t["name"] and row[3] == "deadline_miss")
-        check(misses == t["deadline_misses"], f"jobs.csv's deadline misses of {t['name']!r} match the summary ({misses})")
-    sweep_csv = os.path.join(tmp, "sweep.csv")
-    r = run([fbsched, "sweep", sc_path, "--policies", "open", "--noise", "0", "--seeds", "1", "--out", sweep_csv])
-    rows = read_csv(sweep_csv)
-    check(r.returncode == 0 and rows[0][-3:] == ["misses_tau,1", 'misses_say "hi"', "misses_line\nbreak"]
-          and len(rows[1]) == len(rows[0]), f"the sweep CSV's header reads back ({rows[0][-3:]!r})")
+    if r.returncode == 1 and "is not a valid" in r.stderr:
+        # Since the input limits (issue 11) names are words: the reader refuses them,
+        # and the writers' quoting is covered by tests/unit/outputs_test.cpp.
+        check(True, f"the reader refuses such names: {r.stderr.strip()[:120]}")
+    else:
+        check(r.returncode == 0, f"fbsched simulate of the renamed scenario exits 0 {r.stderr.strip()}")
+        s = strict_json(os.path.join(out, "summary.json"))
+        check(not errors(summary_schema, s), "its summary.json validates")
+        check(s["scenario"] == name, f"the scenario name reads back equal ({s['scenario']!r})")
+        check([t["name"] for t in s["tasks"]] == tasks and [t["name"] for t in s["parameters"]["tasks"]] == tasks,
+              f"the task names read back equal ({[t['name'] for t in s['tasks']]!r})")
+        files = {f: read_csv(os.path.join(out, f)) for f in
+                 ["trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv", "jobs.csv"]}
+        for f, rows in files.items():
+            widths = {len(row) for row in rows}
+            check(len(widths) == 1, f"{f}: every record has the header's {len(rows[0])} fields")
+        check(files["trajectory.csv"][0] == ["t", "pos_x,1", "pos_y", "ref_x,1", "ref_y", "err"],
+              f"trajectory.csv's header reads back ({files['trajectory.csv'][0]!r})")
+        check(files["scheduler.csv"][0] == ["seq", "t", "u_measured", "u_actual", "outcome",
+                                            "h_tau,1", 'h_say "hi"'],
+              f"scheduler.csv's header reads back ({files['scheduler.csv'][0]!r})")
+        check(files["periods.csv"][0] == ["t", "h_tau,1", 'h_say "hi"'], "periods.csv's header reads back")
+        check({row[1] for row in files["jobs.csv"][1:]} == set(tasks) | {"FS"},
+              "jobs.csv's task column reads back every task name")
+        check(len(files["scheduler.csv"]) - 1 == s["scheduler"]["invocations"],
+              "scheduler.csv has a row per invocation of the summary")
+        for t in s["tasks"]:
+            misses = sum(1 for row in files["jobs.csv"][1:] if row[1] == t["name"] and row[3] == "deadline_miss")
+            check(misses == t["deadline_misses"], f"jobs.csv's deadline misses of {t['name']!r} match the summary ({misses})")
+        sweep_csv = os.path.join(tmp, "sweep.csv")
+        r = run([fbsched, "sweep", sc_path, "--policies", "open", "--noise", "0", "--seeds", "1", "--out", sweep_csv])
+        rows = read_csv(sweep_csv)
+        check(r.returncode == 0 and rows[0][-3:] == ["misses_tau,1", 'misses_say "hi"', "misses_line\nbreak"]
+              and len(rows[1]) == len(rows[0]), f"the sweep CSV's header reads back ({rows[0][-3:]!r})")
 
     # ---- NaN: a diverged run ----
     div = json.loads(json.dumps(paper))
