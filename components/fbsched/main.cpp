@@ -88,7 +88,9 @@ int cmd_simulate(const Cli& a) {
     // logger writes the outputs.
     auto composed = fbsched::nodes::run_composed(sc, reg, {out, !a.has("--no-jobs")});
     for (const auto& n : composed.report.nodes)
-      if (n.outcome != fbsched::node::NodeOutcome::completed)
+      if (n.outcome != fbsched::node::NodeOutcome::completed &&
+          n.outcome != fbsched::node::NodeOutcome::degraded &&
+          n.outcome != fbsched::node::NodeOutcome::diverged)
         throw std::runtime_error("composed run: " + n.id + " " +
                                  std::string(fbsched::node::to_string(n.outcome)) +
                                  (n.message.empty() ? "" : ": " + n.message));
@@ -101,6 +103,17 @@ int cmd_simulate(const Cli& a) {
   if (!a.has("--quiet")) {
     fbsched::report::print_run(std::cout, result.summary);
     std::cout << "outputs: " << out.string() << "/\n";
+  }
+  // A result that is not valid never exits 0 (docs/cli.md).
+  switch (result.summary.verdict.kind) {
+    case fbsched::sim::Verdict::Kind::diverged:
+      std::cerr << "fbsched simulate: " << result.summary.verdict.reason << "\n";
+      return fbsched::component::kExitDiverged;
+    case fbsched::sim::Verdict::Kind::degraded:
+      std::cerr << "fbsched simulate: degraded: " << result.summary.verdict.reason << "\n";
+      return fbsched::component::kExitDegraded;
+    case fbsched::sim::Verdict::Kind::valid:
+      break;
   }
   return 0;
 }

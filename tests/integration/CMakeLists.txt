@@ -32,6 +32,12 @@ foreach(case "ffs;0.1" "ideal;0" "open;0")
   set_tests_properties(composed.lockstep.${policy} PROPERTIES
     ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS integration TIMEOUT 120)
 endforeach()
+# Issue 13: a run that stops tracking ends as diverged (exit 4, "valid": false), the same
+# bytes in process and composed.
+add_test(NAME composed.diverged COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diverged.sh
+  ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(composed.diverged PROPERTIES
+  ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS integration TIMEOUT 120)
 
 # ---- Distributed components (issue 5): every test owns its DDS domain id ----
 add_executable(fbsched-test-injector tools/injector.cpp)
@@ -54,6 +60,16 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
     math(EXPR _domain "${_domain} + 1")
   endforeach()
+endforeach()
+
+# ... and distributed, on each vendor and mixed (domains 70-72).
+set(_domain 70)
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  add_test(NAME dist.diverged.${deployment} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diverged.sh
+    ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ${_domain})
+  set_tests_properties(dist.diverged.${deployment} PROPERTIES ENVIRONMENT "${_env}"
+    LABELS distributed TIMEOUT 180)
+  math(EXPR _domain "${_domain} + 1")
 endforeach()
 
 add_test(NAME dist.bad_commands COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_commands.py

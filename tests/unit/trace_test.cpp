@@ -117,7 +117,12 @@ void expect_same(const ExecutorRecord& a, const ExecutorRecord& b) {
 }
 
 RunEnd run_end(const Direct& d) {
-  return {d.record.invocations.size(), d.record.jobs.size(), d.record.rejected, d.record.foreign};
+  return {d.record.invocations.size(),
+          d.record.jobs.size(),
+          d.record.rejected,
+          d.record.foreign,
+          d.record.verdict,
+          0};
 }
 
 }  // namespace
@@ -193,7 +198,7 @@ TEST(TraceAssembler, MissingNamesEachGapLikeTheLogger) {
   a.add(JobBatch{0, {{0, 0, 0, fbsched::kernel::EventKind::arrival}, {0, 1, 0, {}}}});
   a.add(JobBatch{0, {{0, 0, 0, fbsched::kernel::EventKind::arrival}}});  // seen: ignored
   a.add(WindowSample{1, 0.0, {}});
-  a.end({3, 5, 0, 0});
+  a.end({3, 5, 0, 0, {}, 0});
 
   EXPECT_TRUE(a.ended());
   EXPECT_FALSE(a.complete());

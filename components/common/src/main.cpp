@@ -201,9 +201,17 @@ int run_nodes(const char* program, transport::Participant& participant,
   const auto report = runtime.run();
   g_runtime.store(nullptr);
   for (const auto& n : report.nodes)
-    if (n.outcome == node::NodeOutcome::failed) std::cerr << program << ": " << n.message << "\n";
+    if (n.outcome == node::NodeOutcome::failed || n.outcome == node::NodeOutcome::degraded ||
+        n.outcome == node::NodeOutcome::diverged)
+      std::cerr << program << ": " << (n.outcome == node::NodeOutcome::failed ? "" : "result ")
+                << (n.outcome == node::NodeOutcome::failed
+                        ? ""
+                        : std::string(node::to_string(n.outcome)) + ": ")
+                << n.message << "\n";
   if (report.any_failed()) return kExitFailed;
   if (report.any_stopped()) return kExitInterrupted;
+  if (report.any(node::NodeOutcome::diverged)) return kExitDiverged;
+  if (report.any(node::NodeOutcome::degraded)) return kExitDegraded;
   return kExitOk;
 }
 

@@ -372,7 +372,9 @@ class Parser {
         0.01, [](double v) { return v >= 0.0 && v < 1.0; }, "must be in [0, 1)");
 
     if (const Node m = top["metrics"]) {
-      m.expect_map({"sample_period", "window"});
+      m.expect_map({"sample_period", "window", "diverge_above"});
+      sc.diverge_above = m["diverge_above"].number_or(
+          sc.diverge_above, [](double v) { return v > 0.0 && v <= 1e9; }, "must be in (0, 1e9] m");
       sc.sample_period = m["sample_period"].number_or(
           sc.sample_period, [](double v) { return v >= Limits::min_sample_period; },
           "must be at least " + seconds(Limits::min_sample_period));

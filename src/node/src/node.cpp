@@ -13,6 +13,10 @@ std::string_view to_string(NodeOutcome o) noexcept {
   switch (o) {
     case NodeOutcome::completed:
       return "completed";
+    case NodeOutcome::degraded:
+      return "degraded";
+    case NodeOutcome::diverged:
+      return "diverged";
     case NodeOutcome::stopped:
       return "stopped";
     case NodeOutcome::failed:

@@ -13,6 +13,9 @@ bool RunReport::any_failed() const noexcept {
   return std::any_of(nodes.begin(), nodes.end(),
                      [](const auto& n) { return n.outcome == NodeOutcome::failed; });
 }
+bool RunReport::any(NodeOutcome o) const noexcept {
+  return std::any_of(nodes.begin(), nodes.end(), [o](const auto& n) { return n.outcome == o; });
+}
 bool RunReport::any_stopped() const noexcept {
   return std::any_of(nodes.begin(), nodes.end(),
                      [](const auto& n) { return n.outcome == NodeOutcome::stopped; });
@@ -192,7 +195,11 @@ RunReport NodeRuntime::run() {
     }
     NodeReport r{std::string(s.node->id()), s.outcome, s.ctx->error()};
     if (r.outcome == NodeOutcome::completed)
-      if (auto p = s.node->problem()) r.message = *p;
+      if (auto p = s.node->problem()) {
+        if (p->outcome == NodeOutcome::degraded || p->outcome == NodeOutcome::diverged)
+          r.outcome = p->outcome;
+        r.message = std::move(p->message);
+      }
     report.nodes.push_back(std::move(r));
   }
   return report;

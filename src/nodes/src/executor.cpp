@@ -106,6 +106,7 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
       if (dds_plant) {
         in->rt_plant =
             std::make_unique<RealtimePlantPort>(ctx, in->id, in->sc.loops, opt_.plant_qos);
+        in->rt_plant->set_staleness_bound(opt_.max_staleness);
         plant = in->rt_plant.get();
       } else {
         in->local_plant = std::make_unique<sim::PlantSim>(in->sc);
@@ -119,11 +120,19 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
     in->ex = std::make_unique<sim::Executor>(in->sc, *plant, scheduler, settings);
     if (!rt || (dds_plant && k == 0)) {
       in->traces = std::make_unique<TracePublisher>(ctx, in->id);
-      in->traces->attach(*in->ex, in->sc, [this, &ctx](const sim::Invocation& inv) {
-        if (opt_.time == TimeModel::lockstep && inv.outcome != sim::Invocation::Outcome::applied)
-          ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
-                           "scheduler: no valid command, fallback");
-      });
+      in->traces->attach(
+          *in->ex, in->sc, [this, &ctx, ex = in->ex.get()](const sim::Invocation& inv) {
+            if (inv.outcome == sim::Invocation::Outcome::applied ||
+                inv.outcome == sim::Invocation::Outcome::held)
+              return;
+            // The run goes on with the fallback, but its result is not the policy's.
+            if (ex->record().verdict.valid())
+              ex->mark_degraded(inv.t, "scheduler: no valid command at invocation " +
+                                           std::to_string(inv.seq) + ", fallback");
+            if (opt_.time == TimeModel::lockstep)
+              ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
+                               "scheduler: no valid command, fallback");
+          });
     }
     horizon_ = std::max(horizon_, in->sc.duration);
     fleet_.push_back(std::move(in));
@@ -239,10 +248,11 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
                   peers_->any(msg::ComponentKind::logger, {msg::ComponentState::ready});
          }});
   }
-  if (!ctx.await_peers(peers, opt_.peer_timeout > 0 ? opt_.peer_timeout : 15.0)) return;
-  start_wall_ = ctx.now();
-  pacer_->start(start_wall_);
-  last_print_ = start_wall_;
+  const double peer_timeout = opt_.peer_timeout > 0 ? opt_.peer_timeout : 15.0;
+  if (!ctx.await_peers(peers, peer_timeout)) return;
+  // With a DDS plant the start is announced ahead: both clocks start at the
+  // same wall instant, and no job samples a plant whose clock does not run.
+  start_wall_ = ctx.now() + (front.rt_plant ? static_cast<std::int64_t>(opt_.start_lead * 1e9) : 0);
   msg::TimeControl tc;
   tc.executor_id = front.id;
   tc.kind = msg::TimeControlKind::run_start;
@@ -251,6 +261,13 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
   tc.wall_ns = start_wall_;  // the plant paces its own clock from the same instant
   tc.speed = opt_.speed;
   publish_time(tc, "run start", true);
+  if (front.rt_plant && !ctx.await([&] { return front.rt_plant->running(); }, peer_timeout)) {
+    if (ctx.stop_requested()) return;
+    ctx.missing_peer("state sample from the real-time plant after the run start", peer_timeout);
+  }
+  // A plant that started late makes the pacer catch up: that shows as lag.
+  pacer_->start(start_wall_);
+  last_print_ = std::max(start_wall_, ctx.now());
   ctx.status().set(msg::ComponentState::running, 0.0,
                    std::to_string(opt_.executors) + " executors");
 }
@@ -264,17 +281,52 @@ node::StepResult ExecutorNode::step(node::NodeContext& ctx) {
     if (in.lock_sched && in.lock_sched->alive_changed() && in.lock_sched->alive())
       ctx.status().set(msg::ComponentState::running, kernel::to_seconds(in.ex->now()),
                        "scheduler is back");
+    if (in.ex->diverged()) {
+      ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(in.ex->now()),
+                       in.ex->record().verdict.reason);
+      return node::StepResult::done();
+    }
     ctx.status().progress(kernel::to_seconds(in.ex->now()));
     if (in.ex->now() >= in.ex->end()) return node::StepResult::done();
     return target.wake_at > 0 ? node::StepResult::idle(target.wake_at) : node::StepResult::busy();
   }
   const auto* wall = static_cast<const node::WallPacer*>(pacer_.get());
   const double wall_s = wall->elapsed_s();
+  // How late this step runs behind its wall instant: jobs and actuations are that late too.
+  const std::int64_t step_ns = static_cast<std::int64_t>(opt_.step * 1e9);
+  const std::int64_t lag = ctx.now() - (target.wake_at - step_ns);
+  worst_lag_ = std::max(worst_lag_, lag);
+  if (static_cast<double>(lag) * 1e-9 > opt_.max_lag && late_steps_++ == 0) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "real time not held: the executor ran %.1f ms behind the wall clock at t = "
+                  "%.3f s (bound %.1f ms)",
+                  static_cast<double>(lag) * 1e-6, wall_s * opt_.speed, opt_.max_lag * 1e3);
+    degrade(wall_s * opt_.speed, why);
+  }
   double last_offset = 0.0;
   for (auto& in : fleet_) {
     last_offset = std::max(last_offset, in->offset);
     const double v = std::clamp((wall_s - in->offset) * opt_.speed, 0.0, in->sc.duration);
     if (v > 0.0) in->ex->run_until(kernel::from_seconds(v));
+    if (in->rt_plant && in->rt_plant->staleness().over > 0 && in->ex->record().verdict.valid()) {
+      const auto& st = in->rt_plant->staleness();
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "real time not held: loop %zu sampled a state %.1f ms old at t = %.3f s "
+                    "(bound %.1f ms)",
+                    st.first_loop, std::isfinite(st.first_age) ? st.first_age * 1e3 : -1.0,
+                    st.first_at, opt_.max_staleness * 1e3);
+      degrade(st.first_at, std::isfinite(st.first_age)
+                               ? why
+                               : "real time not held: a job sampled loop " +
+                                     std::to_string(st.first_loop) + " before any state arrived");
+    }
+    if (in->ex->diverged()) {
+      ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(in->ex->now()),
+                       in->ex->record().verdict.reason);
+      if (fleet_.size() == 1) return node::StepResult::done();
+    }
   }
   auto lat = desk_->latencies();
   window_latencies_.insert(window_latencies_.end(), lat.begin(), lat.end());
@@ -336,7 +388,7 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
   in.traces->finish(*in.ex, in.sc, tc);
   tc.kind = msg::TimeControlKind::run_end;
   tc.seq = 1;
-  tc.virtual_time = in.sc.duration;
+  tc.virtual_time = kernel::to_seconds(in.ex->end());  // earlier than the duration if it diverged
   publish_time(tc, "run end", true);
   const double wall = static_cast<double>(ctx.now() - start_wall_) * 1e-9;
   char text[200];
@@ -363,16 +415,33 @@ std::string ExecutorNode::fleet_text(const char* head) const {
     write_errors +=
         in->rt_sched->write_errors() + (in->rt_plant ? in->rt_plant->write_errors() : 0);
   }
-  char text[300];
+  char text[400];
   std::snprintf(text, sizeof text,
                 "%s: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 "
-                "%.0f us max %.0f us, %llu report write errors, %llu commands for other executors",
+                "%.0f us max %.0f us, %llu report write errors, %llu commands for other executors, "
+                "lag max %.1f ms (%llu steps over %.1f ms)",
                 head, opt_.executors, static_cast<unsigned long long>(reports),
                 static_cast<unsigned long long>(missed), percentile(all_latencies_, 50) * 1e6,
                 percentile(all_latencies_, 99) * 1e6, percentile(all_latencies_, 100) * 1e6,
                 static_cast<unsigned long long>(write_errors),
-                static_cast<unsigned long long>(desk_->foreign()));
-  return text;
+                static_cast<unsigned long long>(desk_->foreign()),
+                static_cast<double>(worst_lag_) * 1e-6,
+                static_cast<unsigned long long>(late_steps_), opt_.max_lag * 1e3);
+  std::string out = text;
+  for (const auto& in : fleet_)
+    if (in->rt_plant) {
+      const auto& st = in->rt_plant->staleness();
+      char more[160];
+      if (std::isfinite(st.worst))
+        std::snprintf(more, sizeof more, ", oldest sample %.1f ms (%llu over %.1f ms)",
+                      st.worst * 1e3, static_cast<unsigned long long>(st.over),
+                      opt_.max_staleness * 1e3);
+      else
+        std::snprintf(more, sizeof more, ", %llu samples without a state (or over %.1f ms)",
+                      static_cast<unsigned long long>(st.over), opt_.max_staleness * 1e3);
+      out += more;
+    }
+  return out;
 }
 
 void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
@@ -391,7 +460,7 @@ void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
     msg::TimeControl tc;
     tc.executor_id = front.id;
     tc.kind = stopped ? msg::TimeControlKind::run_abort : msg::TimeControlKind::run_end;
-    tc.virtual_time = horizon_;
+    tc.virtual_time = front.ex->diverged() ? kernel::to_seconds(front.ex->end()) : horizon_;
     if (!stopped) front.traces->finish(*front.ex, front.sc, tc);
     publish_time(tc, stopped ? "run abort" : "run end", false);
     // A logger that does not confirm is warned about inside; the outputs are written anyway.
@@ -455,6 +524,28 @@ void ExecutorNode::write_fleet_outputs(node::NodeContext& ctx) {
   lat.text("latency_s").end();
   for (const double l : all_latencies_) lat.number(l).end();
   lat.close();
+}
+
+// Every executor of the process shares its timing: all are degraded.
+void ExecutorNode::degrade(double t, const std::string& why) {
+  bool first = true;
+  for (auto& in : fleet_) {
+    first = first && in->ex->record().verdict.valid();
+    in->ex->mark_degraded(kernel::from_seconds(t), why);
+  }
+  if (first) ctx_->status().set(msg::ComponentState::degraded, t, why);
+}
+
+std::optional<node::Node::Problem> ExecutorNode::problem() const {
+  const sim::Verdict* worst = nullptr;
+  for (const auto& in : fleet_) {
+    const auto& v = in->ex->record().verdict;
+    if (!v.valid() && (worst == nullptr || v.kind > worst->kind)) worst = &v;
+  }
+  if (worst == nullptr) return std::nullopt;
+  return Problem{worst->kind == sim::Verdict::Kind::diverged ? node::NodeOutcome::diverged
+                                                             : node::NodeOutcome::degraded,
+                 worst->reason};
 }
 
 void ExecutorNode::shutdown(node::NodeContext&) {

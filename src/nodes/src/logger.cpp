@@ -133,11 +133,17 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
     std::vector<transport::Sample<msg::ComponentStatus>> buf;
     got += statuses_->take(buf);
     for (const auto& s : buf)
-      if (s.info.valid_data && s.data.component_id != ctx.id())
+      if (s.info.valid_data && s.data.component_id != ctx.id()) {
+        // The executor's verdict arrives with its run end; what another
+        // component found (e.g. a real-time plant's late actuations) only here.
+        if (s.data.state == msg::ComponentState::degraded &&
+            s.data.kind != msg::ComponentKind::executor && !degraded_)
+          degraded_ = std::pair(s.data.virtual_time, s.data.component_id + ": " + s.data.message);
         event(s.data.component_id,
               std::string(node::to_string(s.data.state)) + (s.data.message.empty() ? "" : ": ") +
                   s.data.message,
               s.data.virtual_time);
+      }
   }
   {
     std::vector<transport::Sample<msg::Heartbeat>> buf;
@@ -166,6 +172,14 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
   return got > 0 ? node::StepResult::busy() : node::StepResult::idle();
 }
 
+std::optional<node::Node::Problem> LoggerNode::problem() const {
+  if (!result_ || result_->summary.verdict.valid()) return std::nullopt;
+  const auto& v = result_->summary.verdict;
+  return Problem{v.kind == sim::Verdict::Kind::diverged ? node::NodeOutcome::diverged
+                                                        : node::NodeOutcome::degraded,
+                 "the run is not valid (" + std::string(sim::to_string(v.kind)) + "): " + v.reason};
+}
+
 void LoggerNode::shutdown(node::NodeContext&) {
   // No middleware thread may call back into a node that is going away.
   heartbeats_.reset();
@@ -179,6 +193,9 @@ void LoggerNode::deactivate(node::NodeContext& ctx, bool aborted) {
     return;
   }
   result_ = assembler_.result();
+  if (degraded_)
+    result_->summary.verdict.mark(sim::Verdict::Kind::degraded, degraded_->first,
+                                  degraded_->second);
   if (!opt_.out.empty()) {
     // A write that fails (a full disk) fails the logger, naming the file.
     report::write_outputs(*result_, opt_.out, context_);

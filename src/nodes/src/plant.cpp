@@ -2,6 +2,7 @@
 #include "fbsched/nodes/plant.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "fbsched/wire/wire.hpp"
 
@@ -170,6 +171,16 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
                        std::move(s.data));
   for (auto it = pending_.begin(); it != pending_.end();) {
     const auto l = it->second.loop_id;
+    const double late = kernel::to_seconds(v) - it->second.virtual_time;
+    worst_delay_ = std::max(worst_delay_, late);
+    if (late > opt_.max_actuation_delay && late_actuations_++ == 0) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "real time not held: the actuation of loop %u for t = %.4f s arrived %.1f ms "
+                    "late (bound %.1f ms)",
+                    l, it->second.virtual_time, late * 1e3, opt_.max_actuation_delay * 1e3);
+      ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(v), why);
+    }
     const kernel::Time at =
         std::max(now_at_[l], std::min(v, kernel::from_seconds(it->second.virtual_time)));
     sim_->actuate(l, at, it->second.u.empty() ? 0.0 : it->second.u[0]);
@@ -213,6 +224,14 @@ void PlantNode::deactivate(node::NodeContext& ctx, bool aborted) {
   // A logger that does not confirm is warned about inside; stopping does not change.
   if (opt_.require_logger && any_run_ && !aborted && !ctx.stop_requested())
     (void)ctx.await_logger_done(*peers_, 15.0);
+  if (opt_.realtime && any_run_) {
+    char text[160];
+    std::snprintf(text, sizeof text, "actuation delay max %.1f ms, %llu over %.1f ms",
+                  worst_delay_ * 1e3, static_cast<unsigned long long>(late_actuations_),
+                  opt_.max_actuation_delay * 1e3);
+    ctx.status().set(msg::ComponentState::stopped, last_time_, text);
+    return;
+  }
   ctx.status().set(msg::ComponentState::stopped, last_time_);
 }
 

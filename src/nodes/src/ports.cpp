@@ -347,7 +347,7 @@ RealtimePlantPort::RealtimePlantPort(node::NodeContext& ctx, std::uint32_t id,
   for (const auto& l : loops) model_.emplace_back(l.plant);
 }
 
-double RealtimePlantPort::sample(std::size_t loop, sim::Time t) {
+void RealtimePlantPort::take() {
   buf_.clear();
   outputs_.take(buf_);
   for (auto& s : buf_)
@@ -355,7 +355,24 @@ double RealtimePlantPort::sample(std::size_t loop, sim::Time t) {
         !s.data.output.empty() &&
         (!newest_[s.data.loop_id] || s.data.virtual_time >= newest_[s.data.loop_id]->virtual_time))
       newest_[s.data.loop_id] = std::move(s.data);
+}
+
+bool RealtimePlantPort::running() {
+  take();
+  return std::all_of(newest_.begin(), newest_.end(), [](const auto& o) { return o.has_value(); });
+}
+
+double RealtimePlantPort::sample(std::size_t loop, sim::Time t) {
+  take();
   const auto& o = newest_.at(loop);
+  const double age =
+      o ? kernel::to_seconds(t) - o->virtual_time : std::numeric_limits<double>::infinity();
+  stale_.worst = std::max(stale_.worst, age);
+  if (age > max_age_ && stale_.over++ == 0) {
+    stale_.first_at = kernel::to_seconds(t);
+    stale_.first_loop = loop;
+    stale_.first_age = age;
+  }
   if (!o) return 0.0;
   auto& m = model_[loop];
   if (static_cast<Eigen::Index>(o->state.size()) != m.model().states()) return o->output[0];

@@ -55,7 +55,13 @@ Json results(const sim::Summary& s) {
   j["seed"] = s.seed;
   j["duration"] = number(s.duration);
   // A plant that blew up leaves an infinite or NaN error: written as null, and flagged.
-  j["diverged"] = !std::isfinite(s.mean_error);
+  j["diverged"] = !std::isfinite(s.mean_error) || s.verdict.kind == sim::Verdict::Kind::diverged;
+  // Whether the result can be trusted, and if not, when and why (docs/realtime.md).
+  j["valid"] = s.verdict.valid();
+  j["verdict"] = {{"kind", text(std::string(sim::to_string(s.verdict.kind)))},
+                  {"at", number(s.verdict.at)},
+                  {"reason", text(s.verdict.reason)},
+                  {"reached", number(s.reached)}};
   j["error"] = {{"mean", number(s.mean_error)},
                 {"max", number(s.max_error)},
                 {"per_second", numbers(s.error_per_second)}};

@@ -45,6 +45,8 @@ Stat stat(const std::vector<sim::Summary>& runs, F f) {
 void print_run(std::ostream& os, const sim::Summary& s) {
   os << "results: scenario " << s.scenario << ", policy " << s.policy
      << ", r = " << fmt("%g", s.noise) << ", seed " << s.seed << "\n";
+  if (!s.verdict.valid())
+    os << "  NOT VALID (" << sim::to_string(s.verdict.kind) << "): " << s.verdict.reason << "\n";
   if (std::isfinite(s.mean_error))
     os << "  mean tracking error   " << fmt("%.4f", s.mean_error * 1e3) << " mm   (max "
        << fmt("%.3f", s.max_error * 1e3) << " mm)\n";

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -10,6 +11,25 @@ namespace fbsched::sim {
 
 namespace {
 constexpr std::uint64_t kNoiseStream = 1000;
+}
+
+std::string_view to_string(Verdict::Kind k) noexcept {
+  switch (k) {
+    case Verdict::Kind::valid:
+      return "valid";
+    case Verdict::Kind::degraded:
+      return "degraded";
+    case Verdict::Kind::diverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+void Verdict::mark(Kind k, double t, std::string why) {
+  if (k == Kind::valid || static_cast<int>(k) <= static_cast<int>(kind)) return;
+  kind = k;
+  at = t;
+  reason = std::move(why);
 }
 
 std::vector<kernel::TaskParams> Executor::task_params(const config::Scenario& sc, bool fs) {
@@ -49,6 +69,7 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
       control_.push_back(i);
     }
   }
+  loop_error_.assign(sc.loops.size(), 0.0);
   last_exec_.assign(sc.tasks.size(), 0.0);
   last_sample_.assign(sc.tasks.size(), -1);
   u_.assign(sc.tasks.size(), 0.0);
@@ -118,6 +139,7 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
   const auto& spec = sc_.tasks[task];
   const double y = plant_.sample(spec.loop, t);
   target_->at(kernel::to_seconds(t), ref_.data());
+  check_tracking(spec.loop, y, t);
   // h: the assigned period, or the interval since this task's previous sample
   // (the assigned period at the first job, or if no time has passed).
   double h = h_[task];
@@ -144,13 +166,40 @@ void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {
   if (control_slot_[task] >= 0) plant_.actuate(sc_.tasks[task].loop, t, u_[task]);
 }
 
+// ERR from the latest sample of every loop: the run has stopped tracking when
+// it leaves the scenario's bound, or when a sample is not a number at all.
+void Executor::check_tracking(std::size_t loop, double y, Time t) {
+  if (diverged()) return;
+  loop_error_[loop] = ref_[loop] - y;
+  double e2 = 0.0;
+  for (const double e : loop_error_) e2 += e * e;
+  const double err = std::sqrt(e2);
+  if (std::isfinite(y) && err <= sc_.diverge_above) return;
+  char why[160];
+  if (!std::isfinite(y))
+    std::snprintf(why, sizeof why, "diverged at t = %.6f s: the sample of loop %zu is not finite",
+                  kernel::to_seconds(t), loop);
+  else
+    std::snprintf(why, sizeof why,
+                  "diverged at t = %.6f s: tracking error %.4g m above the bound %.4g m "
+                  "(metrics.diverge_above)",
+                  kernel::to_seconds(t), err, sc_.diverge_above);
+  record_.verdict.mark(Verdict::Kind::diverged, kernel::to_seconds(t), why);
+}
+
+void Executor::mark_degraded(Time t, std::string why) {
+  record_.verdict.mark(Verdict::Kind::degraded, kernel::to_seconds(t), std::move(why));
+}
+
 void Executor::run_until(Time t) {
+  if (diverged()) return;
   t = std::min(t, end_);
   while (next_window_ < t) {
     const Time t0 = next_window_;
     const Time t1 = std::min(end_, t0 + window_);
     if (t1 > t) {  // part of a window: it is recorded when it completes
       kernel_.run_until(t);
+      if (diverged()) end_ = t;  // the run ends here, in this window
       return;
     }
     kernel_.run_until(t1);
@@ -164,6 +213,10 @@ void Executor::run_until(Time t) {
     next_window_ = t1;
     record_.windows.push_back(std::move(w));
     if (window_hook_) window_hook_(record_.windows.size() - 1, record_.windows.back());
+    if (diverged()) {  // the run ends with this window
+      end_ = t1;
+      return;
+    }
   }
 }
 
@@ -179,6 +232,7 @@ void Executor::finish() {
   record_.jobs = kernel_.log();
   record_.rejected = accept_.rejected();
   record_.foreign = accept_.foreign();
+  record_.reached = end_;
   plant_.finish(end_);
 }
 

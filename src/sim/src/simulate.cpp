@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/sim/simulate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -31,6 +32,9 @@ RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord
   std::size_t n = std::numeric_limits<std::size_t>::max();
   for (const auto& g : grid_outputs) n = std::min(n, g.size());
   if (grid_outputs.empty()) n = 0;
+  // A run that diverged has its grid up to where it stopped (the plant may hold one point more).
+  if (rec.verdict.kind == Verdict::Kind::diverged && rec.reached > 0)
+    n = std::min(n, static_cast<std::size_t>((rec.reached + grid_period - 1) / grid_period));
   const auto target = sc.make_target();
   std::vector<double> ref(target->dimension());
   r.position = grid_outputs;
@@ -67,6 +71,9 @@ RunResult collect(const config::Scenario& sc, bool fs_task, const ExecutorRecord
   s.noise = sc.utilisation_noise;
   s.seed = sc.seed;
   s.duration = sc.duration;
+  s.verdict = rec.verdict;
+  s.reached =
+      s.verdict.kind == Verdict::Kind::diverged ? kernel::to_seconds(rec.reached) : sc.duration;
   const auto seconds =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(sc.duration - 1e-12)));
   std::vector<double> esum(seconds, 0.0), usum(seconds, 0.0), msum(seconds, 0.0);

@@ -51,6 +51,18 @@ void TraceAssembler::add(const GridBlock& g) {
 
 void TraceAssembler::end(const RunEnd& e) {
   end_ = e;
+  // A diverged run ended early: expect the grid and the windows up to there.
+  if (e.verdict.kind == Verdict::Kind::diverged && e.reached > 0 && e.reached < end_time_) {
+    end_time_ = e.reached;
+    grid_n_ = static_cast<std::size_t>((end_time_ + grid_period_ - 1) / grid_period_);
+    windows_n_ = static_cast<std::size_t>(end_time_ / window_);
+    for (auto& g : grid_) g.resize(grid_n_);
+    for (std::size_t l = 0; l < grid_have_.size(); ++l) {
+      grid_have_[l].resize(grid_n_);
+      grid_got_[l] =
+          static_cast<std::size_t>(std::count(grid_have_[l].begin(), grid_have_[l].end(), true));
+    }
+  }
 }
 
 bool TraceAssembler::complete() const {
@@ -102,7 +114,9 @@ ExecutorRecord TraceAssembler::record() const {
   if (end_) {
     rec.rejected = end_->rejected;
     rec.foreign = end_->foreign;
+    rec.verdict = end_->verdict;
   }
+  rec.reached = end_time_;
   return rec;
 }
 

@@ -183,10 +183,22 @@ void set_counts(msg::TimeControl& end, const sim::ExecutorRecord& rec) {
   end.job_events = rec.jobs.size();
   end.rejected_commands = rec.rejected;
   end.foreign_commands = rec.foreign;
+  end.verdict = static_cast<std::uint32_t>(rec.verdict.kind);
+  if (!rec.verdict.valid()) {
+    end.message = rec.verdict.reason.substr(0, msg::kMaxText);
+    end.verdict_at = rec.verdict.at;
+  }
 }
 
 sim::RunEnd run_end(const msg::TimeControl& m) {
-  return {m.invocations, m.job_events, m.rejected_commands, m.foreign_commands};
+  sim::RunEnd e{m.invocations, m.job_events, m.rejected_commands, m.foreign_commands, {}, 0};
+  if (m.verdict == 1 || m.verdict == 2) {
+    e.verdict.at = m.verdict_at;
+    e.verdict.kind = m.verdict == 2 ? sim::Verdict::Kind::diverged : sim::Verdict::Kind::degraded;
+    e.verdict.reason = m.message;
+  }
+  e.reached = kernel::from_seconds(m.virtual_time);
+  return e;
 }
 
 }  // namespace fbsched::wire

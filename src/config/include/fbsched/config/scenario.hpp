@@ -114,6 +114,10 @@ struct Scenario {
   double sample_period = 0.001;
   /// Window for actual (busy-fraction) utilisation [s]; divides 1 s.
   double window = 0.02;
+  /// The run has stopped tracking when ERR exceeds this [m] (metrics.diverge_above):
+  /// it ends there as diverged. The paper's open loop reaches 16 m in 4 s; the
+  /// default only catches runs that have left any physical meaning.
+  double diverge_above = 100.0;
   std::vector<LoopSpec> loops;
   std::vector<TaskSpec> tasks;
   SchedulerSpec scheduler;

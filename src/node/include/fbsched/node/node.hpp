@@ -58,6 +58,8 @@ struct StepResult {
 /// How a node ended.
 enum class NodeOutcome : std::uint8_t {
   completed,  ///< ran to its end
+  degraded,   ///< ran to its end, but its result is not to be trusted (see the message)
+  diverged,   ///< the run stopped tracking and ended early (see the message)
   stopped,    ///< a stop was requested before the end
   failed      ///< an error ended it (see NodeContext::error())
 };
@@ -182,9 +184,15 @@ class Node {
   /// A node that serves until told to stop (a scheduler, a plant kept
   /// running) completes, rather than stops, on a stop request.
   [[nodiscard]] virtual bool stop_is_normal() const noexcept { return false; }
+  /// What a node that completed has to say about its result: degraded or
+  /// diverged, and why.
+  struct Problem {
+    NodeOutcome outcome = NodeOutcome::degraded;
+    std::string message;
+  };
   /// Called once the node ended, to decide its outcome beyond the lifecycle
   /// (e.g. a run that degraded). Default: none.
-  [[nodiscard]] virtual std::optional<std::string> problem() const { return std::nullopt; }
+  [[nodiscard]] virtual std::optional<Problem> problem() const { return std::nullopt; }
 };
 
 }  // namespace fbsched::node

@@ -42,6 +42,7 @@ struct RunReport {
   [[nodiscard]] bool all_completed() const noexcept;
   [[nodiscard]] bool any_failed() const noexcept;
   [[nodiscard]] bool any_stopped() const noexcept;
+  [[nodiscard]] bool any(NodeOutcome o) const noexcept;
 };
 
 class NodeRuntime {

@@ -62,6 +62,14 @@ struct ExecutorOptions {
   bool stagger = true;
   /// Real time: invocations in a row without a command before the fallback.
   std::uint32_t fallback_after = 5;
+  /// Real time, the bounds of an honest run (docs/realtime.md, "When real time
+  /// does not hold"): passing one makes the run degraded. The pacer's lag behind
+  /// the wall clock [wall s]; the age of a plant sample when a job uses it [virtual s].
+  double max_lag = 0.004;
+  double max_staleness = 0.01;
+  /// Real time with a DDS plant: the run starts this long after its start is
+  /// announced, and the executor paces only once the plant's samples arrive [s].
+  double start_lead = 0.1;
 };
 
 class ExecutorNode final : public node::Node {
@@ -80,6 +88,8 @@ class ExecutorNode final : public node::Node {
   node::StepResult step(node::NodeContext& ctx) override;
   void deactivate(node::NodeContext& ctx, bool aborted) override;
   void shutdown(node::NodeContext& ctx) override;
+  /// Diverged or degraded, from the executors' verdicts (the worst of a fleet).
+  [[nodiscard]] std::optional<Problem> problem() const override;
 
   /// Executor k's record (after the run).
   [[nodiscard]] const sim::ExecutorRecord& record(std::size_t k = 0) const;
@@ -110,6 +120,10 @@ class ExecutorNode final : public node::Node {
   double horizon_ = 0.0;
   std::vector<double> all_latencies_, window_latencies_;
   std::uint64_t decisions_before_ = 0;
+  /// Real time: the pacer's lag behind the wall clock (worst, steps over the bound).
+  std::int64_t worst_lag_ = 0;
+  std::uint64_t late_steps_ = 0;
+  void degrade(double t, const std::string& why);
 };
 
 }  // namespace fbsched::nodes

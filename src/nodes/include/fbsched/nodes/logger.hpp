@@ -48,6 +48,8 @@ class LoggerNode final : public node::Node {
   node::StepResult step(node::NodeContext& ctx) override;
   void deactivate(node::NodeContext& ctx, bool aborted) override;
   void shutdown(node::NodeContext& ctx) override;
+  /// Degraded or diverged, from the run's verdict.
+  [[nodiscard]] std::optional<Problem> problem() const override;
   /// The run's result, once the logger completed.
   [[nodiscard]] const std::optional<sim::RunResult>& result() const noexcept { return result_; }
 
@@ -85,6 +87,8 @@ class LoggerNode final : public node::Node {
   };
   std::map<std::string, Seen> seen_;
   std::optional<sim::RunResult> result_;
+  /// The first `degraded` status of a component other than the executor: when, who and why.
+  std::optional<std::pair<double, std::string>> degraded_;
   node::Clock* clock_ = nullptr;
 };
 

@@ -33,6 +33,9 @@ struct PlantOptions {
   double rate = 1000.0;
   /// Real time: QoS profile of the state samples.
   std::string qos = "sample_realtime";
+  /// Real time: an actuation applied later than this after its own virtual
+  /// time makes the run degraded [virtual s] (docs/realtime.md).
+  double max_actuation_delay = 0.004;
 };
 
 class PlantNode final : public node::Node {
@@ -70,6 +73,9 @@ class PlantNode final : public node::Node {
   std::int64_t started_ = 0;
   bool any_run_ = false;
   double last_time_ = 0.0;
+  // Real time: how late actuations were applied after their own virtual time.
+  double worst_delay_ = 0.0;
+  std::uint64_t late_actuations_ = 0;
 
   // Lockstep.
   std::unique_ptr<sim::PlantHost> host_;

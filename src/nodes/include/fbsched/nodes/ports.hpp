@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -153,9 +154,24 @@ class RealtimePlantPort final : public sim::PlantPort {
   void actuate(std::size_t loop, sim::Time t, double u) override;
   void finish(sim::Time) override {}
   [[nodiscard]] bool connected() const;
+  /// Takes what arrived; true once every loop has a state sample (the plant's clock runs).
+  [[nodiscard]] bool running();
   [[nodiscard]] std::uint64_t write_errors() const noexcept { return write_errors_; }
 
+  /// Staleness of the samples used: the age of the newest state at each sampling
+  /// instant [virtual s]; a loop with no state yet counts as infinitely stale.
+  struct Staleness {
+    double worst = 0.0;      ///< the oldest sample used
+    std::uint64_t over = 0;  ///< samples older than the bound
+    double first_at = -1.0;  ///< virtual time of the first one over the bound
+    std::size_t first_loop = 0;
+    double first_age = 0.0;
+  };
+  void set_staleness_bound(double s) noexcept { max_age_ = s; }
+  [[nodiscard]] const Staleness& staleness() const noexcept { return stale_; }
+
  private:
+  void take();
   node::Clock& clock_;
   std::uint32_t id_;
   transport::Reader<msg::PlantOutput> outputs_;
@@ -166,6 +182,8 @@ class RealtimePlantPort final : public sim::PlantPort {
   std::vector<std::uint64_t> seq_;
   std::vector<transport::Sample<msg::PlantOutput>> buf_;
   std::uint64_t write_errors_ = 0;
+  double max_age_ = std::numeric_limits<double>::infinity();
+  Staleness stale_;
 };
 
 }  // namespace fbsched::nodes

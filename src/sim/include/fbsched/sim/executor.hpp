@@ -5,8 +5,11 @@
 // scheduler port. It owns virtual time.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "fbsched/config/scenario.hpp"
@@ -55,6 +58,24 @@ struct TaskTotals {
 
 /// Everything an executor run produces, as plain data: what the logger
 /// rebuilds from DDS messages, and what collect() turns into traces.
+/// Whether a run's result can be trusted. `diverged`: the tracking error
+/// left the scenario's bound (or a sample was not finite) and the run stopped
+/// there; `degraded`: the run went on, but a bound on its timing was passed
+/// (real time) or the scheduler's commands were missing (fallback).
+struct Verdict {
+  enum class Kind : std::uint8_t { valid, degraded, diverged };
+  Kind kind = Kind::valid;
+  /// Virtual time of the first problem [s] (NaN while valid).
+  double at = std::numeric_limits<double>::quiet_NaN();
+  /// The first problem, in words.
+  std::string reason;
+  [[nodiscard]] bool valid() const noexcept { return kind == Kind::valid; }
+  /// Records a problem; a divergence outranks a degradation, and the first of a kind is kept.
+  void mark(Kind k, double t, std::string why);
+};
+
+[[nodiscard]] std::string_view to_string(Verdict::Kind k) noexcept;
+
 struct ExecutorRecord {
   std::vector<Invocation> invocations;
   std::vector<Window> windows;
@@ -65,6 +86,9 @@ struct ExecutorRecord {
   std::uint64_t rejected = 0;
   /// Commands addressed to another executor id: never applied, only counted.
   std::uint64_t foreign = 0;
+  Verdict verdict;
+  /// Where the run ended: the duration, or earlier if it diverged.
+  Time reached = 0;
 };
 
 struct ExecutorSettings {
@@ -104,6 +128,13 @@ class Executor final : private kernel::Hooks {
   [[nodiscard]] std::size_t fs_index() const noexcept { return fs_; }
   [[nodiscard]] Time now() const noexcept { return kernel_.now(); }
   [[nodiscard]] Time end() const noexcept { return end_; }
+  /// True once the tracking error has left the bound: the run ends where the
+  /// kernel stopped (end() moves there) and the verdict says when and why.
+  [[nodiscard]] bool diverged() const noexcept {
+    return record_.verdict.kind == Verdict::Kind::diverged;
+  }
+  /// A problem seen outside (real-time timing, missing commands): the run goes on.
+  void mark_degraded(Time t, std::string why);
 
   /// The one judge of the scheduler's commands.
   [[nodiscard]] const CommandAcceptance& acceptance() const noexcept { return accept_; }
@@ -112,6 +143,7 @@ class Executor final : private kernel::Hooks {
   kernel::Time on_arrival(std::size_t task, std::uint64_t job, kernel::Time t) override;
   void on_start(std::size_t task, const kernel::Job& job, kernel::Time t) override;
   void on_finish(std::size_t task, const kernel::Job& job, kernel::Time t) override;
+  void check_tracking(std::size_t loop, double y, Time t);
   static std::vector<kernel::TaskParams> task_params(const config::Scenario& sc, bool fs);
 
   const config::Scenario& sc_;
@@ -131,7 +163,8 @@ class Executor final : private kernel::Hooks {
   std::vector<core::Pid> pid_;
   core::Rng noise_;
   std::vector<double> ref_;
-  std::vector<double> pending_;  // periods to apply at the FS job's completion
+  std::vector<double> loop_error_;  // latest reference - sample per loop [m]
+  std::vector<double> pending_;     // periods to apply at the FS job's completion
   Time last_fs_ = 0;
   Time last_fs_busy_ = 0;
   std::uint64_t seq_ = 0;

@@ -30,6 +30,10 @@ struct Summary {
   std::vector<Task> tasks;
   std::uint64_t invocations = 0, rejected_commands = 0, unanswered_reports = 0,
                 foreign_commands = 0;
+  /// valid, degraded or diverged, with when and why (summary.json "valid", "verdict").
+  Verdict verdict;
+  /// Virtual time the run reached [s]: the duration, or less if it diverged.
+  double reached = 0.0;
 };
 
 /// Everything one run produces: traces and summary.

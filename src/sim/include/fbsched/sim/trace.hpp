@@ -36,6 +36,9 @@ struct JobBatch {
 /// What the executor announces with the end of its run.
 struct RunEnd {
   std::uint64_t invocations = 0, job_events = 0, rejected = 0, foreign = 0;
+  /// The executor's verdict; a diverged run ended early, at `reached`.
+  Verdict verdict;
+  Time reached = 0;
 };
 
 class TraceAssembler {

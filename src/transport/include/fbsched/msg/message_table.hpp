@@ -173,7 +173,9 @@
   F(data, std::uint64_t,   job_events,        0,        0)  /* run_end: JobEvent entries sent in all batches */ \
   F(data, std::uint64_t,   rejected_commands, 0,        0)  /* run_end: commands the executor refused */ \
   F(data, std::uint64_t,   foreign_commands,  0,        0)  /* run_end: commands for another executor id, ignored */ \
-  F(data, double,          speed,             0,        0.0)  /* run_start: virtual s per wall s; 0 lockstep */
+  F(data, double,          speed,             0,        0.0)  /* run_start: virtual s per wall s; 0 lockstep */ \
+  F(data, std::uint32_t,   verdict,           0,        0)  /* run_end: 0 valid, 1 degraded, 2 diverged; message says why */ \
+  F(data, double,          verdict_at,        0,        0.0)  /* run_end: virtual time of the first problem, s */
 
 /* Executor -> logger: one FS invocation as the executor decided it. */
 #define FBSCHED_MSG_FIELDS_InvocationRecord(F)                                                 \
