@@ -36,6 +36,9 @@ void add_options(Cli& cli) {
                   "replace a variable declared under vars:, or a run parameter: policy, "
                   "policy_plugin, noise, seed, duration (repeatable)")
       .flag("--quiet", "print only errors and the final results table (no live status)")
+      .flag("--accept-degraded",
+            "exit 0 when the run completed with a degraded result (exit 3 otherwise); a "
+            "diverged run always exits 4")
       .flag("--dry-run", "print each process's command line and environment, start nothing")
       .footer(
           "Exit status: 128+N when stopped by signal N (130 for Ctrl-C, 143 for SIGTERM); "
@@ -63,6 +66,7 @@ Options options(const Cli& cli) {
   Options o;
   o.deployment = *cli.get("DEPLOYMENT");
   if (cli.has("--quiet")) o.supervisor.display = launch::DisplayMode::quiet;
+  o.supervisor.accept_degraded = cli.has("--accept-degraded");
   o.dry_run = cli.has("--dry-run");
   if (const auto v = cli.get("--domain")) {
     int d = -1;
@@ -167,7 +171,8 @@ int main(int argc, char** argv) {
     }
     // Step 2: run it to the end.
     const launch::Outcome outcome = launch::supervise(d, opt.supervisor);
-    if (outcome.exit_code != 0) {
+    const bool invalid_result = outcome.ending == launch::Ending::success;
+    if (outcome.exit_code != 0 && !invalid_result) {
       std::cerr << "fbsched-launch: run failed: " << outcome.reason << "\n";
       return outcome.exit_code;
     }
@@ -181,7 +186,9 @@ int main(int argc, char** argv) {
                   << " was not written\n";
       }
     }
-    return fbsched::component::kExitOk;
+    if (outcome.exit_code != 0)
+      std::cerr << "fbsched-launch: the result is not valid: " << outcome.reason << "\n";
+    return outcome.exit_code;
   } catch (const UsageError& e) {
     std::cerr << "fbsched-launch: " << e.what() << " (see --help)\n";
     return fbsched::component::kExitUsage;

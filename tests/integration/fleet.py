@@ -44,7 +44,9 @@ with Group() as g:
     check("executor id 14, 15 is already used by a live executor" in clash.output(),
           "the error names the colliding ids")
     for p in (a, c, b2):
-        check(p.wait(30) == 0, f"executor process {p.name} finishes")
+        # 3: completed, degraded (a restarted fleet or a loaded machine may pass a real-time bound).
+        rc = p.wait(30)
+        check(rc in (0, 3), f"executor process {p.name} finishes (exit {rc})")
     for name in ("a", "c"):
         rows = read_csv(os.path.join(g.tmp, name, "fleet.csv"))
         check(len(rows) == 5, f"{name}: five executors recorded")

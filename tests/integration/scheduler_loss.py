@@ -36,8 +36,9 @@ with Group() as g:
     restart_at = max(x for x in times if x is not None)
     second = g.start("scheduler-2", [exe("scheduler"), *common, "--id", "scheduler-2"])
     rc = executor.wait(40)
-    check(rc == 0, f"the executor finishes the run (exit {rc})")
-    check(logger.wait(20) == 0, "the logger writes its outputs and exits")
+    # The fallback ran: the run completes with a degraded result (exit 3, docs/cli.md).
+    check(rc == 3, f"the executor finishes the run, degraded (exit {rc})")
+    check(logger.wait(20) == 3, "the logger writes its outputs and exits, degraded")
     check(plant.wait(20) == 0, "the plant exits")
 
     rows = read_csv(os.path.join(out, "scheduler.csv"))
@@ -62,4 +63,6 @@ with Group() as g:
     events = open(os.path.join(out, "events.csv")).read()
     check("scheduler-1,lost: no heartbeat" in events, "the logger records the scheduler's loss")
     check("fallback at invocation" in events, "the logger records the fallback")
-    check(executor.wait(1) == 0 and second.p.poll() is None, "no process hangs; the new scheduler still serves")
+    summary = open(os.path.join(out, "summary.json")).read()
+    check('"valid": false' in summary and "fallback" in summary, "summary.json says the result is degraded by the fallback")
+    check(executor.wait(1) == 3 and second.p.poll() is None, "no process hangs; the new scheduler still serves")

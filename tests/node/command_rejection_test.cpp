@@ -72,8 +72,12 @@ struct Rejection : ::testing::Test {
 TEST_F(Rejection, EveryBadCommandIsRefusedAndCountedAndNoneIsEverApplied) {
   const auto report = run.run(&scheduler);
 
-  for (const auto& n : report.nodes)
-    EXPECT_EQ(n.outcome, node::NodeOutcome::completed) << n.id << ": " << n.message;
+  // Invocations whose only commands were refused fell back: executor and logger say degraded.
+  for (const auto& n : report.nodes) {
+    const bool judged = n.id == "executor" || n.id == "logger";
+    EXPECT_EQ(n.outcome, judged ? node::NodeOutcome::degraded : node::NodeOutcome::completed)
+        << n.id << ": " << n.message;
+  }
   const auto& rec = run.executor.record();
   EXPECT_EQ(rec.rejected, 3u * 9u + 2u);
   EXPECT_EQ(rec.foreign, 3u + 1u);

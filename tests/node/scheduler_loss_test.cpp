@@ -35,8 +35,15 @@ TEST(SchedulerLoss, ExecutorFallsBackWhenTheSchedulerIsLostAndResumesWhenItRetur
 
   const auto report = run.run(&scheduler);
 
-  for (const auto& n : report.nodes)
-    EXPECT_EQ(n.outcome, node::NodeOutcome::completed) << n.id << ": " << n.message;
+  // The fallback ran: the executor and the logger say the result is degraded, and why.
+  for (const auto& n : report.nodes) {
+    const bool judged = n.id == "executor" || n.id == "logger";
+    EXPECT_EQ(n.outcome, judged ? node::NodeOutcome::degraded : node::NodeOutcome::completed)
+        << n.id << ": " << n.message;
+    if (judged) {
+      EXPECT_NE(n.message.find("fallback"), std::string::npos) << n.message;
+    }
+  }
   const auto& rec = run.executor.record();
   ASSERT_EQ(rec.invocations.size(), 200u);
   std::vector<double> before = test::kInitial;
@@ -90,8 +97,15 @@ TEST(SchedulerLoss, ExecutorHoldsItsPeriodsWhenASilentSchedulerTimesOutAtLowLoad
   node::RunReport report;
   ms = test::wall_ms([&] { report = run.run(&scheduler); });
 
-  for (const auto& n : report.nodes)
-    EXPECT_EQ(n.outcome, node::NodeOutcome::completed) << n.id << ": " << n.message;
+  // The fallback ran: the executor and the logger say the result is degraded, and why.
+  for (const auto& n : report.nodes) {
+    const bool judged = n.id == "executor" || n.id == "logger";
+    EXPECT_EQ(n.outcome, judged ? node::NodeOutcome::degraded : node::NodeOutcome::completed)
+        << n.id << ": " << n.message;
+    if (judged) {
+      EXPECT_NE(n.message.find("fallback"), std::string::npos) << n.message;
+    }
+  }
   const auto& rec = run.executor.record();
   ASSERT_EQ(rec.invocations.size(), 50u);
   for (std::size_t j = 0; j < 50; ++j) {
@@ -137,7 +151,8 @@ TEST(SchedulerLossRealtime, ExecutorNodeHoldsThenFallsBackWithNoSchedulerOnAFake
   const double ms = test::wall_ms([&] { report = rt.run(); });
 
   ASSERT_EQ(report.nodes.size(), 1u);
-  EXPECT_EQ(report.nodes[0].outcome, node::NodeOutcome::completed) << report.nodes[0].message;
+  // The fallback ran at the fifth silent invocation: degraded.
+  EXPECT_EQ(report.nodes[0].outcome, node::NodeOutcome::degraded) << report.nodes[0].message;
   const auto& rec = executor.record();
   ASSERT_EQ(rec.invocations.size(), 15u);
   for (std::size_t j = 0; j < 15; ++j) {

@@ -48,7 +48,7 @@ TEST(Verdict, ThePaperRunsAreValid) {
   }
 }
 
-// The paper's open loop leaves the path by metres (16 m at 4 s): a result, not a
+// The paper's open loop leaves the path by metres (16 m at 4 s, seed 1): a result, not a
 // divergence, under the default bound; a bound below it makes it one.
 TEST(Verdict, TheBoundIsTheScenarios) {
   Scenario sc = paper();

@@ -140,8 +140,11 @@ struct Child {
   [[nodiscard]] std::string label() const {
     return (spec->component.empty() ? "process '" : "component '") + spec->name + "'";
   }
+  /// Exited 0, or 3/4: completed with a result that is not valid (not a process failure).
   [[nodiscard]] bool exited_ok() const {
-    return reaped && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    return reaped && WIFEXITED(status) &&
+           (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == kResultDegraded ||
+            WEXITSTATUS(status) == kResultDiverged);
   }
 };
 
@@ -332,6 +335,12 @@ class Supervisor {
     }
     for (Child& c : children_) close_streams(c);
     console_.tick(Clock::now(), wall(Clock::now()), children_, true);
+    if (ending_ == Ending::success && result_code_ != 0 &&
+        !(result_code_ == kResultDegraded && opt_.accept_degraded)) {
+      exit_code_ = result_code_;
+      reason_ = result_reason_;
+      console_.error(result_reason_);
+    }
     return {ending_, exit_code_, reason_};
   }
 
@@ -586,6 +595,15 @@ class Supervisor {
     drain(c, c.out, false);
     drain(c, c.err, true);
     const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    // Completed, but with a result that is not valid: remembered, not a failure.
+    const bool invalid =
+        WIFEXITED(st) && (WEXITSTATUS(st) == kResultDegraded || WEXITSTATUS(st) == kResultDiverged);
+    if (invalid && WEXITSTATUS(st) > result_code_) {
+      result_code_ = WEXITSTATUS(st);
+      result_reason_ = c.label() + ": its result is " +
+                       (result_code_ == kResultDiverged ? "diverged" : "degraded") + " (exit " +
+                       std::to_string(result_code_) + ", see its log)";
+    }
     const bool stopped_by_us = c.term_sent && WIFSIGNALED(st) && WTERMSIG(st) == SIGTERM;
     c.state = WIFEXITED(st) ? "exited " + std::to_string(WEXITSTATUS(st))
                             : "killed by " + signal_name(WIFSIGNALED(st) ? WTERMSIG(st) : 0);
@@ -593,7 +611,7 @@ class Supervisor {
     const std::string what =
         c.label() + " (pid " + std::to_string(c.pid) + ") " + describe_wait_status(st);
     if (!stopping_) {
-      if (ok) {
+      if (ok || invalid) {
         if (c.spec->until == Until::stop)
           console_.info(c.label() + " exited 0 before the end of the run");
         return;
@@ -607,7 +625,7 @@ class Supervisor {
         console_.info("stopping the " + std::to_string(others) + " other process(es)");
       return;
     }
-    if (ending_ == Ending::success && !ok && !stopped_by_us) {
+    if (ending_ == Ending::success && !ok && !invalid && !stopped_by_us) {
       const std::string why = c.label() + " did not stop cleanly: " + describe_wait_status(st) +
                               (c.killed ? " after the grace period" : "");
       console_.error(why);
@@ -694,6 +712,8 @@ class Supervisor {
   bool stopping_ = false, killed_ = false;
   Ending ending_ = Ending::success;
   int exit_code_ = 0;
+  int result_code_ = 0;  // the worst of kResultDegraded / kResultDiverged seen
+  std::string result_reason_;
   std::string reason_;
 };
 

@@ -120,19 +120,12 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
     in->ex = std::make_unique<sim::Executor>(in->sc, *plant, scheduler, settings);
     if (!rt || (dds_plant && k == 0)) {
       in->traces = std::make_unique<TracePublisher>(ctx, in->id);
-      in->traces->attach(
-          *in->ex, in->sc, [this, &ctx, ex = in->ex.get()](const sim::Invocation& inv) {
-            if (inv.outcome == sim::Invocation::Outcome::applied ||
-                inv.outcome == sim::Invocation::Outcome::held)
-              return;
-            // The run goes on with the fallback, but its result is not the policy's.
-            if (ex->record().verdict.valid())
-              ex->mark_degraded(inv.t, "scheduler: no valid command at invocation " +
-                                           std::to_string(inv.seq) + ", fallback");
-            if (opt_.time == TimeModel::lockstep)
-              ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
-                               "scheduler: no valid command, fallback");
-          });
+      in->traces->attach(*in->ex, in->sc, [this, &ctx](const sim::Invocation& inv) {
+        // The run goes on with the fallback; the executor's verdict records it.
+        if (opt_.time == TimeModel::lockstep && inv.outcome != sim::Invocation::Outcome::applied)
+          ctx.status().set(msg::ComponentState::degraded, kernel::to_seconds(inv.t),
+                           "scheduler: no valid command, fallback");
+      });
     }
     horizon_ = std::max(horizon_, in->sc.duration);
     fleet_.push_back(std::move(in));

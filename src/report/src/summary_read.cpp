@@ -58,6 +58,15 @@ sim::Summary read_summary(const std::filesystem::path& file) {
     s.rejected_commands = count(sched["rejected_commands"]);
     s.unanswered_reports = count(sched["unanswered_reports"]);
     if (const Node f = sched["foreign_commands"]) s.foreign_commands = count(f);
+    if (const Node v = j["verdict"]) {
+      const std::string kind = v["kind"].require().text();
+      s.verdict.kind = kind == "diverged"   ? sim::Verdict::Kind::diverged
+                       : kind == "degraded" ? sim::Verdict::Kind::degraded
+                                            : sim::Verdict::Kind::valid;
+      s.verdict.at = num(v["at"]);
+      s.verdict.reason = v["reason"].require().text();
+      s.reached = num(v["reached"]);
+    }
     return s;
   } catch (const config::ConfigError& e) {
     throw std::runtime_error(file.string() + ": not a valid fbsched summary: " + e.what());

@@ -116,6 +116,11 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
             ? std::numeric_limits<double>::quiet_NaN()
             : static_cast<double>(kernel_.busy() - last_fs_busy_) / static_cast<double>(span);
     inv.outcome = accept_.resolve(answer);
+    if (inv.outcome == Invocation::Outcome::no_answer ||
+        inv.outcome == Invocation::Outcome::rejected)  // the result is no longer the policy's
+      record_.verdict.mark(
+          Verdict::Kind::degraded, kernel::to_seconds(t),
+          "scheduler: no valid command at invocation " + std::to_string(seq_) + ", fallback");
     if (inv.outcome == Invocation::Outcome::applied) {
       pending_ = answer.command->periods;
     } else if (inv.outcome == Invocation::Outcome::held) {

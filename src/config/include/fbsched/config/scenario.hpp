@@ -115,9 +115,10 @@ struct Scenario {
   /// Window for actual (busy-fraction) utilisation [s]; divides 1 s.
   double window = 0.02;
   /// The run has stopped tracking when ERR exceeds this [m] (metrics.diverge_above):
-  /// it ends there as diverged. The paper's open loop reaches 16 m in 4 s; the
-  /// default only catches runs that have left any physical meaning.
-  double diverge_above = 100.0;
+  /// it ends there as diverged. The paper's open loop leaves the path by tens to
+  /// hundreds of metres in 4 s, which is its result (Fig. 5); the default only
+  /// catches runs that have left any physical meaning (and numerical blow-ups).
+  double diverge_above = 1e6;
   std::vector<LoopSpec> loops;
   std::vector<TaskSpec> tasks;
   SchedulerSpec scheduler;

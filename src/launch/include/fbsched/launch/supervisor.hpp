@@ -27,7 +27,15 @@ struct SupervisorOptions {
   /// Seconds between SIGTERM and SIGKILL of a process group.
   double grace = 3.0;
   DisplayMode display = DisplayMode::automatic;
+  /// A process that exits 3 (its result degraded) does not make the run's exit non-zero.
+  bool accept_degraded = false;
 };
+
+/// Exit statuses by which a process says its run completed but the result is
+/// not valid: 3 degraded, 4 diverged (docs/cli.md). Not a failure of the
+/// process: the run goes on, and the launcher exits with the worst of them.
+inline constexpr int kResultDegraded = 3;
+inline constexpr int kResultDiverged = 4;
 
 /// How a run ended.
 enum class Ending {
