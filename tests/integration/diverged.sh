@@ -15,14 +15,14 @@ fail=0
 expect_exit() {  # NAME EXPECTED ACTUAL
   if [ "$3" -eq "$2" ]; then echo "exit $3: $1"; else echo "FAIL: $1 exited $3, expected $2"; fail=1; fi
 }
-timeout -s KILL 60 "$bin/fbsched" simulate "$tmp/unstable.yaml" --out "$tmp/ref" > "$tmp/ref.out" 2>&1
+timeout -s KILL 60 "$bin/fbsched" simulate "$tmp/unstable.yaml" --policy ffs --noise 0.1 --seed 1 --out "$tmp/ref" > "$tmp/ref.out" 2>&1
 expect_exit "fbsched simulate" 4 $?
 grep -q "NOT VALID (diverged): diverged at t = " "$tmp/ref.out" || {
   echo "FAIL: the results table does not say it diverged"; cat "$tmp/ref.out"; fail=1; }
 grep -q '"valid": false' "$tmp/ref/summary.json" || { echo "FAIL: summary.json not marked invalid"; fail=1; }
 grep -q '"kind": "diverged"' "$tmp/ref/summary.json" || { echo "FAIL: no diverged verdict"; fail=1; }
 if [ -z "$deployment" ]; then
-  timeout -s KILL 60 "$bin/fbsched" simulate "$tmp/unstable.yaml" --out "$tmp/other" --composed \
+  timeout -s KILL 60 "$bin/fbsched" simulate "$tmp/unstable.yaml" --policy ffs --noise 0.1 --seed 1 --out "$tmp/other" --composed \
     > "$tmp/other.out" 2>&1
   expect_exit "fbsched simulate --composed" 4 $?
 else
@@ -36,7 +36,13 @@ else
   expect_exit "fbsched-launch" 4 $rc
   [ $rc -eq 4 ] || { cat "$tmp/other.out"; for f in "$tmp"/other/logs/*.log; do echo "== $f"; tail -n 8 "$f"; done; }
 fi
-for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv summary.json; do
+# summary.json is compared up to its provenance (docs/outputs.md), the traces whole.
+for f in summary.json; do
+  sed '/^  "provenance": /,$d' "$tmp/ref/$f" > "$tmp/ref-$f"; sed '/^  "provenance": /,$d' "$tmp/other/$f" > "$tmp/other-$f"
+  if cmp -s "$tmp/ref-$f" "$tmp/other-$f"; then echo "same bytes up to provenance: $f"; else
+    echo "FAIL: $f differs"; diff "$tmp/ref-$f" "$tmp/other-$f" | head -n 5; fail=1; fi
+done
+for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv; do
   if cmp -s "$tmp/ref/$f" "$tmp/other/$f"; then
     echo "same bytes: $f ($(wc -c < "$tmp/ref/$f") bytes)"
   else

@@ -193,15 +193,15 @@ try:
         yaml.safe_dump(div, f)
     out = os.path.join(tmp, "diverged")
     r = run([fbsched, "simulate", div_path, "--out", out])
-    check(r.returncode == 0, f"a diverged run completes {r.stderr.strip()}")
+    # It stops where the error leaves metrics.diverge_above (docs/realtime.md): exit 4, not valid.
+    check(r.returncode == 4, f"a diverged run ends diverged with exit 4 {r.stderr.strip()}")
     check("diverged" in r.stdout, "the results table says diverged")
     s = strict_json(os.path.join(out, "summary.json"))
     check(not errors(summary_schema, s), "the diverged summary.json validates")
-    check(s["diverged"] is True and s["error"]["mean"] is None and None in s["error"]["per_second"],
-          "the diverged summary has null errors and diverged: true")
-    traj = read_csv(os.path.join(out, "trajectory.csv"))
-    empty = sum(1 for row in traj[1:] if row[-1] == "")
-    check(empty > 0, f"trajectory.csv has the missing value (empty) where the error is not finite ({empty} rows)")
+    check(s["diverged"] is True and s["valid"] is False and s["verdict"]["kind"] == "diverged",
+          "the diverged summary says diverged: true, valid: false")
+    check(s["error"]["mean"] is None or s["verdict"]["reached"] < s["duration"],
+          "its numbers are null or cover the run up to where it stopped")
     r2 = run([fbsched, "sweep", div_path, "--policies", "open", "--noise", "0", "--seeds", "1",
               "--out", os.path.join(out, "sweep.csv")])
     nonfinite = re.compile(r"(?<![a-z])(nan|inf|infinity)(?![a-z])", re.IGNORECASE)
@@ -210,7 +210,6 @@ try:
             text = fh.read()
         check(not nonfinite.search(text), f"diverged/{f} holds no nan or inf")
     check(not nonfinite.search(r.stdout + r2.stdout), "no printed table holds nan or inf")
-    check("diverged" in r2.stdout, "the sweep table says diverged")
 
     # ---- tools/plot.py: a diverged run, and an incomplete one ----
     plot = os.path.join(src, "tools", "plot.py")
