@@ -25,11 +25,11 @@ namespace fbsched::component {
 
 /// The exit codes of every fbsched executable (docs/cli.md).
 enum ExitCode : int {
-  kExitOk = 0,            ///< the command did what was asked
-  kExitFailed = 1,        ///< the run failed (an error in the run, a bad file's content, a timeout)
-  kExitUsage = 2,         ///< bad command line, or (launcher) a bad deployment or scenario
-  kExitDegraded = 3,      ///< the run completed, but its result is degraded (summary "valid": false)
-  kExitDiverged = 4,      ///< the run stopped tracking and ended early (summary "valid": false)
+  kExitOk = 0,        ///< the command did what was asked
+  kExitFailed = 1,    ///< the run failed (an error in the run, a bad file's content, a timeout)
+  kExitUsage = 2,     ///< bad command line, or (launcher) a bad deployment or scenario
+  kExitDegraded = 3,  ///< the run completed, but its result is degraded (summary "valid": false)
+  kExitDiverged = 4,  ///< the run stopped tracking and ended early (summary "valid": false)
   kExitInterrupted = 130  ///< stopped by SIGINT or SIGTERM before the end
 };
 
