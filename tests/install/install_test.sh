@@ -98,10 +98,13 @@ run_plugin() {  # OUT ARGS...: the installed fbsched simulate, which must succee
     { cat "$out.log"; fail "fbsched simulate $*"; }
   grep -q '"policy": "load-ratio"' "$out/summary.json" || fail "$out: policy is not load-ratio"
 }
-same_files() {  # A B WHAT: every output file byte for byte
-  for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv summary.json; do
+same_files() {  # A B WHAT: the traces byte for byte, summary.json up to its provenance
+  for f in trajectory.csv scheduler.csv periods.csv utilisation.csv jobs.csv; do
     cmp -s "$1/$f" "$2/$f" || { diff "$1/$f" "$2/$f" | head -n 5; fail "$3: $f differs"; }
   done
+  # provenance (scenario file, its hash, timestamps) is the one member equal runs do not share.
+  cmp -s <(sed '/^  "provenance": {$/,$d' "$1/summary.json") <(sed '/^  "provenance": {$/,$d' "$2/summary.json") ||
+    { diff "$1/summary.json" "$2/summary.json" | head -n 5; fail "$3: summary.json differs"; }
 }
 run_plugin "$tmp/p-flag" "$paper" --policy-plugin "$plugin"
 run_plugin "$tmp/p-yaml" "$tmp/plugin.yaml"

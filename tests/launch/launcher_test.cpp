@@ -105,7 +105,7 @@ TEST_F(LauncherTest, NonZeroExitIsReportedWithTheLastLinesOfTheLog) {
   ASSERT_EQ(worker.size(), 1u);
   const std::string e = l->err();
   EXPECT_NE(
-      e.find("component 'worker' (pid " + std::to_string(worker[0]) + ") exited with status 3"),
+      e.find("component 'worker' (pid " + std::to_string(worker[0]) + ") exited with status 5"),
       std::string::npos)
       << e;
   EXPECT_NE(e.find("  | first line"), std::string::npos) << e;
