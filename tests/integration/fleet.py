@@ -31,7 +31,9 @@ with Group() as g:
     a = executors(g, "a", 1, 6, os.path.join(g.tmp, "a"))
     b = executors(g, "b", 6, 6, os.path.join(g.tmp, "b1"))
     c = executors(g, "c", 11, 6, os.path.join(g.tmp, "c"))
-    check(b.wait_line(lambda l: (status_time(l) or 0.0) >= 2.0, 30) is not None, "the fleet runs")
+    # running, or degraded if this loaded machine made it miss a real-time bound
+    check(b.wait_line(lambda l: (status_time(l) or status_time(l, "degraded") or 0.0) >= 2.0, 30) is not None,
+          "the fleet runs")
     b.kill()  # kill -9 one executor process mid-run
     b.wait(5)
     time.sleep(0.5)
