@@ -64,8 +64,8 @@ std::string load_error(const std::filesystem::path& file) {
 class TempDir {
  public:
   TempDir() {
-    char tmpl[] = "/tmp/fbsched-limits-XXXXXX";
-    path_ = ::mkdtemp(tmpl);
+    std::string tmpl = (std::filesystem::temp_directory_path() / "fbsched-limits-XXXXXX").string();
+    path_ = ::mkdtemp(tmpl.data());
   }
   ~TempDir() {
     std::error_code ec;
