@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(unit)
-foreach(dir fuzzy plugin python transport node integration bench launch docs cli)
+foreach(dir support fuzzy plugin python transport node integration bench launch docs cli)
   if(dir IN_LIST FBSCHED_DEV_SKIP)
     continue()
   endif()
