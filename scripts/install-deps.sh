@@ -11,7 +11,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 strace procps
   clang-format clang-tidy
-  libcli11-dev nlohmann-json3-dev libssl-dev python3-yaml
+  libcli11-dev nlohmann-json3-dev libssl-dev openssl python3-yaml
   pybind11-dev python3-dev python3-jsonschema
   clang libclang-rt-14-dev
   dpkg-dev debootstrap

@@ -6,6 +6,7 @@ target_include_directories(fbsched_fuzzy_table_cli PUBLIC include)
 target_link_libraries(fbsched_fuzzy_table_cli PUBLIC fbsched::cli PRIVATE fbsched::fuzzy
   fbsched::warnings)
 
-add_executable(fbsched main.cpp)
+add_executable(fbsched main.cpp security_cli.cpp)
 target_link_libraries(fbsched PRIVATE fbsched::cli fbsched::fuzzy_table_cli fbsched::nodes
+  fbsched::security fbsched::launch
   fbsched::report fbsched::sim fbsched::config fbsched::sched fbsched::fuzzy fbsched::warnings)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// fbsched: the command-line front end (simulate, sweep, fuzzy-table).
+// fbsched: the command-line front end (simulate, sweep, fuzzy-table, security init).
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "fbsched/cli/fuzzy_table.hpp"
+#include "fbsched/cli/security.hpp"
 #include "fbsched/component/cli.hpp"
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/nodes/composed.hpp"
@@ -236,7 +237,15 @@ int main(int argc, char** argv) {
       cli.subcommand("policies", "List the scheduling policies, one per line with a description");
   policies.flag("--names", "print only the names (for scripts)")
       .option("--policy-plugin", "FILE", "also list a policy plug-in's policy (docs/plugins.md)");
+  auto security = cli.subcommand("security", "DDS Security material (docs/security.md)");
+  security.require_subcommand();
+  auto security_init = security.subcommand(
+      "init",
+      "Create a CA, an identity per process of a deployment, and the signed governance and "
+      "permissions documents");
+  fbsched::cli::add_security_init(security_init);
   return fbsched::component::run(cli, argc, argv, [&] {
+    if (security_init.chosen()) return fbsched::cli::security_init(security_init, std::cout);
     if (simulate.chosen()) return cmd_simulate(simulate);
     if (sweep.chosen()) return cmd_sweep(sweep);
     if (fuzzy_table.chosen()) return fbsched::cli::fuzzy_table(fuzzy_table, std::cout);

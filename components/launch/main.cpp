@@ -30,6 +30,9 @@ void add_options(Cli& cli) {
               "DDS vendor for every process: fastdds | cyclonedds (before FBSCHED_DDS_VENDOR and "
               "vendor:)")
       .option("--out", "DIR", "output directory, logs in DIR/logs (replaces out:)")
+      .option("--security-dir", "DIR",
+              "DDS Security on, with the identities that `fbsched security init DIR DEPLOYMENT` "
+              "wrote (replaces security.dir; docs/security.md)")
       .option("--grace", "S", "seconds between SIGTERM and SIGKILL when stopping (default 3)")
       .option("--timeout", "S", "wall-clock limit of the whole run (replaces timeout:)")
       .repeatable("--set", "NAME=VALUE",
@@ -94,6 +97,10 @@ Options options(const Cli& cli) {
     if (v->empty()) throw UsageError("--out: must not be empty");
     o.overrides.out = *v;
   }
+  if (const auto v = cli.get("--security-dir")) {
+    if (v->empty()) throw UsageError("--security-dir: must not be empty");
+    o.overrides.security_dir = *v;
+  }
   for (const auto& v : cli.all("--set")) {
     const auto eq = v.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -120,6 +127,9 @@ void print_dry_run(const launch::Deployment& d,
             << " (from " << d.domain_from << "), out " << d.out.string();
   if (d.timeout) std::cout << ", timeout " << *d.timeout << " s";
   if (!d.summary.empty()) std::cout << ", summary " << d.summary.string();
+  if (d.security)
+    std::cout << ", DDS Security on (identities in " << d.security->dir.string() << ", from "
+              << d.security->from << ")";
   std::cout << "\n";
   if (scenario) {
     std::cout << "# scenario " << scenario->name << " (" << d.scenario.string() << ") checked";
@@ -164,6 +174,7 @@ int main(int argc, char** argv) {
     // then its scenario with the run parameters, as every component will read it.
     const launch::Deployment d =
         launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
+    launch::check_security(d);
     const std::optional<fbsched::config::Scenario> scenario = launch::load_run_scenario(d);
     if (opt.dry_run) {
       print_dry_run(d, scenario);

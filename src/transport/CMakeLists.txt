@@ -41,6 +41,7 @@ add_library(fbsched_transport_core STATIC
   src/events.cpp
   src/log.cpp
   src/qos.cpp
+  src/security.cpp
   src/validate.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp)
 target_include_directories(fbsched_transport_core

@@ -42,12 +42,14 @@ set_tests_properties(composed.diverged PROPERTIES
 # ---- Distributed components (issue 5): every test owns its DDS domain id ----
 add_executable(fbsched-test-injector tools/injector.cpp)
 target_link_libraries(fbsched-test-injector PRIVATE fbsched::component fbsched::warnings)
+add_executable(fbsched-test-attacker tools/attacker.cpp)
+target_link_libraries(fbsched-test-attacker PRIVATE fbsched::component fbsched::warnings)
 
 find_program(FBSCHED_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_bin ${CMAKE_BINARY_DIR}/bin)
 set(_env "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 set(_dist_deps fbsched fbsched-launch fbsched-plant fbsched-executor fbsched-scheduler fbsched-logger
-  fbsched-test-injector)
+  fbsched-test-injector fbsched-test-attacker)
 
 set(_domain 40)
 foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
@@ -75,6 +77,24 @@ endforeach()
 add_test(NAME dist.bad_commands COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_commands.py
   ${_bin} ${PROJECT_SOURCE_DIR} 46)
 set_tests_properties(dist.bad_commands PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
+
+# ---- DDS Security (issue 10): domains 200-202 ----
+add_test(NAME security.init COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_init.sh ${_bin} ${PROJECT_SOURCE_DIR})
+set_tests_properties(security.init PROPERTIES ENVIRONMENT "${_env}" LABELS "security;launch" TIMEOUT 60)
+set(_domain 200)
+foreach(case "paper-fastdds-secure;fastdds;fastdds;fastdds"
+             "paper-cyclonedds-secure;cyclonedds;cyclonedds;cyclonedds"
+             "paper-mixed-secure;cyclonedds;fastdds;cyclonedds")
+  list(GET case 0 deployment)
+  list(SUBLIST case 1 3 attackers)
+  string(REPLACE "-secure" "" short ${deployment})
+  add_test(NAME security.attacks.${short} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/security_attacks.py ${_bin} ${PROJECT_SOURCE_DIR} ${deployment}
+    ${_domain} ${attackers})
+  set_tests_properties(security.attacks.${short} PROPERTIES ENVIRONMENT "${_env}"
+    LABELS "distributed;security" TIMEOUT 180)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
 
 set(_domain 47)
 foreach(vendor fastdds cyclonedds)

@@ -102,7 +102,7 @@ class Parser {
     file_ = top.file();
     if (top.is_null()) top.fail("empty deployment (expected a mapping with 'processes')");
     top.expect_map({"name", "vars", "vendor", "domain", "scenario", "run", "out", "summary",
-                    "timeout", "processes"});
+                    "timeout", "processes", "security"});
     d_.source = file_;
     const Node run = top["run"];
     if (run) run.expect_map({"scenario", "policy", "policy_plugin", "noise", "seed", "duration"});
@@ -193,6 +193,8 @@ class Parser {
     if (const Node a = top["timeout"]) d_.timeout = a.number(positive, "must be > 0 seconds");
     if (over_.timeout) d_.timeout = *over_.timeout;
 
+    security(top["security"]);
+
     const Node procs = top["processes"].require("missing key (a list of processes to start)");
     if (!procs.is_sequence()) procs.fail("expected a list of processes");
     if (procs.size() == 0) procs.fail("must list at least one process");
@@ -203,6 +205,9 @@ class Parser {
         p["name"].fail("duplicate process name '" + spec.name + "'");
       d_.processes.push_back(std::move(spec));
     }
+    if (d_.security)
+      for (auto& p : d_.processes)  // a process's own env: value wins (empty: no security)
+        p.env.try_emplace(kSecurityEnv, (d_.security->dir / "identities" / p.name).string());
     return std::move(d_);
   }
 
@@ -254,6 +259,24 @@ class Parser {
       }
     }
     vars_[key] = text;
+  }
+
+  // security: {dir: DIR}, relative to the current directory; --security-dir replaces it.
+  void security(const Node& a) {
+    fs::path dir;
+    if (a) {
+      a.expect_map({"dir"});
+      const Node dn = a["dir"].require("missing key (the directory of `fbsched security init`)");
+      dir = subst(dn, dn.text());
+      if (dir.empty()) dn.fail("must not be empty");
+    }
+    if (over_.security_dir) {
+      if (over_.security_dir->empty())
+        throw ConfigError(file_, 0, 0, "--security-dir", "must not be empty");
+      d_.security = SecuritySpec{absolute_normal(*over_.security_dir), "--security-dir", 0};
+    } else if (a) {
+      d_.security = SecuritySpec{absolute_normal(dir), "deployment", a.line()};
+    }
   }
 
   ProcessSpec process(const Node& p) {
@@ -471,6 +494,28 @@ Deployment parse_deployment(const std::string& yaml, const std::string& name,
                             const fs::path& base_dir, const fs::path& bin_dir,
                             const Overrides& overrides) {
   return Parser(base_dir, bin_dir, overrides).parse(config::parse_yaml(yaml, name));
+}
+
+void check_security(const Deployment& d) {
+  if (!d.security) return;
+  const std::string key = d.security->from == "deployment" ? "security.dir" : "--security-dir";
+  for (const auto& p : d.processes) {
+    const auto it = p.env.find(kSecurityEnv);
+    if (it == p.env.end() || it->second.empty()) continue;
+    // The governance and permissions cover domains 0..230: Cyclone DDS 0.10's
+    // access control parses no higher id.
+    if (p.domain > 230)
+      throw ConfigError(d.source.string(), d.security->line, 0, key,
+                        "process '" + p.name + "' is on domain " + std::to_string(p.domain) +
+                            ": with DDS Security on, use a domain in 0..230");
+    std::error_code ec;
+    if (!fs::is_regular_file(fs::path(it->second) / "cert.pem", ec))
+      throw ConfigError(d.source.string(), d.security->line, 0, key,
+                        "no identity for process '" + p.name + "' in " + d.security->dir.string() +
+                            " (create it with `fbsched security init " +
+                            shell_quote(d.security->dir.string()) + " " +
+                            shell_quote(d.source.string()) + "`)");
+  }
 }
 
 Deployment load_deployment(const fs::path& file, const fs::path& bin_dir,

@@ -13,6 +13,7 @@
 
 #include "convert.hpp"
 #include "embedded.hpp"
+#include "security.hpp"
 #include "validate.hpp"
 
 namespace fbsched::transport::cyclonedds {
@@ -393,6 +394,14 @@ class CycloneParticipant final : public detail::ParticipantImpl {
     Domains::instance().acquire(domain_id_);
     QosPtr qos(dds_create_qos());
     dds_qset_entity_name(qos.get(), spec.name.c_str());
+    const auto sec = detail::security_files();
+    if (sec) {
+      // DDS Security (docs/security.md): the builtin plugins, on this identity.
+      for (const auto& [name, value] :
+           detail::cyclonedds_security_properties(*sec, FBSCHED_CYCLONEDDS_SECURITY_DIR))
+        dds_qset_prop(qos.get(), name.c_str(), value.c_str());
+      detail::log("Cyclone DDS: DDS Security on, identity " + sec->dir);
+    }
     participant_ =
         dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos.get(), nullptr);
     if (participant_ < 0) {
@@ -403,6 +412,9 @@ class CycloneParticipant final : public detail::ParticipantImpl {
           ": " + rc_text(participant_) +
           (uri != nullptr && *uri != '\0'
                ? std::string(" (check the configuration in CYCLONEDDS_URI=") + uri + ")"
+               : std::string()) +
+          (sec ? " (DDS Security: the identity in " + std::string(detail::kSecurityEnv) +
+                     " was refused; see Cyclone's log above)"
                : std::string()));
     }
   }

@@ -21,6 +21,7 @@
 
 #include "convert.hpp"
 #include "embedded.hpp"
+#include "security.hpp"
 #include "validate.hpp"
 
 namespace fbsched::transport::fastdds {
@@ -348,10 +349,21 @@ class FastParticipant final : public detail::ParticipantImpl {
       }
     }
     qos.name(spec.name);
+    if (const auto sec = detail::security_files()) {
+      // DDS Security (docs/security.md): the builtin plugins, on this identity.
+      auto& props = qos.properties().properties();
+      for (auto& [name, value] : detail::fastdds_security_properties(*sec))
+        props.emplace_back(name, value);
+      detail::log("Fast DDS: DDS Security on, identity " + sec->dir);
+    }
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(spec.domain_id), qos);
     if (participant_ == nullptr) {
       throw TransportError("Fast DDS could not create a participant on domain " +
-                           std::to_string(spec.domain_id));
+                           std::to_string(spec.domain_id) +
+                           (detail::security_files() ? " (DDS Security: the identity in " +
+                                                           std::string(detail::kSecurityEnv) +
+                                                           " was refused; see Fast DDS's log above)"
+                                                     : std::string()));
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -73,6 +73,20 @@ struct ProcessSpec {
 /// `run:` keys policy, noise (in [0, 1]), seed (>= 0) and duration (in [0.001, 1e6] s).
 using RunParameters = config::RunOverrides;
 
+/// The `security:` section (docs/security.md): DDS Security for every process.
+struct SecuritySpec {
+  /// Absolute directory written by `fbsched security init DIR DEPLOYMENT`; each
+  /// process runs on the identity DIR/identities/<name> (FBSCHED_DDS_SECURITY).
+  std::filesystem::path dir;
+  /// Where it came from: "deployment" (security.dir) or "--security-dir".
+  std::string from;
+  /// Line of `security:` (0 from --security-dir), for messages.
+  int line = 0;
+};
+
+/// The environment variable through which a component gets its identity directory.
+inline constexpr const char* kSecurityEnv = "FBSCHED_DDS_SECURITY";
+
 struct Deployment {
   /// `name:`, or the file's stem.
   std::string name;
@@ -100,6 +114,9 @@ struct Deployment {
   /// Wall-clock limit of the whole run [s]; nullopt for none.
   std::optional<double> timeout;
   std::vector<ProcessSpec> processes;
+  /// DDS Security; nullopt when off. When on, every process without an
+  /// FBSCHED_DDS_SECURITY of its own in env: gets its identity directory there.
+  std::optional<SecuritySpec> security;
 };
 
 /// Command-line settings that win over the file.
@@ -113,6 +130,9 @@ struct Overrides {
   /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`,
   /// or, with a `run:` block, a run parameter (policy, policy_plugin, noise, seed, duration).
   std::map<std::string, std::string> vars;
+  /// --security-dir DIR: turns DDS Security on (or replaces security.dir); relative
+  /// to the current directory.
+  std::optional<std::filesystem::path> security_dir;
 };
 
 /// Reads and validates a deployment. `bin_dir` is where the component
@@ -141,6 +161,11 @@ struct Overrides {
 /// `--scenario S --policy P --noise R --seed N --duration T` from the `run:`
 /// block, each only if given; empty without a `run:` block.
 [[nodiscard]] std::vector<std::string> run_arguments(const Deployment& d);
+
+/// With security on, checks that every process's identity directory exists;
+/// throws ConfigError ("FILE:LINE:0: security.dir: ... (create it with `fbsched
+/// security init DIR DEPLOYMENT`)"). No-op when security is off.
+void check_security(const Deployment& d);
 
 /// The full argv of a process: executable, args, then the run arguments if
 /// run_args is on (each one the process's own args do not already give), then

@@ -1,0 +1,34 @@
+# The paper's case study as a multi-process DDS deployment, in lockstep, with DDS
+# Security on: authentication (PKI-DH), access control and encryption (AES-GCM).
+# Otherwise as deploy/paper-mixed.yaml; the outputs are byte-identical to it.
+# First: build/release/bin/fbsched security init security/paper-mixed-secure deploy/paper-mixed-secure.yaml
+# Run:   build/release/bin/fbsched-launch deploy/paper-mixed-secure.yaml
+name: paper-mixed-secure
+vendor: fastdds
+domain: 21
+run:
+  scenario: scenarios/paper.yaml
+  policy: ffs
+  noise: 0.1
+  seed: 1
+out: results/paper-mixed-secure-${policy}
+summary: ${out}/summary.json
+timeout: 120
+# DDS Security (docs/security.md): every process runs on its own identity in
+# security/<name>/identities/<process>, written by
+#   fbsched security init security/paper-mixed-secure deploy/paper-mixed-secure.yaml
+security:
+  dir: security/${name}
+processes:
+  - name: logger
+    component: logger
+    args: [--out, "${out}"]
+    vendor: cyclonedds
+  - name: plant
+    component: plant
+  - name: scheduler
+    component: scheduler
+    until: stop
+    vendor: cyclonedds           # the scheduler speaks Cyclone DDS; the rest Fast DDS
+  - name: executor
+    component: executor
