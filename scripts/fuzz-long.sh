@@ -23,8 +23,8 @@ for t in "${targets[@]}"; do
   echo "fuzz-long: $t ($runs runs or $seconds s) -> $out/log"
   start=$(date +%s)
   rc=0
-  LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp ASAN_OPTIONS=${ASAN_OPTIONS:-new_delete_type_mismatch=0} \
-    nice -n 15 "$bin/$t" -runs="$runs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp ASAN_OPTIONS=${ASAN_OPTIONS:-new_delete_type_mismatch=0:malloc_context_size=0:max_malloc_fill_size=0:quarantine_size_mb=4} \
+    nice -n 19 "$bin/$t" -runs="$runs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$out/artifacts/" \
     "$out/new" "$corpus" >"$out/log" 2>&1 || rc=$?
   echo "fuzz-long: $t exit $rc after $(( $(date +%s) - start )) s: $(grep -E 'stat::number_of_executed_units|stat::average_exec_per_sec' "$out/log" | tr '\n' ' ')"

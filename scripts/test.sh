@@ -4,10 +4,10 @@
 # and runs the whole test suite. This is the README's test command and what
 # .ci/run executes.
 #   scripts/test.sh [CTEST_ARGS...]   arguments go to the ci stage's ctest.
-# With FBSCHED_SANITIZE=1, then the sanitizer stage (docs/reliability.md): a
-# clang ASan + UBSan build (preset `sanitize`) of the unit, node and launcher
-# tests and of the libFuzzer targets, which run for 10 s each. It is not on by
-# default yet: its run time on CI's 2 cores has not been measured.
+# Then the sanitizer stage (docs/reliability.md): a clang ASan + UBSan build
+# (preset `sanitize`) of the unit, node and launcher tests and of the libFuzzer
+# targets, which run for 10 s each. FBSCHED_SANITIZE=0 skips it (a quicker
+# local run); CI runs it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/prelude.sh
@@ -15,7 +15,7 @@ cmake --preset ci
 cmake --build --preset ci -j2
 ctest --preset ci "$@"
 
-if [ "${FBSCHED_SANITIZE:-0}" = 1 ]; then
+if [ "${FBSCHED_SANITIZE:-1}" = 1 ]; then
   start=$(date +%s)
   cmake --preset sanitize
   # Only what the stage runs: the gtest executables of labels unit, node and launch

@@ -164,9 +164,11 @@ TEST_F(LauncherTest, ChildIgnoringSigtermIsKilledAfterTheGrace) {
             std::string::npos)
       << e;
   EXPECT_NE(e.find("did not stop cleanly"), std::string::npos) << e;
-  // The worker sleeps 0.2 s, then the grace runs out.
+  // The worker sleeps 0.2 s, then the grace runs out. The upper bound only tells a kill
+  // from a hang (the server ignores SIGTERM for ever): it is loose for sanitizer builds
+  // on a loaded machine, where one run took more than 3 s.
   EXPECT_GE(l->elapsed(), 0.65);
-  EXPECT_LT(l->elapsed(), 3.0);
+  EXPECT_LT(l->elapsed(), 10.0);
   expect_gone({server});
 }
 
