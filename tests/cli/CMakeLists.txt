@@ -23,6 +23,8 @@ fbsched_cli_test(fbsched.fuzzy-table fbsched 0 "wrote @TMP@/t.txt"
   fuzzy-table paper -- --out=@TMP@/t.txt)
 fbsched_cli_test(fbsched.policies fbsched 0 "^ffs +fuzzy feedback scheduler, look-up table"
   policies --)
+fbsched_cli_test(fbsched.security.init fbsched 0 "^created CA @TMP@/s/ca/ca_cert.pem$ && ^identity w \\(monitor\\): @TMP@/s/identities/w$"
+  security init @TMP@/s ${_deployment} -- --days=10 --monitor=w)
 fbsched_cli_test(fbsched-launch fbsched-launch 0
   "domain 113 \\(from --domain\\), && fbsched-executor .* --policy open .*--dds-domain 113"
   ${_deployment} -- --dry-run --domain=113 --set=policy=open)

@@ -51,8 +51,8 @@ for t in fbsched/utilisation_report fbsched/time_control; do
   done
 done
 expect '! grep -q "<publish>" "$sec/identities/watcher/permissions.xml"' "a monitor writes nothing"
-expect 'grep -q "<allow_unauthenticated_participants>false<" "$sec/governance.xml" && grep -q "<data_protection_kind>ENCRYPT<" "$sec/governance.xml"' \
-  "the governance refuses unauthenticated participants and encrypts the data"
+expect 'grep -q "<allow_unauthenticated_participants>false<" "$sec/governance.xml" && grep -q "<data_protection_kind>ENCRYPT<" "$sec/governance.xml" && grep -q "<rtps_protection_kind>SIGN<" "$sec/governance.xml"' \
+  "the governance refuses unauthenticated participants, encrypts the data and signs every message"
 
 # Mixed vendors: every Cyclone subject hashes below every Fast DDS one (docs/security.md).
 hash_byte() {

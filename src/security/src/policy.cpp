@@ -47,9 +47,9 @@ std::string governance_xml() {
   // Nothing is readable or writable without an authenticated, permitted
   // identity: unauthenticated participants are ignored, discovery and
   // liveliness are encrypted, and so are the data and submessages of every
-  // topic. rtps_protection_kind stays NONE: submessage protection already
-  // covers every fbsched topic, and whole-message protection does not
-  // interoperate between the two vendors' versions here (docs/security.md).
+  // topic; every RTPS message is signed. Not ENCRYPT for rtps_protection_kind:
+  // Fast DDS 2.9 and Cyclone 0.10 do not match each other with it here
+  // (docs/security.md, "Mixed vendors").
   std::ostringstream o;
   o << R"(<?xml version="1.0" encoding="UTF-8"?>
 <!-- fbsched DDS Security governance (written by `fbsched security init`; docs/security.md) -->
@@ -63,7 +63,7 @@ std::string governance_xml() {
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <rtps_protection_kind>SIGN</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>
