@@ -3,7 +3,9 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include "fbsched/node/runtime.hpp"
 
@@ -194,7 +196,12 @@ nodes::LoggerOptions logger_options(const Cli& a) {
 
 int run_nodes(const char* program, transport::Participant& participant,
               std::initializer_list<node::Node*> nodes) {
-  node::NodeRuntime runtime(participant);
+  node::RuntimeOptions ro;
+  // A benchmark switch (docs/performance.md): FBSCHED_INLINE_STEPS=0 steps every
+  // node on the runtime's thread, as before answering inside the listener.
+  if (const char* v = std::getenv("FBSCHED_INLINE_STEPS"); v != nullptr && std::string(v) == "0")
+    ro.inline_steps = false;
+  node::NodeRuntime runtime(participant, ro);
   for (auto* n : nodes) runtime.add(*n);
   g_runtime.store(&runtime);
   if (g_stop_early.load()) runtime.stop();  // a signal before the runtime existed

@@ -25,6 +25,19 @@ void Waker::wait(std::uint64_t seen, std::int64_t until_ns) {
   waiters_.fetch_sub(1, std::memory_order_acq_rel);
 }
 
+bool Waker::spin(std::uint64_t seen, std::int64_t ns) const noexcept {
+  const SteadyClock& clock = SteadyClock::instance();
+  const std::int64_t until = clock.now() + ns;
+  for (std::uint32_t i = 0;; ++i) {
+    if (generation_.load(std::memory_order_acquire) != seen) return true;
+    // The clock every 16 rounds: reading it costs more than a round.
+    if ((i & 15) == 15 && clock.now() >= until) return false;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+}
+
 std::int64_t SteadyClock::now() const noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);

@@ -50,14 +50,13 @@ std::int64_t NodeContext::now() const noexcept {
 std::function<void()> NodeContext::wake_callback(std::function<void()> chained) {
   std::shared_ptr<Waker> w = runtime_.waker_;
   std::shared_ptr<std::atomic<bool>> pending = pending_;
-  if (!chained)
-    return [w, pending] {
-      pending->store(true, std::memory_order_release);
-      w->notify();
-    };
-  return [w, pending, f = std::move(chained)] {
-    f();
+  std::shared_ptr<NodeRuntime::InlineGate> gate = runtime_.gate_;
+  return [w, pending, gate, f = std::move(chained)] {
+    if (f) f();
     pending->store(true, std::memory_order_release);
+    // Answer on this (the middleware's) thread if the runtime sleeps and
+    // allows it; the sleeping runtime is woken only if it has work left.
+    if (NodeRuntime::step_inline(*gate)) return;
     w->notify();
   };
 }
@@ -87,6 +86,7 @@ bool NodeContext::await_impl(bool (*pred_fn)(void*), void* pred_ctx, double time
     if (now >= deadline) return false;
     if (!busy) {
       runtime_.service();
+      if (spin_ns_ > 0 && runtime_.waker().spin(seen, std::min(spin_ns_, deadline - now))) continue;
       clock.wait_until(std::min(deadline, now + runtime_.options().poll_ns), runtime_.waker(),
                        seen);
     }

@@ -26,7 +26,54 @@ NodeRuntime::NodeRuntime(transport::Participant& participant, RuntimeOptions opt
       options_(options),
       clock_(options.clock ? options.clock : &SteadyClock::instance()) {}
 
-NodeRuntime::~NodeRuntime() = default;
+NodeRuntime::~NodeRuntime() {
+  const std::lock_guard lock(gate_->mutex);
+  gate_->open.store(false, std::memory_order_release);
+  gate_->runtime = nullptr;
+}
+
+namespace {
+// Set while this thread steps nodes from a callback: a write inside the step
+// can deliver to a reader of the same process on this thread (intra-process
+// delivery), and that callback must not step again.
+thread_local bool t_stepping_inline = false;
+}  // namespace
+
+bool NodeRuntime::step_inline(InlineGate& gate) {
+  if (t_stepping_inline || !gate.open.load(std::memory_order_acquire)) return false;
+  // Never block a middleware thread: if another thread steps, it or the
+  // runtime's thread will see our pending flag.
+  std::unique_lock lock(gate.mutex, std::try_to_lock);
+  if (!lock.owns_lock() || !gate.open.load(std::memory_order_relaxed) || gate.runtime == nullptr)
+    return false;
+  t_stepping_inline = true;
+  const bool handled = gate.runtime->step_inline_locked();
+  t_stepping_inline = false;
+  return handled;
+}
+
+bool NodeRuntime::step_inline_locked() {
+  if (stop_flag_.load(std::memory_order_relaxed)) return false;
+  // A bounded number of rounds: a node that stays busy goes to the runtime's thread.
+  for (int round = 0; round < 8; ++round) {
+    bool any = false;
+    for (auto& s : slots_) {
+      if (s.phase != Phase::active || s.in_call || s.end_pending) continue;
+      if (!s.ctx->pending_->exchange(false, std::memory_order_acq_rel)) continue;
+      any = true;
+      const StepStatus st = step(s, true);
+      if (st == StepStatus::busy) s.ctx->pending_->store(true, std::memory_order_relaxed);
+      if (s.end_pending || stopping_) return false;
+    }
+    if (!any) break;
+  }
+  for (const auto& s : slots_) {
+    if (s.phase != Phase::active) continue;
+    if (s.ctx->pending_->load(std::memory_order_acquire)) return false;
+    if (s.wake_at > 0 && s.wake_at < gate_->sleeps_until) return false;
+  }
+  return true;
+}
 
 void NodeRuntime::add(Node& node) {
   Slot s;
@@ -72,7 +119,14 @@ void NodeRuntime::end(Slot& s, bool aborted) {
   s.phase = Phase::ended;
 }
 
-StepStatus NodeRuntime::step(Slot& s) {
+StepStatus NodeRuntime::step(Slot& s, bool on_callback) {
+  // Deactivation may wait (for the logger, for acknowledgments): never on a
+  // middleware thread, whose data it may be waiting for.
+  const auto finish = [&](bool aborted) {
+    if (!on_callback) return end(s, aborted);
+    s.end_pending = true;
+    s.end_aborted = aborted;
+  };
   s.in_call = true;
   StepResult r;
   try {
@@ -80,12 +134,12 @@ StepStatus NodeRuntime::step(Slot& s) {
   } catch (const std::exception& e) {
     s.in_call = false;
     fail(s, e.what());
-    end(s, true);
+    finish(true);
     return StepStatus::done;
   }
   s.in_call = false;
   s.wake_at = r.status == StepStatus::idle ? r.wake_at : 0;
-  if (r.status == StepStatus::done) end(s, false);
+  if (r.status == StepStatus::done) finish(false);
   return r.status;
 }
 
@@ -138,12 +192,23 @@ RunReport NodeRuntime::run() {
       s.in_call = false;
     }
   };
+  // Held by whoever steps nodes: this thread, except while it sleeps with the gate open.
+  std::unique_lock step_lock(gate_->mutex);
+  gate_->runtime = this;
+  const bool inline_steps = options_.inline_steps && !slots_.empty() &&
+                            std::all_of(slots_.begin(), slots_.end(),
+                                        [](const Slot& s) { return s.node->steps_inline(); });
   lifecycle(Phase::configured, [](Slot& s) { s.node->configure(*s.ctx); });
   bool all_configured = std::all_of(slots_.begin(), slots_.end(),
                                     [](const Slot& s) { return s.phase == Phase::configured; });
   if (all_configured) lifecycle(Phase::active, [](Slot& s) { s.node->activate(*s.ctx); });
 
   while (true) {
+    for (auto& s : slots_)
+      if (s.end_pending && s.phase == Phase::active) {
+        s.end_pending = false;
+        end(s, s.end_aborted);
+      }
     service();
     const bool any_active = std::any_of(slots_.begin(), slots_.end(),
                                         [](const Slot& s) { return s.phase == Phase::active; });
@@ -174,7 +239,16 @@ RunReport NodeRuntime::run() {
     std::int64_t next = clock_->now() + options_.poll_ns;
     for (const auto& s : slots_)
       if (s.phase == Phase::active && s.wake_at > 0) next = std::min(next, s.wake_at);
+    if (inline_steps) {
+      gate_->sleeps_until = next;
+      gate_->open.store(true, std::memory_order_release);
+      step_lock.unlock();
+    }
     clock_->wait_until(next, *waker_, seen);
+    if (inline_steps) {
+      step_lock.lock();
+      gate_->open.store(false, std::memory_order_relaxed);
+    }
   }
   // Nodes that failed or were never activated still get their abort.
   for (auto& s : slots_) {

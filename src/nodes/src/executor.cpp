@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <set>
@@ -16,6 +17,21 @@
 #include "fbsched/wire/wire.hpp"
 
 namespace fbsched::nodes {
+namespace {
+// How long a lockstep await polls before it sleeps [ns]: above a loopback
+// round trip on either vendor (Cyclone about 30 us, Fast DDS about 100 us).
+// FBSCHED_LOCKSTEP_SPIN_US replaces it (0: always sleep), for benchmarks.
+std::int64_t lockstep_spin_ns() {
+  const char* v = std::getenv("FBSCHED_LOCKSTEP_SPIN_US");
+  if (v == nullptr || *v == '\0') return 200'000;
+  char* end = nullptr;
+  const long long us = std::strtoll(v, &end, 10);
+  if (*end != '\0' || us < 0 || us > 1'000'000)
+    throw node::NodeError(std::string("FBSCHED_LOCKSTEP_SPIN_US: expected 0..1000000 (us), got '") +
+                          v + "'");
+  return us * 1000;
+}
+}  // namespace
 
 struct ExecutorNode::Instance {
   std::uint32_t id = 0;
@@ -190,6 +206,10 @@ void ExecutorNode::start_lockstep(node::NodeContext& ctx) {
   tc.horizon = in.sc.duration;
   tc.run_id = in.sc.name.substr(0, msg::kMaxName);
   publish_time(tc, "run start", true);
+  // The plant and the scheduler answer within tens of microseconds (inside
+  // their listeners): poll for the answer that long before sleeping, which
+  // saves a thread wake-up per exchange (docs/transport.md).
+  ctx.set_spin_before_sleep(lockstep_spin_ns());
   start_wall_ = ctx.now();
   pacer_->start(start_wall_);
   ctx.status().set(msg::ComponentState::running, 0.0);

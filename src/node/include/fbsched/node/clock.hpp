@@ -23,6 +23,10 @@ class Waker {
   }
   /// Blocks until generation() != seen or `until_ns` on CLOCK_MONOTONIC.
   void wait(std::uint64_t seen, std::int64_t until_ns);
+  /// Polls, without sleeping, until generation() != seen (true) or `ns` of
+  /// CLOCK_MONOTONIC passed (false). Bounded busy waiting: for request/reply
+  /// answers expected within microseconds.
+  [[nodiscard]] bool spin(std::uint64_t seen, std::int64_t ns) const noexcept;
 
  private:
   std::mutex mutex_;

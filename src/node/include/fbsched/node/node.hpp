@@ -115,6 +115,10 @@ class NodeContext {
     return await_impl([](void* p) { return static_cast<bool>((*static_cast<P*>(p))()); },
                       const_cast<void*>(static_cast<const void*>(std::addressof(pred))), timeout_s);
   }
+  /// Before an await sleeps, it polls for its answer for up to `ns` of wall
+  /// time (default 0): a request/reply node whose peer answers in tens of
+  /// microseconds then skips the wake-up of a sleeping thread.
+  void set_spin_before_sleep(std::int64_t ns) noexcept { spin_ns_ = ns; }
   /// Until `answered()`: calls `send()` every `period_s`, for at most `timeout_s`.
   bool retry_until(const std::function<void()>& send, const std::function<bool()>& answered,
                    double period_s, double timeout_s);
@@ -164,6 +168,7 @@ class NodeContext {
   StatusReporter status_;
   std::stop_source stop_;
   std::string error_;
+  std::int64_t spin_ns_ = 0;
   // Set by this node's readers when data arrives (any thread): the runtime
   // steps nodes with data first, so a composed round trip steps one node.
   std::shared_ptr<std::atomic<bool>> pending_ = std::make_shared<std::atomic<bool>>(true);
@@ -184,6 +189,12 @@ class Node {
   /// A node that serves until told to stop (a scheduler, a plant kept
   /// running) completes, rather than stops, on a stop request.
   [[nodiscard]] virtual bool stop_is_normal() const noexcept { return false; }
+  /// step() never waits (no await, no blocking write): the runtime may then
+  /// run it on the middleware thread that delivered the data, while its own
+  /// thread sleeps, and the answer leaves without a thread hand-off
+  /// (docs/transport.md, "Answering inside the listener"). Lifecycle calls
+  /// always stay on the runtime's thread.
+  [[nodiscard]] virtual bool steps_inline() const noexcept { return false; }
   /// What a node that completed has to say about its result: degraded or
   /// diverged, and why.
   struct Problem {

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct RuntimeOptions {
   bool print_status = true;
   /// How long an idle runtime sleeps when no node names a wake time [ns].
   std::int64_t poll_ns = 20'000'000;
+  /// Let middleware threads step nodes that allow it (Node::steps_inline())
+  /// while this runtime sleeps; off: every step runs on the runtime's thread.
+  bool inline_steps = true;
 };
 
 struct NodeReport {
@@ -74,12 +78,30 @@ class NodeRuntime {
     Phase phase = Phase::added;
     bool in_call = false;
     bool deactivated = false;
+    /// A step on a middleware thread ended the node: the runtime's thread deactivates it.
+    bool end_pending = false;
+    bool end_aborted = false;
     NodeOutcome outcome = NodeOutcome::completed;
     std::int64_t wake_at = 0;
   };
+  /// Lets a middleware thread step the nodes while the runtime's thread
+  /// sleeps (every node steps_inline()). Whoever steps nodes holds `mutex`;
+  /// the runtime's thread releases it only while it sleeps with `open` set.
+  /// Shared with the readers' callbacks, which may outlive the runtime.
+  struct InlineGate {
+    std::mutex mutex;
+    std::atomic<bool> open{false};
+    NodeRuntime* runtime = nullptr;  ///< null once the runtime is gone
+    std::int64_t sleeps_until = 0;   ///< when the sleeping runtime wakes by itself
+  };
+  /// From a data callback: steps the nodes with data on the calling thread if
+  /// the gate is open and free. True if that handled everything, false if the
+  /// runtime's thread must wake (gate closed or busy, or work left for it).
+  static bool step_inline(InlineGate& gate);
+  bool step_inline_locked();
   /// One step of every active node not already in a call; true if any was busy.
   bool pump(const NodeContext* waiting);
-  StepStatus step(Slot& s);
+  StepStatus step(Slot& s, bool on_callback = false);
   void end(Slot& s, bool aborted);
   void fail(Slot& s, const std::string& what);
   void service();  // stop flag and heartbeats
@@ -91,6 +113,7 @@ class NodeRuntime {
   // Shared with the readers' callbacks, which middleware threads may call
   // after the runtime is gone (a node's endpoints can outlive it).
   std::shared_ptr<Waker> waker_ = std::make_shared<Waker>();
+  std::shared_ptr<InlineGate> gate_ = std::make_shared<InlineGate>();
   std::vector<Slot> slots_;
   std::atomic<bool> stop_flag_{false};
   bool stopping_ = false;

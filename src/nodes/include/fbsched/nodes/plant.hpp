@@ -50,6 +50,8 @@ class PlantNode final : public node::Node {
   node::StepResult step(node::NodeContext& ctx) override;
   void deactivate(node::NodeContext& ctx, bool aborted) override;
   [[nodiscard]] bool stop_is_normal() const noexcept override { return true; }
+  /// step() never waits: it answers on the middleware thread that delivered the request.
+  [[nodiscard]] bool steps_inline() const noexcept override { return true; }
 
  private:
   node::StepResult step_lockstep(node::NodeContext& ctx);

@@ -33,6 +33,8 @@ class SchedulerNode final : public node::Node {
   node::StepResult step(node::NodeContext& ctx) override;
   void deactivate(node::NodeContext& ctx, bool aborted) override;
   [[nodiscard]] bool stop_is_normal() const noexcept override { return true; }
+  /// step() never waits: it answers on the middleware thread that delivered the request.
+  [[nodiscard]] bool steps_inline() const noexcept override { return true; }
   [[nodiscard]] std::uint64_t decisions() const noexcept { return host_ ? host_->decisions() : 0; }
 
  private:
