@@ -6,6 +6,9 @@
 # decisions, and the scheduler's CPU use. The executors run in one process
 # with local plants, so what is measured is the scheduling loop.
 # usage: tools/bench-fleet.sh [BUILD_DIR] [SECONDS] [N...]
+#   FBSCHED_BENCH_DOMAIN: the DDS domain of every run, one after the other (default 90),
+#   as tools/bench-transport.sh
+#   BUSY_LOOPS: competing busy loops (default 0) running through every run
 set -euo pipefail
 build=${1:-build/release}
 secs=${2:-5}
@@ -19,10 +22,14 @@ tmp=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$tmp"; }
 trap cleanup EXIT
+for _ in $(seq "${BUSY_LOOPS:-0}"); do
+  bash -c 'while :; do :; done' &
+  pids+=("$!")
+done
 tck=$(getconf CLK_TCK)
-echo "date: $(date -u '+%Y-%m-%d %H:%M UTC'), cpu: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, ${secs} s per run"
+echo "date: $(date -u '+%Y-%m-%d %H:%M UTC'), cpu: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, ${secs} s per run, ${BUSY_LOOPS:-0} busy loops, load $(cut -d' ' -f1-3 /proc/loadavg)"
 printf "%-11s %6s %10s %9s %9s %9s %8s %14s\n" vendor N decisions/s p50_us p99_us max_us missed scheduler_cpu
-domain=90
+domain=${FBSCHED_BENCH_DOMAIN:-90}
 for vendor in fastdds cyclonedds; do
   for n in "${counts[@]}"; do
     "$bin/fbsched-scheduler" --scenario "$scenario" --dds-vendor "$vendor" --dds-domain $domain > "$tmp/s.log" 2>&1 &
@@ -42,6 +49,5 @@ for vendor in fastdds cyclonedds; do
     max=$(sed -n 's/.*max \([0-9]*\) us.*/\1/p' <<<"$line")
     rate=$(awk -v r="${reports:-0}" -v s="$secs" 'BEGIN{printf "%.0f", r/s}')
     printf "%-11s %6s %10s %9s %9s %9s %8s %14s\n" "$vendor" "$n" "$rate" "${p50:--}" "${p99:--}" "${max:--}" "${missed:--}" "$cpu"
-    domain=$((domain + 1))
   done
 done
