@@ -15,6 +15,7 @@ packages=(
   pybind11-dev python3-dev python3-jsonschema
   clang libclang-rt-14-dev
   dpkg-dev debootstrap
+  iceoryx fastdds-tools
 )
 if [ "$(id -u)" -ne 0 ]; then
   echo "install-deps.sh: must run as root (apt-get install)" >&2

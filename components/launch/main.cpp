@@ -1,7 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // fbsched-launch: starts a deployment's processes, shows their state, stops them all at the end.
+#include <fcntl.h>
+#include <pwd.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -29,6 +38,9 @@ void add_options(Cli& cli) {
       .option("--dds-vendor", "V",
               "DDS vendor for every process: fastdds | cyclonedds (before FBSCHED_DDS_VENDOR and "
               "vendor:)")
+      .option("--transport", "udp|shm",
+              "udp: loopback UDP (default); shm: the vendors' shared-memory transports, with "
+              "iox-roudi for Cyclone DDS (replaces transport:)")
       .option("--out", "DIR", "output directory, logs in DIR/logs (replaces out:)")
       .option("--security-dir", "DIR",
               "DDS Security on, with the identities that `fbsched security init DIR DEPLOYMENT` "
@@ -93,6 +105,11 @@ Options options(const Cli& cli) {
                            .append(")"));
     o.overrides.vendor = *v;
   }
+  if (const auto v = cli.get("--transport")) {
+    if (*v != "udp" && *v != "shm")
+      throw UsageError("--transport: expected udp or shm, got '" + *v + "'");
+    o.overrides.transport = *v;
+  }
   if (const auto v = cli.get("--out")) {
     if (v->empty()) throw UsageError("--out: must not be empty");
     o.overrides.out = *v;
@@ -130,6 +147,7 @@ void print_dry_run(const launch::Deployment& d,
   if (d.security)
     std::cout << ", DDS Security on (identities in " << d.security->dir.string() << ", from "
               << d.security->from << ")";
+  if (d.transport != "udp") std::cout << ", transport " << d.transport;
   std::cout << "\n";
   if (scenario) {
     std::cout << "# scenario " << scenario->name << " (" << d.scenario.string() << ") checked";
@@ -159,6 +177,69 @@ void print_dry_run(const launch::Deployment& d,
   }
 }
 
+// One shared-memory run at a time on this host: iceoryx allows one RouDi, and
+// the clean-up below removes what a RouDi leaves. Held until the process exits.
+void lock_shared_memory() {
+  const char* path = "/tmp/fbsched-roudi.lock";
+  const int fd = ::open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0)
+    throw std::runtime_error(std::string("cannot open ") + path + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return;
+  std::cerr << "fbsched-launch: waiting for another shared-memory run (" << path << ")\n";
+  if (::flock(fd, LOCK_EX) != 0)
+    throw std::runtime_error(std::string("cannot lock ") + path + ": " + std::strerror(errno));
+}
+
+// iceoryx allows one RouDi per host, and holds this lock while it runs.
+void check_no_roudi() {
+  const char* path = "/tmp/iox-unique-roudi.lock";
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  if (held)
+    throw std::runtime_error(std::string("transport shm: another iox-roudi runs on this host (") +
+                             path +
+                             " is locked); fbsched-launch starts and stops its own: stop that one");
+}
+
+// What iox-roudi leaves when it is killed (a clean stop removes it all itself).
+void remove_roudi_leftovers() {
+  std::vector<fs::path> leftovers{"/dev/shm/iceoryx_mgmt", "/tmp/roudi", "/tmp/roudi.lock",
+                                  "/tmp/iox-unique-roudi.lock"};
+  if (const passwd* pw = ::getpwuid(::geteuid()))
+    leftovers.emplace_back(fs::path("/dev/shm") / pw->pw_name);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/tmp", ec))
+    if (e.path().filename().string().rfind("iceoryx_rt_", 0) == 0) leftovers.push_back(e.path());
+  for (const auto& p : leftovers)
+    if (fs::remove(p, ec))
+      std::cerr << "fbsched-launch: removed " << p.string() << " (left by iox-roudi)\n";
+}
+
+// `fastdds shm clean`: removes the segments of Fast DDS processes that died.
+void clean_fastdds_shm() {
+  const char* argv[] = {"fastdds", "shm", "clean", nullptr};
+  pid_t pid = 0;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  const int rc = ::posix_spawnp(&pid, "fastdds", &fa, nullptr, const_cast<char**>(argv), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    std::cerr << "fbsched-launch: warning: cannot run 'fastdds shm clean' (Debian package "
+                 "fastdds-tools): "
+              << std::strerror(rc) << "\n";
+    return;
+  }
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
+    std::cerr << "fbsched-launch: warning: 'fastdds shm clean' " << launch::describe_wait_status(st)
+              << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -181,7 +262,14 @@ int main(int argc, char** argv) {
       return fbsched::component::kExitOk;
     }
     // Step 2: run it to the end.
+    if (d.roudi) {
+      lock_shared_memory();
+      check_no_roudi();
+      remove_roudi_leftovers();  // of a RouDi that was killed: no RouDi runs now
+    }
     const launch::Outcome outcome = launch::supervise(d, opt.supervisor);
+    if (d.roudi) remove_roudi_leftovers();
+    if (d.fastdds_shm) clean_fastdds_shm();
     const bool invalid_result = outcome.ending == launch::Ending::success;
     if (outcome.exit_code != 0 && !invalid_result) {
       std::cerr << "fbsched-launch: run failed: " << outcome.reason << "\n";

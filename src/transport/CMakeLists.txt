@@ -28,11 +28,13 @@ target_compile_features(fbsched_msg INTERFACE cxx_std_20)
 set(_embed_sources
   "${PROJECT_SOURCE_DIR}/deploy/qos/fbsched-qos.yaml"
   "${PROJECT_SOURCE_DIR}/deploy/dds/fastdds-loopback.xml"
-  "${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-loopback.xml")
+  "${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-loopback.xml"
+  "${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-shm.xml")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_embed_sources})
 file(READ "${PROJECT_SOURCE_DIR}/deploy/qos/fbsched-qos.yaml" FBSCHED_QOS_YAML)
 file(READ "${PROJECT_SOURCE_DIR}/deploy/dds/fastdds-loopback.xml" FBSCHED_FASTDDS_XML)
 file(READ "${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-loopback.xml" FBSCHED_CYCLONEDDS_XML)
+file(READ "${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-shm.xml" FBSCHED_CYCLONEDDS_SHM_XML)
 configure_file(src/embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp @ONLY)
 
 # Vendor-free pieces the backends build on.
@@ -42,6 +44,7 @@ add_library(fbsched_transport_core STATIC
   src/log.cpp
   src/qos.cpp
   src/security.cpp
+  src/shared_memory.cpp
   src/validate.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp)
 target_include_directories(fbsched_transport_core

@@ -64,6 +64,18 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
   endforeach()
 endforeach()
 
+# The same over the vendors' shared-memory transports (fbsched-launch --transport shm,
+# iox-roudi for Cyclone; one such run at a time per host): domains 220-222.
+set(_domain 220)
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  set(name dist.lockstep.${deployment}.ffs.shm)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_equality.sh
+    ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ffs 0.1 ${_domain} shm)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS "distributed;shm"
+    TIMEOUT 180 RESOURCE_LOCK fbsched_roudi)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
+
 # ... and distributed, on each vendor and mixed (domains 70-72).
 set(_domain 70)
 foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)

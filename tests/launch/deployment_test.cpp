@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 namespace fbsched::launch {
 namespace {
 
@@ -123,6 +125,60 @@ TEST(Deployment, ErrorsNameFileLineAndKey) {
     EXPECT_STREQ(e.what(), "d.yaml:4:12: processes[0].until: 'later' is not one of: exit, stop");
     EXPECT_EQ(e.line(), 4);
     EXPECT_EQ(e.key(), "processes[0].until");
+  }
+}
+
+TEST(Deployment, SharedMemoryWithCycloneRunsRoudiFirstAndGivesEveryComponentTheTransport) {
+  if (std::system("command -v iox-roudi > /dev/null") != 0) GTEST_SKIP() << "no iox-roudi";
+  const Deployment d = parse(R"(
+vendor: cyclonedds
+transport: shm
+processes:
+  - {name: a, component: test-child}
+  - {name: b, component: test-child, vendor: fastdds}
+  - {name: c, component: test-child, env: {FBSCHED_DDS_TRANSPORT: udp}}
+  - {name: d, command: [true]}
+)");
+  EXPECT_EQ(d.transport, "shm");
+  EXPECT_TRUE(d.roudi);
+  EXPECT_TRUE(d.fastdds_shm);
+  ASSERT_EQ(d.processes.size(), 5u);
+  const ProcessSpec& r = d.processes[0];
+  EXPECT_EQ(r.name, kRoudiName);
+  EXPECT_EQ(r.executable, "iox-roudi");
+  EXPECT_EQ(r.until, Until::stop);
+  EXPECT_TRUE(r.stop_last);
+  EXPECT_EQ(r.ready_line, "RouDi is ready for clients");
+  EXPECT_FALSE(r.fbsched_args);
+  EXPECT_EQ(d.processes[1].env.at("FBSCHED_DDS_TRANSPORT"), "shm");
+  EXPECT_EQ(d.processes[2].env.at("FBSCHED_DDS_TRANSPORT"), "shm");
+  EXPECT_EQ(d.processes[3].env.at("FBSCHED_DDS_TRANSPORT"), "udp") << "its own env: wins";
+  EXPECT_EQ(d.processes[4].env.count("FBSCHED_DDS_TRANSPORT"), 0u) << "a command is its own";
+}
+
+TEST(Deployment, SharedMemoryWithFastDdsOnlyNeedsNoRoudiAndUdpIsTheDefault) {
+  Overrides o;
+  o.transport = "shm";
+  const Deployment d =
+      parse("vendor: fastdds\nprocesses:\n  - {name: a, component: test-child}\n", o);
+  EXPECT_EQ(d.transport, "shm");
+  EXPECT_FALSE(d.roudi);
+  EXPECT_TRUE(d.fastdds_shm);
+  ASSERT_EQ(d.processes.size(), 1u);
+  EXPECT_EQ(d.processes[0].env.at("FBSCHED_DDS_TRANSPORT"), "shm");
+
+  const Deployment u = parse("processes:\n  - {name: a, component: test-child}\n");
+  EXPECT_EQ(u.transport, "udp");
+  EXPECT_FALSE(u.roudi);
+  EXPECT_EQ(u.processes[0].env.count("FBSCHED_DDS_TRANSPORT"), 0u);
+}
+
+TEST(Deployment, AnUnknownTransportIsAnErrorNamingTheKey) {
+  try {
+    (void)parse("transport: tcp\nprocesses:\n  - {name: a, component: test-child}\n");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "d.yaml:1:12: transport: 'tcp' is not one of: udp, shm");
   }
 }
 

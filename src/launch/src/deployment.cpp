@@ -102,7 +102,7 @@ class Parser {
     file_ = top.file();
     if (top.is_null()) top.fail("empty deployment (expected a mapping with 'processes')");
     top.expect_map({"name", "vars", "vendor", "domain", "scenario", "run", "out", "summary",
-                    "timeout", "processes", "security"});
+                    "timeout", "transport", "processes", "security"});
     d_.source = file_;
     const Node run = top["run"];
     if (run) run.expect_map({"scenario", "policy", "policy_plugin", "noise", "seed", "duration"});
@@ -208,6 +208,7 @@ class Parser {
     if (d_.security)
       for (auto& p : d_.processes)  // a process's own env: value wins (empty: no security)
         p.env.try_emplace(kSecurityEnv, (d_.security->dir / "identities" / p.name).string());
+    transport(top["transport"], procs);
     return std::move(d_);
   }
 
@@ -277,6 +278,54 @@ class Parser {
     } else if (a) {
       d_.security = SecuritySpec{absolute_normal(dir), "deployment", a.line()};
     }
+  }
+
+  // `transport: shm` (or --transport shm): shared memory for every process, and
+  // iox-roudi first when a Cyclone DDS process needs it (docs/transport.md).
+  void transport(const Node& a, const Node& procs) {
+    if (over_.transport) {
+      if (*over_.transport != "udp" && *over_.transport != "shm")
+        throw ConfigError(
+            file_, 0, 0, "transport",
+            "--transport: expected udp or shm, got " + config::quote(*over_.transport));
+      d_.transport = *over_.transport;
+    } else if (a) {
+      d_.transport = a.choice<std::string>({{"udp", "udp"}, {"shm", "shm"}});
+    }
+    if (d_.transport != "shm") return;
+    bool cyclone = false;
+    for (auto& p : d_.processes) {
+      if (!p.fbsched_args) continue;  // a command: the user's own business
+      p.env.emplace("FBSCHED_DDS_TRANSPORT", "shm");
+      if (p.env["FBSCHED_DDS_TRANSPORT"] != "shm") continue;
+      cyclone = cyclone || p.vendor == "cyclonedds";
+      d_.fastdds_shm = d_.fastdds_shm || p.vendor == "fastdds";
+    }
+    if (!cyclone) return;
+    const Node& at = a ? a : procs;
+    for (const auto& p : d_.processes)
+      if (p.name == kRoudiName)
+        at.fail(std::string("shared memory with Cyclone DDS runs iox-roudi as process '") +
+                kRoudiName + "': rename the process of that name");
+    ProcessSpec r;
+    r.name = kRoudiName;
+    r.executable = resolve_roudi(at);
+    r.args = {"--log-level", "warning"};
+    r.fbsched_args = r.run_args = false;
+    r.until = Until::stop;
+    r.ready_line = "RouDi is ready for clients";
+    r.stop_last = true;
+    r.line = at.line();
+    d_.roudi = true;
+    d_.processes.insert(d_.processes.begin(), std::move(r));
+  }
+
+  static std::string resolve_roudi(const Node& at) {
+    const char* path = std::getenv("PATH");
+    std::istringstream dirs(path ? path : "/usr/bin:/bin");
+    for (std::string dir; std::getline(dirs, dir, ':');)
+      if (!dir.empty() && is_executable_file(fs::path(dir) / "iox-roudi")) return "iox-roudi";
+    at.fail("shared memory with Cyclone DDS needs iox-roudi on PATH (Debian package iceoryx)");
   }
 
   ProcessSpec process(const Node& p) {

@@ -129,6 +129,7 @@ struct Child {
   Fd log;
   pid_t pid = 0;
   bool started = false, reaped = false, group_alive = false, term_sent = false, killed = false;
+  bool ready = false;  // printed its ready_line (if it has one)
   int status = 0;
   Stream out, err;
   std::string state = "pending";
@@ -322,6 +323,7 @@ class Supervisor {
       }
       if (stopping_) {
         refresh_groups();
+        stop_the_last();
         if (finished()) break;
         if (!killed_ && now >= kill_at_) kill_all();
         if (killed_ && now >= kill_at_ + kReapLimit) {
@@ -351,6 +353,8 @@ class Supervisor {
     for (Child& c : children_) {
       if (stopping_) return;
       if (!c.started && now >= t0_ + from_seconds(c.spec->start_delay)) start(c);
+      // The processes after one that must become ready wait for it.
+      if (!c.spec->ready_line.empty() && !c.ready) return;
     }
   }
 
@@ -486,6 +490,20 @@ class Supervisor {
     signal_groups(SIGTERM);
   }
 
+  // A stop_last process (iox-roudi) gets its SIGTERM, and its own grace, once the others are gone.
+  void stop_the_last() {
+    for (const Child& c : children_)
+      if (!c.spec->stop_last && c.started && !(c.reaped && !c.group_alive)) return;
+    for (Child& c : children_)
+      if (c.spec->stop_last && c.group_alive && !c.term_sent) {
+        if (!c.reaped) c.term_sent = true;
+        if (::kill(-c.pid, SIGTERM) != 0 && errno == ESRCH) c.group_alive = false;
+        // iox-roudi takes seconds to release its shared memory on a loaded host.
+        if (!killed_)
+          kill_at_ = std::max(kill_at_, Clock::now() + from_seconds(std::max(opt_.grace, 10.0)));
+      }
+  }
+
   void kill_all() {
     killed_ = true;
     for (Child& c : children_) {
@@ -500,7 +518,7 @@ class Supervisor {
 
   void signal_groups(int sig) {
     for (Child& c : children_) {
-      if (!c.group_alive) continue;
+      if (!c.group_alive || (sig == SIGTERM && c.spec->stop_last)) continue;
       if (sig == SIGTERM && !c.reaped) c.term_sent = true;
       if (::kill(-c.pid, sig) != 0 && errno == ESRCH) c.group_alive = false;
     }
@@ -537,8 +555,10 @@ class Supervisor {
       wake = std::min(wake, now + std::chrono::milliseconds(50));
       if (!killed_) wake = std::min(wake, kill_at_);
     } else {
-      for (const Child& c : children_)
+      for (const Child& c : children_) {
         if (!c.started) wake = std::min(wake, t0_ + from_seconds(c.spec->start_delay));
+        if (!c.spec->ready_line.empty() && !c.ready) break;  // the rest wait for its line
+      }
       if (d_.timeout) wake = std::min(wake, t0_ + from_seconds(*d_.timeout));
     }
     const auto ms = std::chrono::ceil<std::chrono::milliseconds>(wake - now).count();
@@ -690,6 +710,12 @@ class Supervisor {
   void line(Child& c, std::string l, bool is_err) {
     if (!l.empty() && l.back() == '\r') l.pop_back();
     write_log(c, l);
+    if (!c.ready && !c.spec->ready_line.empty() &&
+        l.find(c.spec->ready_line) != std::string::npos) {
+      c.ready = true;
+      c.state = "ready";
+      console_.event(wall(Clock::now()), c);
+    }
     c.tail.push_back(l);
     if (c.tail.size() > kTailLines) c.tail.pop_front();
     if (is_err) return;  // The protocol is on stdout only.

@@ -113,18 +113,32 @@ class Domains {
     auto& entry = domains_[id];
     if (entry.second++ > 0) return;
     const char* uri = std::getenv("CYCLONEDDS_URI");
+    bool shm = false;
+    try {
+      shm = detail::shared_memory_requested();
+    } catch (...) {
+      domains_.erase(id);
+      throw;
+    }
     if (uri != nullptr && *uri != '\0') {
       entry.first = 0;  // Cyclone applies CYCLONEDDS_URI when the participant is created
-      detail::log("Cyclone DDS: domain " + std::to_string(id) +
-                  " configured by CYCLONEDDS_URI=" + uri);
+      detail::log("Cyclone DDS: domain " + std::to_string(id) + " configured by CYCLONEDDS_URI=" +
+                  uri + (shm ? " (FBSCHED_DDS_TRANSPORT=shm ignored: the file decides)" : ""));
       return;
     }
-    const std::string config(detail::cyclonedds_loopback_xml);
+    // Shared memory needs iox-roudi running (fbsched-launch starts it for `transport: shm`).
+    const std::string config(shm ? detail::cyclonedds_shm_xml : detail::cyclonedds_loopback_xml);
+    if (shm)
+      detail::log("Cyclone DDS: domain " + std::to_string(id) +
+                  " with shared memory (iceoryx) for keep-last fixed-size topics "
+                  "(FBSCHED_DDS_TRANSPORT=shm)");
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(id), config.c_str());
     if (d < 0) {
       domains_.erase(id);
       throw TransportError("Cyclone DDS could not create domain " + std::to_string(id) +
-                           " with fbsched's loopback configuration: " + rc_text(d));
+                           " with fbsched's loopback configuration" +
+                           (shm ? " and shared memory (is iox-roudi running?)" : "") + ": " +
+                           rc_text(d));
     }
     entry.first = d;
   }

@@ -333,8 +333,14 @@ class FastParticipant final : public detail::ParticipantImpl {
   explicit FastParticipant(const detail::ParticipantSpec& spec) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos qos;
+    const bool shm = detail::shared_memory_requested();
     if (const auto user = user_participant_qos(factory)) {
       qos = *user;
+      static std::once_flag warned;
+      if (shm)
+        std::call_once(warned, [] {
+          detail::log("Fast DDS: FBSCHED_DDS_TRANSPORT=shm ignored: the profiles file decides");
+        });
     } else {
       static std::once_flag once;
       static RC loaded = RC::RETCODE_ERROR;
@@ -342,11 +348,19 @@ class FastParticipant final : public detail::ParticipantImpl {
         loaded = factory->load_XML_profiles_string(detail::fastdds_loopback_xml.data(),
                                                    detail::fastdds_loopback_xml.size());
       });
+      const std::string profile(shm ? detail::fastdds_shm_profile
+                                    : detail::fastdds_loopback_profile);
       if (loaded != RC::RETCODE_OK ||
-          factory->get_participant_qos_from_profile(std::string(detail::fastdds_loopback_profile),
-                                                    qos) != RC::RETCODE_OK) {
-        throw TransportError("Fast DDS rejected fbsched's built-in loopback profile");
+          factory->get_participant_qos_from_profile(profile, qos) != RC::RETCODE_OK) {
+        throw TransportError("Fast DDS rejected fbsched's built-in profile " + profile);
       }
+      static std::once_flag said;
+      if (shm)
+        std::call_once(said, [] {
+          detail::log(
+              "Fast DDS: shared-memory transport on, discovery on loopback UDP "
+              "(FBSCHED_DDS_TRANSPORT=shm)");
+        });
     }
     qos.name(spec.name);
     if (const auto sec = detail::security_files()) {

@@ -63,6 +63,11 @@ struct ProcessSpec {
   bool fbsched_args = true;
   /// Append the run arguments (run_arguments()); default: fbsched_args.
   bool run_args = true;
+  /// Non-empty: the processes listed after this one start only once it has
+  /// printed a line containing this text (stdout or stderr).
+  std::string ready_line;
+  /// Stopped only once every other process has exited (a service the others use).
+  bool stop_last = false;
   /// Line of the entry in the deployment file, for messages.
   int line = 0;
 };
@@ -113,11 +118,22 @@ struct Deployment {
   std::filesystem::path summary;
   /// Wall-clock limit of the whole run [s]; nullopt for none.
   std::optional<double> timeout;
+  /// `transport:` "udp" (loopback, the default) or "shm": every process gets
+  /// FBSCHED_DDS_TRANSPORT=shm (unless its env: sets it), and with any Cyclone
+  /// DDS process the launcher runs iox-roudi first (process kRoudiName).
+  std::string transport = "udp";
+  /// A process kRoudiName runs iox-roudi: the launcher removes what it leaves behind.
+  bool roudi = false;
+  /// Some process uses Fast DDS with shared memory: the launcher runs `fastdds shm clean` after.
+  bool fastdds_shm = false;
   std::vector<ProcessSpec> processes;
   /// DDS Security; nullopt when off. When on, every process without an
   /// FBSCHED_DDS_SECURITY of its own in env: gets its identity directory there.
   std::optional<SecuritySpec> security;
 };
+
+/// The name of the iox-roudi process of a `transport: shm` deployment.
+inline constexpr const char* kRoudiName = "roudi";
 
 /// Command-line settings that win over the file.
 struct Overrides {
@@ -127,6 +143,8 @@ struct Overrides {
   /// Relative to the current directory.
   std::optional<std::filesystem::path> out;
   std::optional<double> timeout;
+  /// --transport udp|shm: replaces `transport:`.
+  std::optional<std::string> transport;
   /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`,
   /// or, with a `run:` block, a run parameter (policy, policy_plugin, noise, seed, duration).
   std::map<std::string, std::string> vars;
