@@ -86,7 +86,17 @@ bool NodeContext::await_impl(bool (*pred_fn)(void*), void* pred_ctx, double time
     if (now >= deadline) return false;
     if (!busy) {
       runtime_.service();
-      if (spin_ns_ > 0 && runtime_.waker().spin(seen, std::min(spin_ns_, deadline - now))) continue;
+      if (spin_ns_ > 0) {
+        // Below 1 us the poll is off; every 64th wait tries the full length again.
+        if ((++spin_waits_ & 63) == 0) spin_now_ = spin_ns_;
+        if (spin_now_ >= 1000) {
+          if (runtime_.waker().spin(seen, std::min(spin_now_, deadline - now))) {
+            spin_now_ = spin_ns_;
+            continue;
+          }
+          spin_now_ /= 2;
+        }
+      }
       clock.wait_until(std::min(deadline, now + runtime_.options().poll_ns), runtime_.waker(),
                        seen);
     }

@@ -117,8 +117,10 @@ class NodeContext {
   }
   /// Before an await sleeps, it polls for its answer for up to `ns` of wall
   /// time (default 0): a request/reply node whose peer answers in tens of
-  /// microseconds then skips the wake-up of a sleeping thread.
-  void set_spin_before_sleep(std::int64_t ns) noexcept { spin_ns_ = ns; }
+  /// microseconds then skips the wake-up of a sleeping thread. Adaptive: a
+  /// poll that saw no answer halves the next one (a loaded host answers late,
+  /// and polling then only takes the CPU the peer needs); one that did restores it.
+  void set_spin_before_sleep(std::int64_t ns) noexcept { spin_ns_ = spin_now_ = ns; }
   /// Until `answered()`: calls `send()` every `period_s`, for at most `timeout_s`.
   bool retry_until(const std::function<void()>& send, const std::function<bool()>& answered,
                    double period_s, double timeout_s);
@@ -168,7 +170,8 @@ class NodeContext {
   StatusReporter status_;
   std::stop_source stop_;
   std::string error_;
-  std::int64_t spin_ns_ = 0;
+  std::int64_t spin_ns_ = 0, spin_now_ = 0;
+  std::uint32_t spin_waits_ = 0;
   // Set by this node's readers when data arrives (any thread): the runtime
   // steps nodes with data first, so a composed round trip steps one node.
   std::shared_ptr<std::atomic<bool>> pending_ = std::make_shared<std::atomic<bool>>(true);
