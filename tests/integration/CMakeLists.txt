@@ -108,6 +108,11 @@ foreach(case "paper-fastdds-secure;fastdds;fastdds;fastdds"
   math(EXPR _domain "${_domain} + 1")
 endforeach()
 
+add_test(NAME security.handshake_order COMMAND ${FBSCHED_DEBIAN_PYTHON}
+  ${CMAKE_CURRENT_SOURCE_DIR}/security_handshake.py ${_bin} ${PROJECT_SOURCE_DIR} 203)
+set_tests_properties(security.handshake_order PROPERTIES ENVIRONMENT "${_env}"
+  LABELS "distributed;security" TIMEOUT 90)
+
 set(_domain 47)
 foreach(vendor fastdds cyclonedds)
   add_test(NAME dist.scheduler_loss.${vendor} COMMAND ${FBSCHED_DEBIAN_PYTHON}
