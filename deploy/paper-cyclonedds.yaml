@@ -15,14 +15,37 @@ run:
 out: results/paper-cyclonedds-${policy}
 summary: ${out}/summary.json
 timeout: 120
+# Where each process runs on real machines (docs/multi-host.md): on each host run
+# `fbsched-launch THIS_FILE --host NAME`; without --host everything runs here, on loopback.
+# The addresses are variables: --set robot_address=192.168.1.10 etc.
+vars:
+  robot_address: 10.231.0.1
+  edge_address: 10.231.0.2
+  ops_address: 10.231.0.3
+  # The executor's wait for each command, and whether it keeps waiting while the
+  # scheduler is known to be gone (wait: a network partition is ridden out exactly).
+  scheduler_timeout: "1"
+  on_scheduler_loss: fallback
+  # Lockstep pace: 0 as fast as the peers answer; 1 paces virtual time at real time.
+  executor_speed: "0"
+hosts:
+  robot: {address: "${robot_address}"}   # plant and executor
+  edge: {address: "${edge_address}"}     # the feedback scheduler
+  ops: {address: "${ops_address}"}       # the logger
 processes:
   - name: logger
+    host: ops
     component: logger
     args: [--out, "${out}"]
   - name: plant
+    host: robot
     component: plant
   - name: scheduler
+    host: edge
     component: scheduler
     until: stop
   - name: executor
+    host: robot
     component: executor
+    args: [--scheduler-timeout, "${scheduler_timeout}", --on-scheduler-loss, "${on_scheduler_loss}",
+           --speed, "${executor_speed}"]

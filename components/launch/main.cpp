@@ -20,6 +20,7 @@
 
 #include "fbsched/component/cli.hpp"
 #include "fbsched/launch/deployment.hpp"
+#include "fbsched/launch/network.hpp"
 #include "fbsched/launch/supervisor.hpp"
 #include "fbsched/report/table.hpp"
 
@@ -50,6 +51,9 @@ void add_options(Cli& cli) {
       .repeatable("--set", "NAME=VALUE",
                   "replace a variable declared under vars:, or a run parameter: policy, "
                   "policy_plugin, noise, seed, duration (repeatable)")
+      .option("--host", "NAME",
+              "run only the processes placed on host NAME (hosts:, docs/multi-host.md), with "
+              "network configuration generated for it")
       .flag("--quiet", "print only errors and the final results table (no live status)")
       .flag("--accept-degraded",
             "exit 0 when the run completed with a degraded result (exit 3 otherwise); a "
@@ -123,6 +127,10 @@ Options options(const Cli& cli) {
     if (eq == std::string::npos || eq == 0)
       throw UsageError("--set: expected NAME=VALUE, got '" + v + "'");
     o.overrides.vars[v.substr(0, eq)] = v.substr(eq + 1);
+  }
+  if (const auto v = cli.get("--host")) {
+    if (v->empty()) throw UsageError("--host: must not be empty");
+    o.overrides.host = *v;
   }
   if (const auto v = cli.get("--grace")) o.supervisor.grace = parse_seconds("--grace", *v, true);
   if (const auto v = cli.get("--timeout"))
@@ -253,11 +261,19 @@ int main(int argc, char** argv) {
     const Options opt = options(cli);
     // Step 1: read and check everything before anything starts: the deployment,
     // then its scenario with the run parameters, as every component will read it.
-    const launch::Deployment d =
-        launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
+    launch::Deployment d = launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
     launch::check_security(d);
+    // Multi-host (--host): this host's network configuration and the run-wide watch.
+    const auto network = launch::host_network(d, 0);
+    launch::add_watch_process(d, bin_dir(argv[0]));
     const std::optional<fbsched::config::Scenario> scenario = launch::load_run_scenario(d);
+    if (network && !opt.dry_run) launch::write_host_network(*network);
     if (opt.dry_run) {
+      if (network)
+        std::cout << "# host " << network->host.name << " (" << network->host.address
+                  << "): network configuration " << network->cyclonedds_file.string() << ", "
+                  << network->fastdds_file.string() << " (participant cap " << network->cap
+                  << "; not written by --dry-run)\n";
       print_dry_run(d, scenario);
       return fbsched::component::kExitOk;
     }

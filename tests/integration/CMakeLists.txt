@@ -153,3 +153,23 @@ endforeach()
 add_test(NAME dist.fleet100 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet100.sh ${_bin} ${PROJECT_SOURCE_DIR} 57)
 set_tests_properties(dist.fleet100 PROPERTIES
   ENVIRONMENT "${_env}" LABELS "distributed;realtime" TIMEOUT 120 RUN_SERIAL TRUE)
+
+# ---- Multi-host (issue 12): three network namespaces as hosts (tests/support/netns.sh) ----
+# robot (plant, executor), edge (scheduler), ops (logger), one `fbsched-launch --host` each;
+# the namespaces isolate the DDS traffic, so the domain is only nominal. Skipped without root.
+list(APPEND _dist_deps fbsched-watch fbsched-netshim)
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  foreach(impairment clean lossy partition)
+    # Known failure, docs/multi-host.md: mixed vendors lose the executor's last job-event
+    # batch (Fast DDS writer, Cyclone DDS reader) when paced at real time across hosts.
+    if(deployment STREQUAL "paper-mixed" AND impairment STREQUAL "partition")
+      continue()
+    endif()
+    set(name netns.lockstep.${deployment}.${impairment})
+    add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_lockstep.sh
+      ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ffs 0.1 90 ${impairment}
+      $<TARGET_FILE:fbsched-netshim>)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}"
+      LABELS "distributed;netns" TIMEOUT 200 SKIP_RETURN_CODE 77)
+  endforeach()
+endforeach()

@@ -4,7 +4,8 @@
 add_executable(fbsched-test-child test_child.cpp)
 target_link_libraries(fbsched-test-child PRIVATE fbsched::warnings)
 
-add_executable(launch_tests deployment_test.cpp status_test.cpp launcher_test.cpp run_test.cpp)
+add_executable(launch_tests deployment_test.cpp status_test.cpp launcher_test.cpp run_test.cpp
+  hosts_test.cpp)
 target_link_libraries(launch_tests PRIVATE fbsched::launch GTest::gtest_main fbsched::warnings)
 add_dependencies(launch_tests fbsched-launch fbsched-test-child)
 target_compile_definitions(launch_tests PRIVATE

@@ -99,6 +99,11 @@ void add_executor_options(Cli& cli) {
               "realtime: QoS profile of the plant's state samples (default sample_realtime)")
       .option("--out", "DIR", "realtime: output directory (per-executor traces, fleet.csv)")
       .option("--scheduler-timeout", "S", "wall wait for each period command (default 1)")
+      .option("--on-scheduler-loss", "fallback|wait",
+              "lockstep: when the scheduler is known to be gone, fall back at once (default) or "
+              "keep waiting --scheduler-timeout for each command (rides out a partition)")
+      .option("--fallback-after", "N",
+              "realtime: invocations in a row without a command before the fallback (default 5)")
       .option("--plant-timeout", "S", "lockstep: wall wait for each plant answer (default 5)")
       .option("--peer-timeout", "S",
               "wait for the peers at start (default 15; realtime: 0 starts without a scheduler)")
@@ -155,6 +160,13 @@ nodes::ExecutorOptions executor_options(const Cli& a) {
   o.out = a.get("--out").value_or("");
   o.scheduler_timeout = a.number("--scheduler-timeout", 0.0, 3600).value_or(o.scheduler_timeout);
   o.plant_timeout = a.number("--plant-timeout", 0.001, 3600).value_or(o.plant_timeout);
+  const std::string on_loss = a.get("--on-scheduler-loss").value_or("fallback");
+  if (on_loss != "fallback" && on_loss != "wait")
+    throw UsageError("--on-scheduler-loss must be 'fallback' or 'wait', got '" + on_loss + "'");
+  o.wait_through_loss = on_loss == "wait";
+  o.fallback_after =
+      static_cast<std::uint32_t>(a.uint("--fallback-after", 1000).value_or(o.fallback_after));
+  if (o.fallback_after == 0) throw UsageError("--fallback-after must be at least 1");
   o.require_logger = !a.has("--no-logger");
   return o;
 }

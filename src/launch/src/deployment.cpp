@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/launch/deployment.hpp"
 
+#include <arpa/inet.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -102,7 +103,7 @@ class Parser {
     file_ = top.file();
     if (top.is_null()) top.fail("empty deployment (expected a mapping with 'processes')");
     top.expect_map({"name", "vars", "vendor", "domain", "scenario", "run", "out", "summary",
-                    "timeout", "transport", "processes", "security"});
+                    "timeout", "transport", "processes", "security", "hosts"});
     d_.source = file_;
     const Node run = top["run"];
     if (run) run.expect_map({"scenario", "policy", "policy_plugin", "noise", "seed", "duration"});
@@ -195,6 +196,7 @@ class Parser {
 
     security(top["security"]);
 
+    if (const Node a = top["hosts"]) hosts(a);
     const Node procs = top["processes"].require("missing key (a list of processes to start)");
     if (!procs.is_sequence()) procs.fail("expected a list of processes");
     if (procs.size() == 0) procs.fail("must list at least one process");
@@ -209,6 +211,7 @@ class Parser {
       for (auto& p : d_.processes)  // a process's own env: value wins (empty: no security)
         p.env.try_emplace(kSecurityEnv, (d_.security->dir / "identities" / p.name).string());
     transport(top["transport"], procs);
+    if (over_.host) select_host(top);
     return std::move(d_);
   }
 
@@ -330,7 +333,7 @@ class Parser {
 
   ProcessSpec process(const Node& p) {
     p.expect_map({"name", "component", "command", "args", "vendor", "env", "until", "start_delay",
-                  "fbsched_args", "run_args"});
+                  "fbsched_args", "run_args", "host"});
     ProcessSpec s;
     s.line = p.line();
 
@@ -398,7 +401,66 @@ class Parser {
     if (const Node a = p["fbsched_args"]) s.fbsched_args = a.boolean();
     s.run_args = s.fbsched_args;
     if (const Node a = p["run_args"]) s.run_args = a.boolean();
+    process_host(p, s);
     return s;
+  }
+
+  // ---- hosts: (docs/multi-host.md) ----
+
+  // hosts: {NAME: {address: A}, ...}
+  void hosts(const Node& a) {
+    if (!a.is_map() || a.size() == 0) a.fail("expected a mapping of host NAME: {address: IPv4}");
+    std::set<std::string> addresses;
+    for (const auto& [name, key, value] : a.entries()) {
+      if (!is_word(name)) key.fail(config::quote(name) + " is not a valid host name");
+      value.expect_map({"address"});
+      const Node addr = value["address"].require("missing key (the host's IPv4 address)");
+      HostSpec h{name, subst(addr, addr.text()), key.line()};
+      if (!is_ipv4(h.address))
+        addr.fail(config::quote(h.address) + " is not an IPv4 address (a.b.c.d)");
+      if (!addresses.insert(h.address).second)
+        addr.fail("address " + h.address + " is given to two hosts");
+      d_.hosts.push_back(std::move(h));
+    }
+  }
+
+  void process_host(const Node& p, ProcessSpec& s) const {
+    const Node a = p["host"];
+    if (!a) {
+      if (!d_.hosts.empty())
+        p.fail("missing key 'host' (the deployment declares hosts:, so each process names one)");
+      return;
+    }
+    s.host = a.text();
+    if (d_.hosts.empty())
+      a.fail("host " + config::quote(s.host) + ": the deployment has no hosts:");
+    std::vector<std::string> names;
+    for (const auto& h : d_.hosts) names.push_back(h.name);
+    if (std::find(names.begin(), names.end(), s.host) == names.end())
+      a.fail("unknown host " + config::quote(s.host) + " (hosts: " + join_list(names) + ")");
+  }
+
+  // --host NAME: keep that host's processes, remember the others.
+  void select_host(const Node& top) {
+    const std::string& want = *over_.host;
+    if (d_.hosts.empty())
+      top.fail("--host " + want + ": the deployment declares no hosts: (docs/multi-host.md)");
+    std::vector<std::string> names;
+    for (const auto& h : d_.hosts) names.push_back(h.name);
+    if (std::find(names.begin(), names.end(), want) == names.end())
+      throw ConfigError(file_, 0, 0, "hosts",
+                        "--host " + want + ": unknown host (hosts: " + join_list(names) + ")");
+    d_.this_host = want;
+    std::vector<ProcessSpec> here;
+    for (auto& p : d_.processes) (p.host == want ? here : d_.elsewhere).push_back(std::move(p));
+    if (here.empty())
+      throw ConfigError(file_, 0, 0, "hosts", "--host " + want + ": no process is placed on it");
+    d_.processes = std::move(here);
+  }
+
+  static bool is_ipv4(const std::string& s) {
+    in_addr a{};
+    return ::inet_pton(AF_INET, s.c_str(), &a) == 1;
   }
 
   std::string resolve_command(const Node& a, const std::string& word) const {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/node/status.hpp"
 
+#include <chrono>
 #include <cstdio>
 
 namespace fbsched::node {
@@ -33,6 +34,10 @@ StatusReporter::StatusReporter(transport::Participant& p, std::string id, msg::C
       print_(print),
       status_(p.create_writer<msg::ComponentStatus>(transport::topics::component_status)),
       heartbeat_(p.create_writer<msg::Heartbeat>(transport::topics::heartbeat)) {}
+
+StatusReporter::~StatusReporter() {
+  (void)status_.wait_for_acknowledgments(std::chrono::seconds(1));
+}
 
 void StatusReporter::set(msg::ComponentState state, double virtual_time, const std::string& text) {
   state_ = state;

@@ -107,6 +107,7 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
       if (in->fs) {
         in->lock_sched =
             std::make_unique<LockstepSchedulerPort>(ctx, in->id, opt_.scheduler_timeout, in->truth);
+        in->lock_sched->wait_through_loss(opt_.wait_through_loss);
         scheduler = in->lock_sched.get();
       }
     } else {

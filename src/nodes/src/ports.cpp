@@ -175,7 +175,7 @@ sim::Answer LockstepSchedulerPort::decide(const sim::Report& r, sim::CommandAcce
 
   // A scheduler known to be gone costs only a short probe wait, in which a
   // returning one is noticed by its answer.
-  const bool waiting = alive();
+  const bool waiting = wait_through_loss_ || alive();
   sim::Answer answer;
   ctx_.await(
       [&] {
@@ -210,7 +210,7 @@ sim::Answer LockstepSchedulerPort::decide(const sim::Report& r, sim::CommandAcce
                        static_cast<unsigned long long>(c.seq), why->c_str());
         }
         // Lost while we waited: stop waiting.
-        return answer.command.has_value() || (waiting && !alive());
+        return answer.command.has_value() || (!wait_through_loss_ && waiting && !alive());
       },
       waiting ? timeout_s_ : std::min(timeout_s_, kProbeWait));
   if (answer.command) lost_ = false;

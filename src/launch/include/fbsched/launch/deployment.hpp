@@ -32,9 +32,21 @@ enum class Until {
   stop,
 };
 
+/// A machine of a multi-host deployment (`hosts:`, docs/multi-host.md).
+struct HostSpec {
+  /// Unique word; what `host:` of a process and `fbsched-launch --host` name.
+  std::string name;
+  /// The IPv4 address its participants use: DDS binds to it and every other host's
+  /// participants reach this host's through it.
+  std::string address;
+  int line = 0;
+};
+
 struct ProcessSpec {
   /// Unique; names the log file and is passed as `--id`.
   std::string name;
+  /// `host:`: the host it runs on; empty when the deployment declares no `hosts:`.
+  std::string host;
   /// `component:` value (runs `fbsched-<component>` from the bin dir); empty for `command:`.
   std::string component;
   /// Resolved executable: absolute path for components and for `command:`
@@ -126,10 +138,17 @@ struct Deployment {
   bool roudi = false;
   /// Some process uses Fast DDS with shared memory: the launcher runs `fastdds shm clean` after.
   bool fastdds_shm = false;
+  /// The processes to start here: every process, or with --host only that host's.
   std::vector<ProcessSpec> processes;
   /// DDS Security; nullopt when off. When on, every process without an
   /// FBSCHED_DDS_SECURITY of its own in env: gets its identity directory there.
   std::optional<SecuritySpec> security;
+  /// `hosts:`, in file order; empty for a single-machine deployment.
+  std::vector<HostSpec> hosts;
+  /// --host NAME: the host this launcher runs; empty without --host (everything local).
+  std::string this_host;
+  /// With --host: the processes of the other hosts (not started here, shown in the status).
+  std::vector<ProcessSpec> elsewhere;
 };
 
 /// The name of the iox-roudi process of a `transport: shm` deployment.
@@ -151,6 +170,8 @@ struct Overrides {
   /// --security-dir DIR: turns DDS Security on (or replaces security.dir); relative
   /// to the current directory.
   std::optional<std::filesystem::path> security_dir;
+  /// --host NAME: start only the processes placed on host NAME (`hosts:`).
+  std::optional<std::string> host;
 };
 
 /// Reads and validates a deployment. `bin_dir` is where the component

@@ -19,6 +19,12 @@ class StatusReporter {
   /// `print`: write `@status` lines on stdout (one node per process).
   StatusReporter(transport::Participant& p, std::string id, msg::ComponentKind kind, Clock& clock,
                  bool print);
+  /// Waits (at most 1 s) until every matched reader has acknowledged the last state, so a
+  /// component's final `stopped`/`failed` reaches the other hosts even over a lossy link
+  /// (the process usually exits right after; docs/multi-host.md).
+  ~StatusReporter();
+  StatusReporter(const StatusReporter&) = delete;
+  StatusReporter& operator=(const StatusReporter&) = delete;
 
   void set(msg::ComponentState state, double virtual_time, const std::string& text = {});
   /// Records progress; prints a line at most every 100 ms of clock time.

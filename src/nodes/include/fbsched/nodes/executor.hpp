@@ -47,6 +47,9 @@ struct ExecutorOptions {
   std::string plant_qos = "sample_realtime";
   /// Lockstep: wall wait for each command [s] and for each plant answer [s].
   double scheduler_timeout = 1.0;
+  /// Lockstep: wait scheduler_timeout for each command even while the scheduler is
+  /// known to be gone (--on-scheduler-loss wait), instead of falling back at once.
+  bool wait_through_loss = false;
   double plant_timeout = 5.0;
   /// Wait for the peers at start [s]; real time: 0 starts without a scheduler.
   double peer_timeout = 15.0;

@@ -61,6 +61,10 @@ class LockstepSchedulerPort final : public sim::SchedulerPort {
   sim::Answer decide(const sim::Report& report, sim::CommandAcceptance& accept) override;
   [[nodiscard]] bool connected() const;
   [[nodiscard]] bool handshake(double timeout_s);
+  /// Keep waiting the whole timeout for each command even while the scheduler is
+  /// known to be gone (a network partition: the run then resumes exactly where it
+  /// stopped once the network heals, docs/multi-host.md). Off by default.
+  void wait_through_loss(bool on) noexcept { wait_through_loss_ = on; }
   /// A scheduler is matched and alive.
   [[nodiscard]] bool alive() const;
   /// True once each time alive() changed since the last call.
@@ -78,6 +82,7 @@ class LockstepSchedulerPort final : public sim::SchedulerPort {
   std::vector<transport::Sample<msg::PeriodCommand>> buf_;
   std::uint64_t round_trips_ = 0;
   bool was_alive_ = true;
+  bool wait_through_loss_ = false;
 };
 
 /// Commands for every executor of a fleet, taken by a thread of its own as
