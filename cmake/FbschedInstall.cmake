@@ -118,7 +118,7 @@ install(TARGETS ${_fbsched_export_targets} EXPORT fbschedTargets
 # The programs: all in bin/, so the launcher finds the components next to itself
 # and sched::data_dir() finds <bin>/../share/fbsched/data.
 set(_fbsched_programs fbsched fbsched-launch fbsched-plant fbsched-executor
-    fbsched-scheduler fbsched-logger fbsched-fuzzy-table)
+    fbsched-scheduler fbsched-logger fbsched-fuzzy-table fbsched-watch)
 foreach(p IN LISTS _fbsched_programs)
   if(TARGET ${p})
     install(TARGETS ${p} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
