@@ -9,6 +9,10 @@ vars:
   speed: "1"
   rate: "1000"
   plant_qos: sample_realtime   # best-effort keep-last 1, 50 ms lifespan; or `lockstep` (reliable)
+  fallback_after: "5"          # FS invocations in a row without a command before the fallback
+  robot_address: 10.231.0.1    # hosts (docs/multi-host.md): fbsched-launch realtime.yaml --host NAME
+  edge_address: 10.231.0.2
+  ops_address: 10.231.0.3
 vendor: fastdds
 domain: 22
 run:                           # passed to every component: --scenario, --policy, --noise, --seed
@@ -19,17 +23,25 @@ run:                           # passed to every component: --scenario, --policy
 out: results/realtime-${policy}
 summary: ${out}/summary.json
 timeout: 120
+hosts:
+  robot: {address: "${robot_address}"}   # plant and executor
+  edge: {address: "${edge_address}"}     # the feedback scheduler
+  ops: {address: "${ops_address}"}       # the logger
 processes:
   - name: logger
+    host: ops
     component: logger
     args: [--out, "${out}"]
   - name: plant
+    host: robot
     component: plant
     args: [--mode, realtime, --rate, "${rate}", --qos, "${plant_qos}"]
   - name: scheduler
+    host: edge
     component: scheduler
     until: stop
   - name: executor
+    host: robot
     component: executor
     args: [--mode, realtime, --plant, dds, --plant-qos, "${plant_qos}", --speed, "${speed}", --step, "0.001",
-           --out, "${out}/executor"]
+           --fallback-after, "${fallback_after}", --out, "${out}/executor"]
