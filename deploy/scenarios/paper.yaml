@@ -57,7 +57,7 @@ tasks:
     exec_time: {times: [0, 1, 2, 3], mean: [0.0010, 0.0020, 0.0020, 0.0015]}
 
 scheduler:
-  policy: ffs          # open | ideal | ffs | ffs-online
+  policy: ffs          # open | ideal | ffs | ffs-online | fcu | elastic | fbff
   u_ref: 0.85
   period: 0.020        # T_FS
   exec_time: 0.0001
@@ -66,6 +66,18 @@ scheduler:
   table: paper         # the shipped Table 2, or a path to a generated table
   design: ../../data/fuzzy/paper.fll
   gains: {ge: 20, gec: 20, grf: 0.07142857142857142}
+  # The classic policies (docs/policies.md), here at their defaults: fcu's PI
+  # gains, elastic's coefficient per control task, and the forgetting factor of
+  # the execution-time estimate that fcu, elastic and fbff share.
+  fcu: {kp: 0.0, ki: 0.75}
+  elastic: {coefficients: [1, 1]}
+  exec_lambda: 0.5
+
+# The load (docs/results.md, "Load profiles"), here at its default: the tasks'
+# tables as written. profile: paper | step | ramp150 | bursty; exec_scale
+# multiplies every execution time (a different processor). step.yaml,
+# ramp150.yaml, bursty.yaml and slow-cpu.yaml are this file with another load.
+load: {profile: paper, exec_scale: 1.0}
 
 sweep:
   policies: [open, ideal, ffs]

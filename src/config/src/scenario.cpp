@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/config/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -129,7 +130,7 @@ class Parser {
   }
 
   static core::ExecProfile exec(const Node& a, double variance) {
-    a.expect_map({"times", "mean"});
+    a.expect_map({"times", "mean", "interpolate"});
     const Node times = a["times"];
     const Node mean = a["mean"].require();
     if (times) times.expect_list(Limits::max_segments);
@@ -146,7 +147,66 @@ class Parser {
       if (!(m[i] >= 0.0)) mean[i].fail("execution times must be >= 0");
       p.segments.push_back({t[i], m[i]});
     }
+    if (const Node n = a["interpolate"])
+      p.linear = n.choice<bool>({{"step", false}, {"linear", true}});
     return p;
+  }
+
+  // `load: {profile: paper | step | ramp150 | bursty, exec_scale: s}`, applied
+  // to the tasks' tables (already read) and the FS job.
+  static void load(const Node& a, Scenario& sc) {
+    a.expect_map({"profile", "exec_scale"});
+    if (const Node p = a["profile"])
+      sc.load.profile = p.choice<LoadProfile>({{"paper", LoadProfile::paper},
+                                               {"step", LoadProfile::step},
+                                               {"ramp150", LoadProfile::ramp150},
+                                               {"bursty", LoadProfile::bursty}});
+    sc.load.exec_scale = a["exec_scale"].number_or(
+        sc.load.exec_scale, [](double v) { return v > 0.0 && v <= 100.0; }, "must be in (0, 100]");
+    const double d = sc.duration;
+    double u_lo = 0.0;  // nominal load at t = 0
+    for (const auto& t : sc.tasks) u_lo += t.exec.segments.front().mean / t.period;
+    if (sc.load.profile == LoadProfile::ramp150 && !(u_lo > 0.0))
+      a["profile"].fail("ramp150 scales the load at t = 0, which is zero here");
+    for (auto& t : sc.tasks) {
+      auto& segs = t.exec.segments;
+      const double lo = segs.front().mean;
+      double hi = lo;
+      for (const auto& g : segs) hi = std::max(hi, g.mean);
+      switch (sc.load.profile) {
+        case LoadProfile::paper:
+          break;
+        case LoadProfile::step:
+          segs = {{0.0, lo}, {d / 4.0, hi}, {3.0 * d / 4.0, lo}};
+          t.exec.linear = false;
+          break;
+        case LoadProfile::ramp150:
+          segs = {{0.0, lo}, {d, lo * 1.5 / u_lo}};
+          t.exec.linear = true;
+          break;
+        case LoadProfile::bursty:
+          t.exec.linear = false;
+          if (t.kind == TaskKind::control) {
+            segs = {{0.0, hi}};
+            break;
+          }
+          segs = {{0.0, lo}};
+          // Bursts [0.2 + 0.3 k, 0.3 + 0.3 k), in tenths so the instants are exact.
+          for (int k = 0; (2.0 + 3.0 * k) / 10.0 < d; ++k) {
+            segs.push_back({(2.0 + 3.0 * k) / 10.0, hi});
+            if ((3.0 + 3.0 * k) / 10.0 < d) segs.push_back({(3.0 + 3.0 * k) / 10.0, lo});
+          }
+          break;
+      }
+      if (sc.load.exec_scale != 1.0)
+        for (auto& g : segs) g.mean *= sc.load.exec_scale;
+    }
+    if (sc.load.exec_scale != 1.0) {
+      sc.scheduler.exec_time *= sc.load.exec_scale;
+      if (!(sc.scheduler.exec_time < sc.scheduler.period))
+        a["exec_scale"].fail("makes the FS job (" + std::to_string(sc.scheduler.exec_time) +
+                             " s) no shorter than the scheduler period");
+    }
   }
 
   static TargetSpec target(const Node& a, std::size_t dims) {
@@ -280,7 +340,7 @@ class Parser {
 
   void scheduler(const Node& s, Scenario& sc) const {
     s.expect_map({"policy", "u_ref", "period", "exec_time", "priority", "table", "design", "gains",
-                  "first_ec"});
+                  "first_ec", "fcu", "elastic", "exec_lambda"});
     auto& p = sc.scheduler.policy;
     if (const Node n = s["policy"]) {
       sc.scheduler.policy_line = n.line();
@@ -316,6 +376,27 @@ class Parser {
       p.gec = g["gec"].number_or(p.gec, positive, "must be > 0");
       p.grf = g["grf"].number_or(p.grf, positive, "must be > 0");
     }
+    // The classic policies' settings (docs/policies.md).
+    if (const Node f = s["fcu"]) {
+      f.expect_map({"kp", "ki"});
+      p.fcu_kp = f["kp"].number_or(
+          p.fcu_kp, [](double v) { return v >= 0.0 && v <= 10.0; }, "must be in [0, 10]");
+      p.fcu_ki = f["ki"].number_or(
+          p.fcu_ki, [](double v) { return v > 0.0 && v <= 10.0; }, "must be in (0, 10]");
+    }
+    if (const Node e = s["elastic"]) {
+      e.expect_map({"coefficients"});
+      if (const Node c = e["coefficients"]) {
+        p.elastic = c.numbers();
+        for (std::size_t i = 0; i < p.elastic.size(); ++i)
+          if (!(p.elastic[i] >= 0.0 && p.elastic[i] <= 1e6)) c[i].fail("must be in [0, 1e6]");
+        if (p.elastic.size() != sc.control_tasks().size())
+          c.fail("expected one coefficient per control task (" +
+                 std::to_string(sc.control_tasks().size()) + ")");
+      }
+    }
+    p.exec_lambda = s["exec_lambda"].number_or(
+        p.exec_lambda, [](double v) { return v >= 0.0 && v < 1.0; }, "must be in [0, 1)");
   }
 
   // `scheduling: fixed-priority | edf`, or the map {policy: ..., set_period: keep-release |
@@ -356,7 +437,8 @@ class Parser {
   Scenario scenario(const Node& top) const {
     if (top.is_null()) top.fail("file is empty");
     top.expect_map({"name", "duration", "seed", "scheduling", "noise", "exec_noise_variance",
-                    "metrics", "plant", "loops", "pid", "target", "tasks", "scheduler", "sweep"});
+                    "metrics", "plant", "loops", "pid", "target", "tasks", "scheduler", "load",
+                    "sweep"});
     Scenario sc;
     if (const Node n = top["name"]; !n.is_null())
       sc.name = n.name(Limits::max_scenario_name, "scenario name");
@@ -393,7 +475,11 @@ class Parser {
     tasks(top, variance, sc);
     sc.target = target(top["target"].require(), sc.loops.size());
     if (const Node s = top["scheduler"]) scheduler(s, sc);
-    for (std::size_t i : sc.control_tasks()) sc.scheduler.policy.h_max.push_back(sc.tasks[i].h_max);
+    for (std::size_t i : sc.control_tasks()) {
+      sc.scheduler.policy.h_max.push_back(sc.tasks[i].h_max);
+      sc.scheduler.policy.h_nominal.push_back(sc.tasks[i].period);
+    }
+    if (const Node l = top["load"]) load(l, sc);
     if (const Node sw = top["sweep"]) sweep(sw, sc);
     if (const std::string why = run_size_problem(sc); !why.empty()) {
       // At the duration if the file gives one (the message names the other factor),
@@ -414,6 +500,20 @@ class Parser {
 };
 
 }  // namespace
+
+const char* to_string(LoadProfile p) noexcept {
+  switch (p) {
+    case LoadProfile::paper:
+      return "paper";
+    case LoadProfile::step:
+      return "step";
+    case LoadProfile::ramp150:
+      return "ramp150";
+    case LoadProfile::bursty:
+      return "bursty";
+  }
+  return "?";
+}
 
 std::vector<std::size_t> Scenario::control_tasks() const {
   std::vector<std::size_t> out;

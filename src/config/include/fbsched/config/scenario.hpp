@@ -91,6 +91,24 @@ struct SchedulerSpec {
 using TargetSpec =
     std::variant<core::ArcSpec, std::vector<core::Waypoint>, std::vector<core::SineAxis>>;
 
+/// The execution-time load a run sees (docs/results.md, "Load profiles").
+/// Each profile is built from every task's own exec_time table, so it applies
+/// to any scenario; c_lo is a task's mean at t = 0, c_hi its largest mean.
+enum class LoadProfile {
+  paper,    ///< the tables as written (the paper's Table 3 in paper.yaml)
+  step,     ///< c_lo, then c_hi from D/4 to 3D/4, then c_lo again (D: the duration)
+  ramp150,  ///< linear from c_lo at 0 to f c_lo at D, f = 1.5 / U_lo (nominal load 150 % at D)
+  bursty,   ///< control tasks at c_hi; the others at c_lo with bursts of c_hi,
+            ///< 0.1 s long every 0.3 s from 0.2 s on
+};
+[[nodiscard]] const char* to_string(LoadProfile p) noexcept;
+
+struct LoadSpec {
+  LoadProfile profile = LoadProfile::paper;
+  /// A different processor: every execution time (the tasks' and the FS job's) times this.
+  double exec_scale = 1.0;
+};
+
 struct SweepSpec {
   std::vector<std::string> policies{"open", "ideal", "ffs"};
   std::vector<double> noise{0.0, 0.05, 0.1, 0.2};
@@ -122,6 +140,8 @@ struct Scenario {
   std::vector<LoopSpec> loops;
   std::vector<TaskSpec> tasks;
   SchedulerSpec scheduler;
+  /// The load profile, already applied to tasks[].exec and scheduler.exec_time.
+  LoadSpec load;
   TargetSpec target = core::ArcSpec{};
   SweepSpec sweep;
 

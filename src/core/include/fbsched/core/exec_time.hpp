@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Execution-time model: piecewise-constant averages (the paper's Table 3),
-// scaled per job by (1 + eps), eps ~ N(0, variance), from a seeded stream.
+// Execution-time model: piecewise-constant averages (the paper's Table 3) or
+// piecewise-linear ones (a ramp), scaled per job by (1 + eps),
+// eps ~ N(0, variance), from a seeded stream.
 
 #include <cmath>
 #include <vector>
@@ -22,6 +23,10 @@ struct ExecProfile {
   std::vector<ExecSegment> segments;
   /// Variance of eps; the paper uses 0.01.
   double noise_variance = 0.01;
+  /// false: c-bar holds each segment's mean until the next start (the paper).
+  /// true: c-bar interpolates linearly between consecutive starts, and holds
+  /// the last mean after the last start.
+  bool linear = false;
   /// c-bar at time t.
   [[nodiscard]] double mean_at(double t) const noexcept;
 };
