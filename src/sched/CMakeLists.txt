@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 add_library(fbsched_sched
   src/policy.cpp
+  src/classic.cpp
   src/host.cpp
   src/fuzzy_table.cpp)
 add_library(fbsched::sched ALIAS fbsched_sched)

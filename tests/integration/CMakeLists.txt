@@ -24,7 +24,7 @@ set_tests_properties(output.documented PROPERTIES
   ENVIRONMENT "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data" LABELS "integration;output" TIMEOUT 120)
 
 # ---- Composition (issue 9): the nodes in one process over the in-process transport ----
-foreach(case "ffs;0.1" "ideal;0" "open;0")
+foreach(case "ffs;0.1" "ideal;0" "open;0" "fcu;0.1" "elastic;0.1" "fbff;0.1")
   list(GET case 0 policy)
   list(GET case 1 noise)
   add_test(NAME composed.lockstep.${policy} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/composed_equality.sh
@@ -83,6 +83,16 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
     ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ${_domain})
   set_tests_properties(dist.diverged.${deployment} PROPERTIES ENVIRONMENT "${_env}"
     LABELS distributed TIMEOUT 180)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
+
+# The classic policies (issue 15 point 5) across vendors; domains 150-152.
+set(_domain 150)
+foreach(policy fcu elastic fbff)
+  set(name dist.lockstep.paper-mixed.${policy})
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_equality.sh
+    ${_bin} ${PROJECT_SOURCE_DIR} paper-mixed ${policy} 0.1 ${_domain})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
 

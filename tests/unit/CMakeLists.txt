@@ -5,6 +5,8 @@ add_executable(fbsched_unit_tests
   pid_choices_test.cpp
   kernel_test.cpp
   policies_test.cpp
+  classic_policies_test.cpp
+  load_profile_test.cpp
   config_test.cpp
   limits_test.cpp
   model_test.cpp

@@ -20,7 +20,7 @@ PolicySpec spec(const std::string& name) {
 }
 
 HostReport report(std::uint32_t executor, std::uint64_t seq, double u, std::int64_t sent) {
-  return {executor, seq, 0.02 * static_cast<double>(seq), u, {0.5, 0.25}, sent};
+  return {executor, seq, 0.02 * static_cast<double>(seq), u, {0.5, 0.25}, sent, {}, 0.0};
 }
 
 // Table 2 at e = 0 and ec <= -0.3 (saturated to -6): q = 5.

@@ -5,12 +5,14 @@
 
 #include "fbsched/fuzzy/online_policy.hpp"
 #include "fbsched/plugin/loader.hpp"
+#include "fbsched/sched/classic.hpp"
 #include "fbsched/sched/policies.hpp"
 
 namespace fbsched::nodes {
 sched::PolicyRegistry policy_registry() {
   auto reg = sched::PolicyRegistry::builtin();
   fuzzy::register_policies(reg);
+  sched::register_classic_policies(reg);
   return reg;
 }
 

@@ -87,6 +87,8 @@ void SchedulerHost::decide(PerExecutor& x, const HostReport& r, const Truth* tru
   obs.time = r.time;
   obs.measured_utilisation = r.measured_utilisation;
   obs.periods = r.periods;
+  obs.exec_times = r.exec_times;
+  obs.load_utilisation = r.load_utilisation;
   obs.truth = truth;
   Decision& d = out.emplace_back();
   d.executor_id = r.executor_id;

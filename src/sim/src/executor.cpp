@@ -71,6 +71,8 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
   }
   loop_error_.assign(sc.loops.size(), 0.0);
   last_exec_.assign(sc.tasks.size(), 0.0);
+  done_exec_.assign(sc.tasks.size(), 0.0);
+  done_jobs_.assign(sc.tasks.size(), 0);
   last_sample_.assign(sc.tasks.size(), -1);
   u_.assign(sc.tasks.size(), 0.0);
   std::vector<double> h_max;
@@ -91,13 +93,19 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
     r.seq = seq_;
     r.t = t;
     double u = 0.0;
+    const double now = kernel::to_seconds(t);
     for (std::size_t i = 0; i < sc_.tasks.size(); ++i) {
       u += last_exec_[i] / h_[i];
       if (control_slot_[i] >= 0) {
         r.periods.push_back(h_[i]);
         r.truth.control_exec.push_back(last_exec_[i]);
+        // The kernel's measurement: jobs completed since the previous invocation.
+        r.exec_times.push_back(done_jobs_[i] > 0 ? done_exec_[i] / done_jobs_[i] : 0.0);
+        done_exec_[i] = 0.0;
+        done_jobs_[i] = 0;
       } else {
         r.truth.others_utilisation += last_exec_[i] / h_[i];
+        r.load_utilisation += exec_[i].profile().mean_at(now) / h_[i];
       }
     }
     // The noise stream is drawn at every invocation, r = 0 included, so
@@ -156,7 +164,7 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
   u_[task] = pid_[task].step(ref_[spec.loop], y, h);
 }
 
-void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {
+void Executor::on_finish(std::size_t task, const kernel::Job& job, kernel::Time t) {
   if (task == fs_) {
     for (std::size_t k = 0; k < control_.size(); ++k) {
       const std::size_t i = control_[k];
@@ -168,7 +176,11 @@ void Executor::on_finish(std::size_t task, const kernel::Job&, kernel::Time t) {
     if (invocation_hook_) invocation_hook_(inv);
     return;
   }
-  if (control_slot_[task] >= 0) plant_.actuate(sc_.tasks[task].loop, t, u_[task]);
+  if (control_slot_[task] >= 0) {
+    done_exec_[task] += kernel::to_seconds(job.exec);
+    ++done_jobs_[task];
+    plant_.actuate(sc_.tasks[task].loop, t, u_[task]);
+  }
 }
 
 // ERR from the latest sample of every loop: the run has stopped tracking when

@@ -13,7 +13,7 @@ Answer LocalScheduler::decide(const Report& report, CommandAcceptance& accept) {
   out_.clear();
   // Virtual time orders the reports: one process, one run, no restarts.
   host_.on_report({0, report.seq, kernel::to_seconds(report.t), report.measured_utilisation,
-                   report.periods, report.t},
+                   report.periods, report.t, report.exec_times, report.load_utilisation},
                   out_);
   if (host_.needs_truth())
     host_.on_truth({0, report.seq, report.truth.control_exec, report.truth.others_utilisation},

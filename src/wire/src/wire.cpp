@@ -14,6 +14,8 @@ msg::UtilisationReport to_msg(std::uint32_t executor_id, const sim::Report& r,
   m.measured_utilisation = r.measured_utilisation;
   m.periods = r.periods;
   m.wall_ns = now_ns;
+  m.exec_times = r.exec_times;
+  m.load_utilisation = r.load_utilisation;
   return m;
 }
 
@@ -25,8 +27,8 @@ msg::TrueExecutionTimes truth_msg(std::uint32_t executor_id, const sim::Report& 
 std::optional<sched::HostReport> from_msg(const msg::UtilisationReport& m) {
   const auto j = from_wire_seq(m.seq);
   if (!j) return std::nullopt;
-  return sched::HostReport{m.executor_id,          *j,        m.virtual_time,
-                           m.measured_utilisation, m.periods, m.wall_ns};
+  return sched::HostReport{m.executor_id, *j,        m.virtual_time, m.measured_utilisation,
+                           m.periods,     m.wall_ns, m.exec_times,   m.load_utilisation};
 }
 
 std::optional<sched::HostTruth> from_msg(const msg::TrueExecutionTimes& m) {

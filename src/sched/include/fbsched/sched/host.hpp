@@ -26,6 +26,10 @@ struct HostReport {
   /// When the executor sent it, on its clock [ns]: orders a restarted
   /// executor's reports (a lower seq sent later) against replays (sent earlier).
   std::int64_t sent_ns = 0;
+  /// Measured mean execution times of the control tasks' completed jobs [s] (0: none).
+  std::vector<double> exec_times;
+  /// Nominal utilisation of the non-control load in its current mode.
+  double load_utilisation = 0.0;
 };
 
 /// The true execution times for report `seq` (only for needs_truth() policies).

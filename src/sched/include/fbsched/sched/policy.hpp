@@ -39,6 +39,14 @@ struct Observation {
   double measured_utilisation = 0.0;
   /// h_i(j-1): the control tasks' current periods [s].
   std::span<const double> periods;
+  /// Measured by the executor's kernel: the mean execution time of each
+  /// control task's jobs completed since the previous invocation [s], 0 for a
+  /// task with none (a real kernel can time its jobs; Xia et al. assume it
+  /// cannot, so only fcu, elastic and fbff read this). May be empty.
+  std::span<const double> exec_times;
+  /// The non-control load's current mode, as its tasks announce it: their
+  /// nominal utilisation. Read only by fbff (Cervin et al.'s feedforward).
+  double load_utilisation = 0.0;
   /// Present only for policies that need it.
   const Truth* truth = nullptr;
 };
@@ -65,6 +73,19 @@ struct PolicySpec {
   double grf = 1.0 / 14.0;
   /// ec(0) for the fuzzy policies (ffs, ffs-online).
   FirstEc first_ec = FirstEc::zero;
+  /// Nominal period of each control task [s] (the scenario's `period`):
+  /// elastic's h_min and fbff's h_nom.
+  std::vector<double> h_nominal;
+  /// fcu: the PI gains on e = U_R - Û of Lu et al.'s utilisation controller,
+  /// dB(j) = kp (e(j) - e(j-1)) + ki e(j) (docs/policies.md).
+  double fcu_kp = 0.0;
+  double fcu_ki = 0.75;
+  /// Forgetting factor of the execution-time estimate of fcu, elastic and fbff:
+  /// c^_i <- lambda c^_i + (1 - lambda) c_i(measured), in [0, 1).
+  double exec_lambda = 0.5;
+  /// elastic: each control task's elastic coefficient e_i >= 0 (0: rigid);
+  /// empty means 1 for every task.
+  std::vector<double> elastic;
 };
 
 /// ec(j) = e(j) - e(j-1), with ec(0) as `spec.first_ec` says (has_prev false at j = 0).

@@ -153,12 +153,14 @@ class Executor final : private kernel::Hooks {
   std::unique_ptr<core::Trajectory> target_;
   kernel::Kernel kernel_;
   std::size_t fs_;
-  std::vector<std::size_t> control_;  // kernel index of each control task
-  std::vector<int> control_slot_;     // task -> control slot, or -1
-  std::vector<double> h_;             // current period of every scenario task [s]
-  std::vector<double> last_exec_;     // c of each task's latest arrival [s]
-  std::vector<Time> last_sample_;     // previous sampling instant per task, -1 before (h: measured)
-  std::vector<double> u_;             // pending actuation per task
+  std::vector<std::size_t> control_;      // kernel index of each control task
+  std::vector<int> control_slot_;         // task -> control slot, or -1
+  std::vector<double> h_;                 // current period of every scenario task [s]
+  std::vector<double> last_exec_;         // c of each task's latest arrival [s]
+  std::vector<double> done_exec_;         // execution time of jobs completed since the last FS [s]
+  std::vector<std::uint32_t> done_jobs_;  // and their number
+  std::vector<Time> last_sample_;  // previous sampling instant per task, -1 before (h: measured)
+  std::vector<double> u_;          // pending actuation per task
   std::vector<core::ExecTimeModel> exec_;
   std::vector<core::Pid> pid_;
   core::Rng noise_;

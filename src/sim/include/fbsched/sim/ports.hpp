@@ -36,6 +36,11 @@ struct Report {
   double measured_utilisation = 0.0;
   /// Current control-task periods [s].
   std::vector<double> periods;
+  /// What the kernel measures: the mean execution time of each control task's
+  /// jobs completed since the previous report [s], 0 if none completed.
+  std::vector<double> exec_times;
+  /// The non-control tasks' current mode: their nominal utilisation sum c-bar_k(t)/h_k.
+  double load_utilisation = 0.0;
   /// Ground truth for the ideal policy (a diagnostic, see docs/deploy.md).
   sched::Truth truth;
 };

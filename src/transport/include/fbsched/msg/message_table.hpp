@@ -107,7 +107,12 @@
   F(data, double,              virtual_time,         0,         0.0)  /* s */                  \
   F(data, double,              measured_utilisation, 0,         0.0)  /* U-hat, clipped to [0, 1] */ \
   F(data, std::vector<double>, periods,              kMaxTasks, {})   /* current control periods, s */ \
-  F(data, std::int64_t,        wall_ns,              0,         0)    /* sender's clock, echoed in PeriodCommand */
+  F(data, std::int64_t,        wall_ns,              0,         0)    /* sender's clock, echoed in PeriodCommand */ \
+  /* The kernel's measurements (feedback-feedforward, elastic, fcu): mean execution time of each */ \
+  /* control task's jobs completed since the previous report, s (0: none completed). */ \
+  F(data, std::vector<double>, exec_times,           kMaxTasks, {})                            \
+  /* Nominal utilisation of the non-control tasks in their current mode (its mode changes, fed forward). */ \
+  F(data, double,              load_utilisation,     0,         0.0)
 
 /* Scheduler -> executor: the answer to report seq. */
 #define FBSCHED_MSG_FIELDS_PeriodCommand(F)                                                    \
