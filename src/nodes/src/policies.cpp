@@ -23,6 +23,10 @@ std::string policy_description(std::string_view name) {
       {"ideal", "ideal rescaling to U_R from the true execution times (paper eq. 4)"},
       {"ffs", "fuzzy feedback scheduler, look-up table (paper Table 2; scheduler.table)"},
       {"ffs-online", "fuzzy feedback scheduler, Mamdani inference at every invocation (fuzzylite)"},
+      {"fcu", "PI utilisation controller on the requested utilisation change (Lu et al. 2002)"},
+      {"elastic", "elastic period compression within [nominal, h_max] (Buttazzo et al. 1998)"},
+      {"fbff",
+       "feedback-feedforward: measured execution times, announced load modes (Cervin et al. 2002)"},
   };
   const auto it = kDescriptions.find(name);
   return it == kDescriptions.end() ? plugin::loaded_description(name) : it->second;
