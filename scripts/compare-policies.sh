@@ -60,10 +60,11 @@ start=$(date +%s)
 paper=deploy/scenarios/paper.yaml
 # Every registered policy, open and ideal (the references) first.
 policies=$( { echo open; echo ideal; "$fbsched" policies --names | grep -vx 'open\|ideal'; } | paste -sd, -)
-# Load profiles: the paper's Table 3, then any profile scenario shipped next to it.
+# Load profiles: the paper's Table 3, then the shipped variants of paper.yaml
+# that change only its load (step, ramp to 150 %, bursty, execution times x 1.5).
 profiles=(paper)
-for f in deploy/scenarios/profile-*.yaml; do
-  [ -e "$f" ] && profiles+=("$(basename "$f" .yaml)")
+for p in step ramp150 bursty slow-cpu; do
+  [ -e "deploy/scenarios/$p.yaml" ] && profiles+=("$p")
 done
 
 rm -rf "$out"
