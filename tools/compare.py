@@ -104,6 +104,26 @@ def sci(v):
     return f"{m}e{int(e)}"
 
 
+def diverged(row):
+    """Runs of a stats row that diverged (stopped at metrics.diverge_above)."""
+    return int(row.get("runs_diverged") or 0)
+
+
+def err(row, key):
+    """An error statistic in mm; a cell whose statistic is not finite because
+    runs diverged says so instead of a number."""
+    v = num(row[key])
+    if math.isnan(v) and diverged(row):
+        return "diverged"
+    return mm(v)
+
+
+def mean_sd(row):
+    if diverged(row):
+        return f"diverged ({diverged(row)} of {row['runs']})"
+    return f"{mm(row['error_mean'])} ± {mm(row['error_sd'])}"
+
+
 def noise_label(row):
     return "–" if row["policy"] in ("open", "ideal") else fmt(row["noise"], "{:g}")
 
@@ -126,10 +146,9 @@ def tails_table(d):
     out.append("|---|---|---|---|---|---|---|---|")
     for a, m in zip(stats["assigned"], stats["measured"]):
         assert (a["policy"], a["noise"]) == (m["policy"], m["noise"])
-        cells = [f"{mm(a[k])} / {mm(m[k])}" for k in ("error_median", "error_p95", "error_p99", "error_max")]
+        cells = [f"{err(a, k)} / {err(m, k)}" for k in ("error_median", "error_p95", "error_p99", "error_max")]
         out.append(f"| {a['policy']} | {noise_label(a)} | " + " | ".join(cells) +
-                   f" | {a['runs_above']} / {m['runs_above']} | {mm(a['error_mean'])} ± {mm(a['error_sd'])}"
-                   f" / {mm(m['error_mean'])} ± {mm(m['error_sd'])} |")
+                   f" | {a['runs_above']} / {m['runs_above']} | {mean_sd(a)} / {mean_sd(m)} |")
     return "\n".join(out) + "\n"
 
 
@@ -141,22 +160,30 @@ def comparison_table(d, profiles):
         tasks = control_tasks(rows[0])
         n = rows[0]["runs"]
         out.append(f"**{prof}** ({n} seeds per cell)\n")
-        out.append("| policy | r | mean ± sd [mm] | p99 [mm] | max [mm] | deadline misses " + " / ".join(tasks) +
-                   " | U error | worst second, U − U_R |")
-        out.append("|---|---|---|---|---|---|---|---|")
+        out.append("| policy | r | mean ± sd [mm] | median [mm] | p99 [mm] | max [mm] | deadline misses " +
+                   " / ".join(tasks) + " | U error | worst second, U − U_R |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             misses = " / ".join(fmt(r["misses_mean_" + t], "{:.1f}") for t in tasks)
-            out.append(f"| {r['policy']} | {noise_label(r)} | {mm(r['error_mean'])} ± {mm(r['error_sd'])} | "
-                       f"{mm(r['error_p99'])} | {mm(r['error_max'])} | {misses} | {fmt(r['u_error'])} | "
+            out.append(f"| {r['policy']} | {noise_label(r)} | {mean_sd(r)} | {err(r, 'error_median')} | "
+                       f"{err(r, 'error_p99')} | {err(r, 'error_max')} | {misses} | {fmt(r['u_error'])} | "
                        f"{fmt(r['u_worst_after_1s'])} |")
         out.append("")
     return "\n".join(out)
 
 
 def per_second(rows, policy, noise, seconds):
-    vals = [sum(num(r[f"error_s{s}"]) for s in seconds) / len(seconds)
-            for r in rows if r["policy"] == policy and abs(num(r["noise"]) - noise) < 1e-12]
+    """Mean error over the given seconds, averaged over the runs; infinite if
+    any run diverged (it stopped early: its later seconds have no value)."""
+    sel = [r for r in rows if r["policy"] == policy and abs(num(r["noise"]) - noise) < 1e-12]
+    if any(r["diverged"] == "1" for r in sel):
+        return float("inf")
+    vals = [sum(num(r[f"error_s{s}"]) for s in seconds) / len(seconds) for r in sel]
     return sum(vals) / len(vals) if vals else float("nan")
+
+
+def mm_or_diverged(v):
+    return "diverged" if math.isinf(v) else mm(v)
 
 
 def calibration_table(d):
@@ -178,10 +205,10 @@ def calibration_table(d):
             rows = read_rows(f)
             seeds = len([r for r in rows if r["policy"] == "ideal"])
             op = per_second(rows, "open", 0.0, [2, 3])
-            vals = [mm(per_second(rows, "ideal", 0.0, [0, 1, 2, 3]))]
+            vals = [mm_or_diverged(per_second(rows, "ideal", 0.0, [0, 1, 2, 3]))]
             for r in (0.0, 0.1, 0.2):
-                vals.append(mm(per_second(rows, "ffs", r, [0, 1, 2, 3])))
-            out.append(f"| {ini} | {ti:g} | {td:g} | {deriv} | {sci(op * 1e3)} | "
+                vals.append(mm_or_diverged(per_second(rows, "ffs", r, [0, 1, 2, 3])))
+            out.append(f"| {ini} | {ti:g} | {td:g} | {deriv} | {mm_or_diverged(op) if math.isinf(op) else sci(op * 1e3)} | "
                        + " | ".join(vals) + " |")
     return f"Mean tracking error [mm], {seeds} seeds per cell (`open 2–4 s`: mean error over 2–4 s).\n\n" + \
         "\n".join(out) + "\n"
@@ -196,6 +223,9 @@ def claims(d):
         rs = [r for r in rows if r["policy"] == pol]
         if not rs:
             continue
+        nd = sum(r["diverged"] == "1" for r in rs)
+        if nd:
+            out.append(f"- {pol}, {len(rs)} seeds: {nd} runs diverged (stopped at metrics.diverge_above).")
         peak = [num(r["max_error"]) for r in rs]
         first2 = max(max(num(r["error_s0"]), num(r["error_s1"])) for r in rs)
         out.append(f"- {pol}, {len(rs)} seeds: largest per-second mean error in 0–2 s {first2 * 1e3:.3f} mm; "
@@ -287,10 +317,11 @@ def plots(d, img, profiles):
     for ax, level in zip(axes[0], levels):
         for i, p in enumerate(feedback):
             for h, ls in (("assigned", "-"), ("measured", "--")):
-                e = np.sort([num(r["mean_error"]) * 1e3 for r in runs[h]
-                             if r["policy"] == p and abs(num(r["noise"]) - level) < 1e-12])
+                sel = [r for r in runs[h] if r["policy"] == p and abs(num(r["noise"]) - level) < 1e-12]
+                # Diverged runs are off the axis: the curve ends at their fraction.
+                e = np.sort([num(r["mean_error"]) * 1e3 for r in sel if r["diverged"] != "1"])
                 if len(e):
-                    ax.step(e, 1.0 - np.arange(len(e)) / len(e), ls, where="post", color=f"C{i}",
+                    ax.step(e, 1.0 - np.arange(len(e)) / len(sel), ls, where="post", color=f"C{i}",
                             label=f"{p}, h {h}")
         ax.set_xscale("log")
         ax.set_yscale("log")

@@ -39,6 +39,15 @@ grep -q 'h: measured' "$out/scenarios/paper-h-measured.yaml" || die "the measure
 a=$(grep '^ideal,' "$out/tails/h-assigned-stats.csv" | cut -d, -f4)
 m=$(grep '^ideal,' "$out/tails/h-measured-stats.csv" | cut -d, -f4)
 [ "$a" != "$m" ] || die "h assigned and measured give the same ideal error ($a): the variant had no effect"
+# The load profiles: the paper's and each shipped variant of paper.yaml.
+for p in paper step ramp150 bursty slow-cpu; do
+  [ -s "$out/table/$p-stats.csv" ] || die "no table for the load profile $p"
+  grep -q "^\*\*$p\*\* " "$out/tables.md" || die "tables.md has no section for the load profile $p"
+done
+# A run that diverges (the open loop on the step profile stops at diverge_above)
+# is shown as such, never as the mean over the time it reached.
+grep -q '^open,0,2,.*,2$' "$out/table/step-stats.csv" || die "step: open loop's 2 runs not counted as diverged"
+grep -q '^| open | – | diverged (2 of 2) | ' "$out/tables.md" || die "tables.md: step's open loop not shown as diverged"
 for f in "$out/table/paper-stats.csv" "$out/calibration/zero_0.7_0.07_error-stats.csv" \
   "$out/calibration/bumpless_0.7_0.07_error-stats.csv"; do
   [ -s "$f" ] || die "$f is missing"

@@ -190,6 +190,40 @@ TEST(SweepStats, ADivergedRunPrintsDivergedNeverInf) {
             "    diverged\n");
 }
 
+// A run stopped by metrics.diverge_above has a finite mean over the time it
+// reached and its verdict says diverged: it counts as infinite, and the
+// utilisation statistics take only the seconds it reached.
+//  run 1: U = 0.8, 0.9 -> |U - U_R| = 0.05, 0.05 -> mean 0.05
+//  run 2 (diverged in second 1): U = 0.6, NaN -> 0.25 over its one second
+//  u_error (0.05 + 0.25) / 2 = 0.15; worst after 1 s 0.05; per-second means
+//  0.7 (2 runs), 0.9 (1 run) -> worst mean after 1 s 0.05.
+TEST(SweepStats, AStoppedDivergedRunCountsAsInfiniteAndItsSecondsAsReached) {
+  SweepRow row{"open", 0.0, {}};
+  row.runs.push_back(run(0.0005, {0.8, 0.9}, {1, 2, 0}));
+  Summary stopped = run(12.5, {0.6, kNaN}, {3, 4, 0});
+  stopped.verdict.mark(Verdict::Kind::diverged, 1.2, "tracking error above the bound");
+  row.runs.push_back(stopped);
+
+  const auto cells = sweep_stats({row}, 0.85, 0.0006);
+
+  ASSERT_EQ(cells.size(), 1u);
+  const auto& c = cells[0];
+  EXPECT_EQ(c.diverged, 1u);
+  EXPECT_EQ(c.error.mean, kInf);
+  EXPECT_EQ(c.error.max, kInf);
+  EXPECT_EQ(c.error.median, kInf);  // h = 0.5: between 0.0005 and inf
+  EXPECT_EQ(c.error.above, 1u);
+  EXPECT_NEAR(c.u_error, 0.15, 1e-15);
+  EXPECT_NEAR(c.u_worst_after_1s, 0.05, 1e-15);
+  EXPECT_NEAR(c.u_worst_mean_after_1s, 0.05, 1e-15);
+  EXPECT_EQ(c.misses_mean, (std::vector<double>{2.0, 3.0, 0.0}));
+
+  std::ostringstream os;
+  fbsched::report::print_sweep(os, "s", 2, {row});
+  EXPECT_NE(os.str().find("diverged"), std::string::npos) << os.str();
+  EXPECT_EQ(os.str().find("12500"), std::string::npos) << os.str();
+}
+
 TEST(SweepStats, TheStatsFileHasOneLinePerCell) {
   SweepRow row{"ffs", 0.1, {}};
   row.runs.push_back(run(0.0005, {0.5, 0.9}, {1, 2, 0}));
@@ -209,8 +243,8 @@ TEST(SweepStats, TheStatsFileHasOneLinePerCell) {
             "policy,noise,runs,error_mean,error_sd,error_median,error_p95,error_p99,error_max,"
             "runs_above,threshold,misses_mean_tau1,misses_mean_tau2,misses_mean_tau3,"
             "misses_max_tau1,misses_max_tau2,misses_max_tau3,u_error,u_worst_after_1s,"
-            "u_worst_mean_after_1s\n"
-            "ffs,0.1,2,,,,,,,1,0.0006,2,3,0,3,4,0,0.15,0.05,0.05\n");  // non-finite: empty
+            "u_worst_mean_after_1s,runs_diverged\n"
+            "ffs,0.1,2,,,,,,,1,0.0006,2,3,0,3,4,0,0.15,0.05,0.05,1\n");  // non-finite: empty
 }
 
 TEST(SweepStats, AnUnwritableStatsFileIsAnErrorNamingIt) {

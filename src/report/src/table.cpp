@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "fbsched/report/csv.hpp"
@@ -100,7 +101,12 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
   }
   os << "\n";
   for (const auto& r : rows) {
-    const Stat e = stat(r.runs, [](const sim::Summary& s) { return s.mean_error * 1e3; });
+    // A diverged run stopped early: its mean is no figure (sim::sweep_stats).
+    const Stat e = stat(r.runs, [](const sim::Summary& s) {
+      return s.verdict.kind == sim::Verdict::Kind::diverged
+                 ? std::numeric_limits<double>::infinity()
+                 : s.mean_error * 1e3;
+    });
     const std::string r_text =
         r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise);
     if (std::isfinite(e.mean) && std::isfinite(e.sd))
@@ -148,7 +154,9 @@ void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepR
   for (const auto& r : rows)
     for (const auto& s : r.runs) {
       c.text(r.policy).number(r.noise).integer(s.seed);
-      c.integer(std::uint64_t{std::isfinite(s.mean_error) ? 0u : 1u});
+      const bool diverged =
+          s.verdict.kind == sim::Verdict::Kind::diverged || !std::isfinite(s.mean_error);
+      c.integer(std::uint64_t{diverged ? 1u : 0u});
       c.number(s.mean_error).number(s.max_error);
       for (const double v : s.error_per_second) c.number(v);
       for (const double v : s.actual_utilisation_per_second) c.number(v);
@@ -169,7 +177,8 @@ void write_stats_csv(const std::filesystem::path& file, const std::vector<sim::C
   const auto& names = cells.empty() ? no_tasks : cells.front().task_names;
   for (const auto& t : names) c.text("misses_mean_" + t);
   for (const auto& t : names) c.text("misses_max_" + t);
-  c.text("u_error").text("u_worst_after_1s").text("u_worst_mean_after_1s").end();
+  c.text("u_error").text("u_worst_after_1s").text("u_worst_mean_after_1s").text("runs_diverged");
+  c.end();
   for (const auto& cell : cells) {
     if (cell.task_names != names)
       throw std::logic_error("write_stats_csv: cells have different tasks");
@@ -179,7 +188,8 @@ void write_stats_csv(const std::filesystem::path& file, const std::vector<sim::C
     c.integer(std::uint64_t{e.above}).number(threshold);
     for (const double m : cell.misses_mean) c.number(m);
     for (const double m : cell.misses_max) c.number(m);
-    c.number(cell.u_error).number(cell.u_worst_after_1s).number(cell.u_worst_mean_after_1s).end();
+    c.number(cell.u_error).number(cell.u_worst_after_1s).number(cell.u_worst_mean_after_1s);
+    c.integer(std::uint64_t{cell.diverged}).end();
   }
   c.close();
 }

@@ -89,14 +89,24 @@ std::vector<CellStats> sweep_stats(const std::vector<SweepRow>& rows, double u_r
     c.noise = row.noise;
     std::vector<double> errors;
     errors.reserve(row.runs.size());
-    for (const auto& run : row.runs) errors.push_back(run.mean_error);
+    for (const auto& run : row.runs) {
+      // A run that diverged stopped at the bound: its mean covers only the
+      // time it reached, so it is no figure to average; it counts as infinite.
+      const bool diverged =
+          run.verdict.kind == Verdict::Kind::diverged || !std::isfinite(run.mean_error);
+      if (diverged) ++c.diverged;
+      errors.push_back(diverged ? std::numeric_limits<double>::infinity() : run.mean_error);
+    }
     c.error = tail(errors, threshold);
     if (!row.runs.empty())
       for (const auto& t : row.runs.front().tasks) c.task_names.push_back(t.name);
     const std::size_t ntasks = c.task_names.size();
     c.misses_mean.assign(ntasks, 0.0);
     c.misses_max.assign(ntasks, 0.0);
+    // Utilisation over the seconds each run reached (a diverged run stopped early).
     std::vector<double> u_mean_per_second;
+    std::vector<std::size_t> u_runs_per_second;
+    std::size_t u_runs = 0;
     for (const auto& run : row.runs) {
       if (run.tasks.size() != ntasks)
         throw std::logic_error("sweep_stats: runs of one cell have different tasks");
@@ -107,13 +117,23 @@ std::vector<CellStats> sweep_stats(const std::vector<SweepRow>& rows, double u_r
       }
       const auto& u = run.actual_utilisation_per_second;
       double dev = 0.0;
+      std::size_t reached = 0;
       for (std::size_t s = 0; s < u.size(); ++s) {
+        if (!std::isfinite(u[s])) continue;  // a second the run did not reach
         dev += std::fabs(u[s] - u_ref);
+        ++reached;
         if (s >= 1) c.u_worst_after_1s = std::max(c.u_worst_after_1s, std::fabs(u[s] - u_ref));
-        if (u_mean_per_second.size() <= s) u_mean_per_second.resize(s + 1, 0.0);
+        if (u_mean_per_second.size() <= s) {
+          u_mean_per_second.resize(s + 1, 0.0);
+          u_runs_per_second.resize(s + 1, 0);
+        }
         u_mean_per_second[s] += u[s];
+        ++u_runs_per_second[s];
       }
-      c.u_error += u.empty() ? kNaN : dev / static_cast<double>(u.size());
+      if (reached > 0) {
+        c.u_error += dev / static_cast<double>(reached);
+        ++u_runs;
+      }
     }
     const auto n = static_cast<double>(row.runs.size());
     if (row.runs.empty()) {
@@ -121,10 +141,12 @@ std::vector<CellStats> sweep_stats(const std::vector<SweepRow>& rows, double u_r
       for (std::size_t k = 0; k < ntasks; ++k) c.misses_mean[k] = kNaN;
     } else {
       for (std::size_t k = 0; k < ntasks; ++k) c.misses_mean[k] /= n;
-      c.u_error /= n;
+      c.u_error = u_runs > 0 ? c.u_error / static_cast<double>(u_runs) : kNaN;
       for (std::size_t s = 1; s < u_mean_per_second.size(); ++s)
-        c.u_worst_mean_after_1s =
-            std::max(c.u_worst_mean_after_1s, std::fabs(u_mean_per_second[s] / n - u_ref));
+        if (u_runs_per_second[s] > 0)
+          c.u_worst_mean_after_1s = std::max(
+              c.u_worst_mean_after_1s,
+              std::fabs(u_mean_per_second[s] / static_cast<double>(u_runs_per_second[s]) - u_ref));
     }
     cells.push_back(std::move(c));
   }

@@ -42,12 +42,15 @@ struct Tail {
 struct CellStats {
   std::string policy;
   double noise = 0.0;
-  /// Mean tracking error of each run [m].
+  /// Mean tracking error of each run [m]; a run that diverged (its verdict,
+  /// or a non-finite error) counts as infinite.
   Tail error;
+  /// Runs that diverged.
+  std::size_t diverged = 0;
   /// Deadline misses per run, per task (the runs' task order): mean and max over runs.
   std::vector<std::string> task_names;
   std::vector<double> misses_mean, misses_max;
-  /// Utilisation error of a run: the mean over its seconds of |actual U - U_R|.
+  /// Utilisation error of a run: the mean over the seconds it reached of |actual U - U_R|.
   /// Its mean over the runs, and the largest |actual U - U_R| of any second
   /// of any run after the first second (the start-up, when the non-control
   /// load is lighter).
