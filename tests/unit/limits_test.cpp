@@ -163,9 +163,10 @@ TEST(Limits, AnErrorNeverRepeatsAHugeValue) {
 
 TEST(Limits, AKeyWithALineBreakGivesAOneLineMessage) {
   // Found by fuzz_deployment: yaml-cpp reads a NUL in a plain key as a line break.
-  EXPECT_EQ(error_of(kValid + "\"a\\nb\": 1\n"),
-            "s.yaml:18:1: a?b: unknown key (allowed: name, duration, seed, scheduling, noise, "
-            "exec_noise_variance, metrics, plant, loops, pid, target, tasks, scheduler, sweep)");
+  EXPECT_EQ(
+      error_of(kValid + "\"a\\nb\": 1\n"),
+      "s.yaml:18:1: a?b: unknown key (allowed: name, duration, seed, scheduling, noise, "
+      "exec_noise_variance, metrics, plant, loops, pid, target, tasks, scheduler, load, sweep)");
 }
 
 TEST(Limits, TooManyTasksLoopsOrPlantStatesAreRefused) {

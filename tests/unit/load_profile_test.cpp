@@ -181,9 +181,11 @@ TEST(LoadProfile, DefaultReproducesTodaysOutputsByteForByte) {
     fbsched::report::write_outputs(run(before, policy, r, true), dir / "b");
     std::size_t files = 0;
     for (const auto& f : std::filesystem::directory_iterator(dir / "a")) {
-      const std::string a = read_text(f.path());
+      // summary.json: all but its provenance (when and where), docs/outputs.md.
+      const std::string a(fbsched::report::comparable_summary(read_text(f.path())));
       EXPECT_FALSE(a.empty());
-      EXPECT_EQ(a, read_text(dir / "b" / f.path().filename())) << policy << " " << f.path();
+      EXPECT_EQ(a, fbsched::report::comparable_summary(read_text(dir / "b" / f.path().filename())))
+          << policy << " " << f.path();
       ++files;
     }
     EXPECT_EQ(files, 6u);
@@ -195,18 +197,21 @@ TEST(LoadProfile, DefaultReproducesTodaysOutputsByteForByte) {
 
 // Each profile's effect on seed 1, exactly (docs/results.md, "Load profiles"):
 // mean tracking error [m] as %.10g, and deadline misses of tau1, tau2, tau3.
+// A run whose error leaves metrics.diverge_above (1e6 m) stops there as
+// diverged: its figures cover the time it reached.
 TEST(LoadProfile, EffectOnSeed1) {
   struct Pin {
     const char* profile;
     const char* policy;
     const char* error;
     std::vector<std::uint64_t> misses;
+    bool diverged = false;
   };
   const std::vector<Pin> pins{
       {"paper", "open", "1.264790665", {220, 567, 0}},
       {"paper", "ideal", "0.0005077272278", {176, 238, 0}},
       {"paper", "ffs", "0.0005079885445", {143, 306, 0}},
-      {"step", "open", "42366713.74", {216, 594, 0}},
+      {"step", "open", "14692.63748", {170, 394, 0}, true},
       {"step", "ideal", "0.000506640526", {196, 411, 0}},
       {"step", "ffs", "0.0005065196336", {169, 509, 0}},
       {"ramp150", "open", "2507913.034", {550, 568, 0}},
@@ -216,8 +221,8 @@ TEST(LoadProfile, EffectOnSeed1) {
       {"bursty", "ideal", "0.0005722374664", {1, 95, 0}},
       {"bursty", "ffs", "0.0005226170492", {2, 170, 0}},
       {"slow-cpu", "open", "2085.803239", {998, 766, 0}},
-      {"slow-cpu", "ideal", "3.660993595e+10", {71, 428, 0}},
-      {"slow-cpu", "ffs", "1.447500341e+11", {78, 490, 0}},
+      {"slow-cpu", "ideal", "18558.29688", {69, 259, 0}, true},
+      {"slow-cpu", "ffs", "22390.98007", {76, 309, 0}, true},
   };
   for (const auto& pin : pins) {
     const Scenario sc = fbsched::config::load_scenario(kDir / (std::string(pin.profile) + ".yaml"));
@@ -226,5 +231,7 @@ TEST(LoadProfile, EffectOnSeed1) {
     std::vector<std::uint64_t> misses;
     for (const auto& t : r.summary.tasks) misses.push_back(t.deadline_misses);
     EXPECT_EQ(misses, pin.misses) << pin.profile << " " << pin.policy;
+    EXPECT_EQ(r.summary.verdict.kind == fbsched::sim::Verdict::Kind::diverged, pin.diverged)
+        << pin.profile << " " << pin.policy;
   }
 }
