@@ -86,14 +86,17 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
 
-# The classic policies (issue 15 point 5) across vendors; domains 150-152.
+# The classic policies (issue 15 point 5) on each vendor and across vendors; domains 150-158
+# (mixed first: 150-152 as before).
 set(_domain 150)
-foreach(policy fcu elastic fbff)
-  set(name dist.lockstep.paper-mixed.${policy})
-  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_equality.sh
-    ${_bin} ${PROJECT_SOURCE_DIR} paper-mixed ${policy} 0.1 ${_domain})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
-  math(EXPR _domain "${_domain} + 1")
+foreach(deployment paper-mixed paper-fastdds paper-cyclonedds)
+  foreach(policy fcu elastic fbff)
+    set(name dist.lockstep.${deployment}.${policy})
+    add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_equality.sh
+      ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ${policy} 0.1 ${_domain})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
 endforeach()
 
 add_test(NAME dist.bad_commands COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_commands.py
