@@ -173,12 +173,6 @@ set_tests_properties(dist.fleet100 PROPERTIES
 list(APPEND _dist_deps fbsched-watch fbsched-netshim)
 foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
   foreach(impairment clean lossy partition)
-    # Known failure, docs/multi-host.md: mixed vendors lose job-event batches (Fast DDS
-    # writer, Cyclone DDS reader) across hosts when paced at real time, and under loss (CI,
-    # 2026-12-16: lossy 15720/16232): not registered until it is fixed.
-    if(deployment STREQUAL "paper-mixed" AND NOT impairment STREQUAL "clean")
-      continue()
-    endif()
     set(name netns.lockstep.${deployment}.${impairment})
     add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_lockstep.sh
       ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ffs 0.1 90 ${impairment}

@@ -11,7 +11,8 @@ add_executable(fbsched_node_tests
   scheduler_loss_test.cpp
   command_rejection_test.cpp
   handshake_test.cpp
-  inline_test.cpp)
+  inline_test.cpp
+  job_batches_test.cpp)
 target_link_libraries(fbsched_node_tests PRIVATE
   fbsched::nodes fbsched::node fbsched::transport fbsched::wire fbsched::sim fbsched::report
   fbsched::config GTest::gtest_main fbsched::warnings)

@@ -203,8 +203,8 @@ TEST(TraceAssembler, MissingNamesEachGapLikeTheLogger) {
   EXPECT_TRUE(a.ended());
   EXPECT_FALSE(a.complete());
   EXPECT_EQ(a.missing(),
-            " grid[0] 4/10 grid[1] 2/10, invocations 2/3 (first missing 1), job events 2/5, "
-            "windows 1/2");
+            " grid[0] 4/10 grid[1] 2/10, invocations 2/3 (first missing 1), job events 2/5 in 1 "
+            "batches (first missing 1), windows 1/2");
 }
 
 TEST(TraceAssembler, NothingIsCompleteBeforeTheEndIsAnnounced) {
@@ -215,6 +215,5 @@ TEST(TraceAssembler, NothingIsCompleteBeforeTheEndIsAnnounced) {
   EXPECT_FALSE(a.complete());
   EXPECT_EQ(a.progress(), 0.0);
   EXPECT_EQ(a.missing(),
-            " grid[0] 0/10 grid[1] 0/10, invocations 0/0 (first missing 0), job events 0/0, "
-            "windows 0/2");
+            " grid[0] 0/10 grid[1] 0/10, invocations 0/0, job events 0/0, windows 0/2");
 }

@@ -79,13 +79,23 @@ std::string TraceAssembler::missing() const {
   for (std::size_t l = 0; l < grid_got_.size(); ++l)
     m += " grid[" + std::to_string(l) + "] " + std::to_string(grid_got_[l]) + "/" +
          std::to_string(grid_n_);
-  std::uint64_t first_missing = 0;
-  while (inv_.count(first_missing) != 0) ++first_missing;
-  return m + ", invocations " + std::to_string(inv_.size()) + "/" +
-         std::to_string(end_ ? end_->invocations : 0) + " (first missing " +
-         std::to_string(first_missing) + "), job events " + std::to_string(job_events_) + "/" +
-         std::to_string(end_ ? end_->job_events : 0) + ", windows " +
-         std::to_string(windows_.size()) + "/" + std::to_string(windows_n_ + 1);
+  const std::uint64_t invocations = end_ ? end_->invocations : 0;
+  m += ", invocations " + std::to_string(inv_.size()) + "/" + std::to_string(invocations);
+  if (inv_.size() < invocations) {
+    std::uint64_t first = 0;
+    while (inv_.count(first) != 0) ++first;
+    m += " (first missing " + std::to_string(first) + ")";
+  }
+  const std::uint64_t events = end_ ? end_->job_events : 0;
+  m += ", job events " + std::to_string(job_events_) + "/" + std::to_string(events);
+  if (job_events_ < events) {
+    // Batches are numbered from 0: name the first gap.
+    std::uint64_t first = 0;
+    while (batches_.count(first) != 0) ++first;
+    m += " in " + std::to_string(batches_.size()) + " batches (first missing " +
+         std::to_string(first) + ")";
+  }
+  return m + ", windows " + std::to_string(windows_.size()) + "/" + std::to_string(windows_n_ + 1);
 }
 
 double TraceAssembler::progress() const {

@@ -2,6 +2,7 @@
 #include "fbsched/wire/wire.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace fbsched::wire {
 
@@ -150,13 +151,18 @@ sim::WindowSample from_msg(const msg::JobStatistics& m) {
 }
 
 std::vector<msg::JobEventBatch> job_batches(std::uint32_t executor_id,
-                                            const std::vector<kernel::JobEvent>& jobs) {
+                                            const std::vector<kernel::JobEvent>& jobs,
+                                            std::size_t per_batch) {
+  if (per_batch == 0 || per_batch > msg::kMaxJobEvents)
+    throw std::invalid_argument("job_batches: " + std::to_string(per_batch) +
+                                " entries a batch (1 to " + std::to_string(msg::kMaxJobEvents) +
+                                ")");
   std::vector<msg::JobEventBatch> out;
-  for (std::size_t i = 0; i < jobs.size(); i += msg::kMaxJobEvents) {
+  for (std::size_t i = 0; i < jobs.size(); i += per_batch) {
     msg::JobEventBatch b;
     b.executor_id = executor_id;
     b.seq = out.size();
-    for (std::size_t k = i; k < std::min(jobs.size(), i + msg::kMaxJobEvents); ++k)
+    for (std::size_t k = i; k < std::min(jobs.size(), i + per_batch); ++k)
       b.events.push_back(
           {jobs[k].t, jobs[k].task, jobs[k].job, static_cast<std::uint32_t>(jobs[k].kind)});
     out.push_back(std::move(b));

@@ -7,6 +7,7 @@
 //     kProbeSeq (0) marks a start-up probe, never a real invocation;
 //   - invocation records, windows and job batches carry their own index.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -71,9 +72,19 @@ inline constexpr std::uint64_t kProbeSeq = 0;
                                             const sim::ExecutorRecord& rec,
                                             const config::Scenario& sc, double busy_fraction);
 [[nodiscard]] sim::WindowSample from_msg(const msg::JobStatistics& m);
-/// The job log in batches of at most msg::kMaxJobEvents.
+/// Job-log entries the executor puts in one JobEventBatch: 32 entries are 1 KB of CDR, so a
+/// batch with its RTPS headers fits one 1456-byte datagram (the multi-host configuration's,
+/// src/launch/src/network.cpp) and is never RTPS-fragmented. Across hosts, a Fast DDS 2.9 writer
+/// whose fragmented batches a Cyclone DDS 0.10 reader partly lost under load reported them all
+/// acknowledged while the reader never delivered one (docs/multi-host.md). The IDL's bound,
+/// msg::kMaxJobEvents, stays what a reader must accept.
+inline constexpr std::size_t kJobEventsPerBatch = 32;
+static_assert(kJobEventsPerBatch <= msg::kMaxJobEvents);
+
+/// The job log in batches of `per_batch` entries (the last one shorter), numbered from 0.
 [[nodiscard]] std::vector<msg::JobEventBatch> job_batches(
-    std::uint32_t executor_id, const std::vector<kernel::JobEvent>& jobs);
+    std::uint32_t executor_id, const std::vector<kernel::JobEvent>& jobs,
+    std::size_t per_batch = kJobEventsPerBatch);
 [[nodiscard]] sim::JobBatch from_msg(const msg::JobEventBatch& m);
 [[nodiscard]] msg::PlantTrace to_msg(const sim::GridBlock& g);
 [[nodiscard]] sim::GridBlock from_msg(const msg::PlantTrace& m);
