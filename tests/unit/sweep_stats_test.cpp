@@ -257,3 +257,30 @@ TEST(SweepStats, AnUnwritableStatsFileIsAnErrorNamingIt) {
         << e.what();
   }
 }
+
+// A run far off its track that no bound stopped: its figures take the
+// exponent form, and every column keeps the width it has for a small run.
+TEST(SweepTable, HugeValuesKeepTheirColumns) {
+  Summary small = run(0.0005, {0.8, 0.9}, {1, 2, 0});
+  small.error_per_second = {0.0004, 0.0006};
+  Summary huge = run(2.5e6, {0.8, 0.9}, {123456789, 2, 0});
+  huge.error_per_second = {1.5e6, 3.5e6};
+
+  std::ostringstream os;
+  fbsched::report::print_sweep(os, "s", 1,
+                               {SweepRow{"ffs", 0.1, {small}}, SweepRow{"fcu", 0.1, {huge}}});
+
+  std::vector<std::string> lines;
+  std::istringstream in(os.str());
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_GE(lines.size(), 2u) << os.str();
+  const std::string& a = lines[lines.size() - 2];
+  const std::string& b = lines.back();
+  EXPECT_EQ(a.size(), b.size()) << os.str();
+  EXPECT_EQ(a,
+            "ffs         0.10    0.5000 ± 0.0000    0.400    0.600      1.0     2.0     0.0     "
+            "  0.800  0.900  ");
+  EXPECT_EQ(b,
+            "fcu         0.10  2.50e+09 ± 0.0000    1.50e+09 3.50e+09   1.2e+08 2.0     0.0     "
+            "  0.800  0.900  ");
+}

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/report/table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -23,6 +24,24 @@ std::string fmt(const char* f, double v) {
   }
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// A number left-aligned in a column of `width` characters, the last one kept
+// blank: fixed point with `precision` decimals while it fits, else in
+// exponent form with as many digits as fit, so that a huge value (a run far
+// off its track) never runs into the next column.
+std::string cell(double v, int width, int precision) {
+  char f[32];
+  std::snprintf(f, sizeof f, "%%-%d.%df", width, precision);
+  std::string s = fmt(f, v);
+  const auto fits = [width](const std::string& t) {
+    return static_cast<int>(t.size()) == width && t.back() == ' ';
+  };
+  for (int p = std::max(0, width - 7); !fits(s) && p >= 0; --p) {
+    std::snprintf(f, sizeof f, "%%-%d.%de", width, p);
+    s = fmt(f, v);
+  }
+  return s;
 }
 
 struct Stat {
@@ -109,30 +128,32 @@ void print_sweep(std::ostream& os, const std::string& scenario, int seeds,
     });
     const std::string r_text =
         r.policy == "open" || r.policy == "ideal" ? "-" : fmt("%.2f", r.noise);
-    if (std::isfinite(e.mean) && std::isfinite(e.sd))
-      std::snprintf(line, sizeof line, "%-10s  %-4s  %8.4f ± %-8.4f  ", r.policy.c_str(),
-                    r_text.c_str(), e.mean, e.sd);
-    else  // one diverged seed makes the cell's mean meaningless
+    if (std::isfinite(e.mean) && std::isfinite(e.sd)) {
+      const std::string mean = cell(e.mean, 9, 4), sd = cell(e.sd, 9, 4);
+      // The mean right-aligned in 8 characters, as "%8.4f" would.
+      std::snprintf(line, sizeof line, "%-10s  %-4s  %8s ± %s ", r.policy.c_str(), r_text.c_str(),
+                    mean.substr(0, mean.find(' ')).c_str(), sd.c_str());
+    } else  // one diverged seed makes the cell's mean meaningless
       std::snprintf(line, sizeof line, "%-10s  %-4s  %-19s  ", r.policy.c_str(), r_text.c_str(),
                     "diverged");
     os << line;
     for (std::size_t i = 0; i < seconds; ++i) {
       const Stat es =
           stat(r.runs, [i](const sim::Summary& s) { return s.error_per_second[i] * 1e3; });
-      os << fmt("%-9.3f", es.mean);
+      os << cell(es.mean, 9, 3);
     }
     os << "  ";
     for (std::size_t t = 0; t < ntasks; ++t) {
       const Stat m = stat(r.runs, [t](const sim::Summary& s) {
         return static_cast<double>(s.tasks[t].deadline_misses);
       });
-      os << fmt("%-8.1f", m.mean);
+      os << cell(m.mean, 8, 1);
     }
     os << "  ";
     for (std::size_t i = 0; i < seconds; ++i) {
       const Stat u =
           stat(r.runs, [i](const sim::Summary& s) { return s.actual_utilisation_per_second[i]; });
-      os << fmt("%-7.3f", u.mean);
+      os << cell(u.mean, 7, 3);
     }
     os << "\n";
   }
