@@ -13,6 +13,7 @@ vars:
   robot_address: 10.231.0.1    # hosts (docs/multi-host.md): fbsched-launch realtime.yaml --host NAME
   edge_address: 10.231.0.2
   ops_address: 10.231.0.3
+  rt_priority: "0"             # SCHED_FIFO priority of the plant's and executor's pacing (0: normal)
 vendor: fastdds
 domain: 22
 run:                           # passed to every component: --scenario, --policy, --noise, --seed
@@ -35,7 +36,7 @@ processes:
   - name: plant
     host: robot
     component: plant
-    args: [--mode, realtime, --rate, "${rate}", --qos, "${plant_qos}"]
+    args: [--mode, realtime, --rate, "${rate}", --qos, "${plant_qos}", --rt-priority, "${rt_priority}"]
   - name: scheduler
     host: edge
     component: scheduler
@@ -44,4 +45,4 @@ processes:
     host: robot
     component: executor
     args: [--mode, realtime, --plant, dds, --plant-qos, "${plant_qos}", --speed, "${speed}", --step, "0.001",
-           --fallback-after, "${fallback_after}", --out, "${out}/executor"]
+           --fallback-after, "${fallback_after}", --rt-priority, "${rt_priority}", --out, "${out}/executor"]

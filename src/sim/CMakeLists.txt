@@ -8,7 +8,8 @@ add_library(fbsched_sim
   src/plant_host.cpp
   src/trace.cpp
   src/sweep.cpp
-  src/sweep_stats.cpp)
+  src/sweep_stats.cpp
+  src/predictor.cpp)
 add_library(fbsched::sim ALIAS fbsched_sim)
 target_include_directories(fbsched_sim PUBLIC include)
 target_link_libraries(fbsched_sim PUBLIC fbsched::config fbsched::core fbsched::kernel fbsched::sched

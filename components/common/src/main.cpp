@@ -107,6 +107,18 @@ void add_executor_options(Cli& cli) {
       .option("--plant-timeout", "S", "lockstep: wall wait for each plant answer (default 5)")
       .option("--peer-timeout", "S",
               "wait for the peers at start (default 15; realtime: 0 starts without a scheduler)")
+      .option("--max-lag", "S",
+              "realtime: the pacer's lag behind the wall clock that makes the run degraded "
+              "(default 0.004)")
+      .option("--max-staleness", "S",
+              "realtime: the age of a plant state a job may use before the run is degraded "
+              "(virtual s, default 0.01)")
+      .option("--start-lead", "S",
+              "realtime with a DDS plant: the run starts this long after it is announced "
+              "(default 0.1)")
+      .option("--rt-priority", "N",
+              "realtime: run the pacing thread under SCHED_FIFO at priority N (1-99) with "
+              "memory locked, or say why the host refuses (default: the normal scheduler)")
       .flag("--no-logger", "run without a logger (do not wait for one)");
 }
 
@@ -116,6 +128,12 @@ void add_plant_options(Cli& cli) {
       .option("--rate", "HZ", "realtime: state samples per wall second (default 1000)")
       .option("--qos", "PROFILE",
               "realtime: QoS profile of the state samples (default sample_realtime)")
+      .option("--max-actuation-delay", "S",
+              "realtime: an actuation applied later than this after its own time makes the run "
+              "degraded (virtual s, default 0.004)")
+      .option("--rt-priority", "N",
+              "realtime: run the pacing thread under SCHED_FIFO at priority N (1-99) with "
+              "memory locked, or say why the host refuses (default: the normal scheduler)")
       .flag("--keep-running", "serve further runs instead of ending after the first")
       .flag("--no-logger", "answer without waiting for a logger");
 }
@@ -168,6 +186,10 @@ nodes::ExecutorOptions executor_options(const Cli& a) {
       static_cast<std::uint32_t>(a.uint("--fallback-after", 1000).value_or(o.fallback_after));
   if (o.fallback_after == 0) throw UsageError("--fallback-after must be at least 1");
   o.require_logger = !a.has("--no-logger");
+  o.max_lag = a.number("--max-lag", 1e-4, 3600).value_or(o.max_lag);
+  o.max_staleness = a.number("--max-staleness", 1e-4, 3600).value_or(o.max_staleness);
+  o.start_lead = a.number("--start-lead", 0.0, 60).value_or(o.start_lead);
+  o.rt_priority = static_cast<int>(a.uint("--rt-priority", 99).value_or(0));
   return o;
 }
 
@@ -183,6 +205,9 @@ nodes::PlantOptions plant_options(const Cli& a) {
   o.realtime = mode == "realtime";
   o.rate = a.number("--rate", 1.0, 100000.0).value_or(o.rate);
   o.qos = a.get("--qos").value_or(o.qos);
+  o.max_actuation_delay =
+      a.number("--max-actuation-delay", 1e-4, 3600).value_or(o.max_actuation_delay);
+  o.rt_priority = static_cast<int>(a.uint("--rt-priority", 99).value_or(0));
   return o;
 }
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "fbsched/node/realtime.hpp"
 #include "fbsched/nodes/scheduler.hpp"
 #include "fbsched/report/csv.hpp"
 #include "fbsched/report/outputs.hpp"
@@ -279,11 +280,19 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
     if (ctx.stop_requested()) return;
     ctx.missing_peer("state sample from the real-time plant after the run start", peer_timeout);
   }
+  std::string text = std::to_string(opt_.executors) + " executors";
+  if (opt_.rt_priority > 0) {
+    // This thread paces the run (the command desk's, made before, stays normal).
+    const auto prio = node::enter_realtime(opt_.rt_priority);
+    priority_ = prio.text;
+    text += "; " + prio.text;
+    if (!prio.ok())
+      std::fprintf(stderr, "%s: --rt-priority: %s\n", opt_.id.c_str(), prio.text.c_str());
+  }
   // A plant that started late makes the pacer catch up: that shows as lag.
   pacer_->start(start_wall_);
   last_print_ = std::max(start_wall_, ctx.now());
-  ctx.status().set(msg::ComponentState::running, 0.0,
-                   std::to_string(opt_.executors) + " executors");
+  ctx.status().set(msg::ComponentState::running, 0.0, text);
 }
 
 node::StepResult ExecutorNode::step(node::NodeContext& ctx) {
@@ -310,6 +319,8 @@ node::StepResult ExecutorNode::step(node::NodeContext& ctx) {
   const std::int64_t step_ns = static_cast<std::int64_t>(opt_.step * 1e9);
   const std::int64_t lag = ctx.now() - (target.wake_at - step_ns);
   worst_lag_ = std::max(worst_lag_, lag);
+  ++steps_;
+  if (lag >= step_ns) ++missed_steps_;  // it ran after the next step was due
   if (static_cast<double>(lag) * 1e-9 > opt_.max_lag && late_steps_++ == 0) {
     char why[200];
     std::snprintf(why, sizeof why,
@@ -429,19 +440,22 @@ std::string ExecutorNode::fleet_text(const char* head) const {
     write_errors +=
         in->rt_sched->write_errors() + (in->rt_plant ? in->rt_plant->write_errors() : 0);
   }
-  char text[400];
-  std::snprintf(text, sizeof text,
-                "%s: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 "
-                "%.0f us max %.0f us, %llu report write errors, %llu commands for other executors, "
-                "lag max %.1f ms (%llu steps over %.1f ms)",
-                head, opt_.executors, static_cast<unsigned long long>(reports),
-                static_cast<unsigned long long>(missed), percentile(all_latencies_, 50) * 1e6,
-                percentile(all_latencies_, 99) * 1e6, percentile(all_latencies_, 100) * 1e6,
-                static_cast<unsigned long long>(write_errors),
-                static_cast<unsigned long long>(desk_->foreign()),
-                static_cast<double>(worst_lag_) * 1e-6,
-                static_cast<unsigned long long>(late_steps_), opt_.max_lag * 1e3);
+  char text[512];
+  std::snprintf(
+      text, sizeof text,
+      "%s: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 "
+      "%.0f us max %.0f us, %llu report write errors, %llu commands for other executors, "
+      "lag max %.1f ms (%llu steps over %.1f ms), %llu of %llu steps missed their "
+      "pacing deadline",
+      head, opt_.executors, static_cast<unsigned long long>(reports),
+      static_cast<unsigned long long>(missed), percentile(all_latencies_, 50) * 1e6,
+      percentile(all_latencies_, 99) * 1e6, percentile(all_latencies_, 100) * 1e6,
+      static_cast<unsigned long long>(write_errors),
+      static_cast<unsigned long long>(desk_->foreign()), static_cast<double>(worst_lag_) * 1e-6,
+      static_cast<unsigned long long>(late_steps_), opt_.max_lag * 1e3,
+      static_cast<unsigned long long>(missed_steps_), static_cast<unsigned long long>(steps_));
   std::string out = text;
+  if (!priority_.empty()) out += ", " + priority_;
   for (const auto& in : fleet_)
     if (in->rt_plant) {
       const auto& st = in->rt_plant->staleness();

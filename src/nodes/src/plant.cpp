@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "fbsched/node/realtime.hpp"
 #include "fbsched/wire/wire.hpp"
 
 namespace fbsched::nodes {
@@ -151,18 +152,31 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
     speed_ = start_->speed > 0.0 ? start_->speed : 1.0;
     sim_ = std::make_unique<sim::PlantSim>(sc_);
     now_at_.assign(sc_.loops.size(), 0);
+    applied_.assign(sc_.loops.size(), 0);
     published_.assign(sc_.loops.size(), 0);
-    ctx.status().set(msg::ComponentState::running, 0.0);
+    std::string text;
+    if (opt_.rt_priority > 0) {
+      const auto prio = node::enter_realtime(opt_.rt_priority);
+      priority_ = prio.text;
+      text = prio.text;
+      if (!prio.ok())
+        std::fprintf(stderr, "%s: --rt-priority: %s\n", opt_.id.c_str(), prio.text.c_str());
+    }
+    ctx.status().set(msg::ComponentState::running, 0.0, text);
   }
   const std::int64_t due =
       start_->wall_ns + static_cast<std::int64_t>(static_cast<double>(tick_ + 1) * 1e9 / opt_.rate);
-  if (ctx.now() < due) return node::StepResult::idle(due);
+  const std::int64_t now = ctx.now();
+  if (now < due) return node::StepResult::idle(due);
   ++tick_;
+  // Ran after the next tick was due: a missed pacing deadline.
+  if (static_cast<double>(now - due) * 1e-9 * opt_.rate >= 1.0) ++missed_ticks_;
   const std::uint32_t e = start_->executor_id;
   const kernel::Time end = kernel::from_seconds(sc_.duration);
   const kernel::Time v = std::min(
       end, static_cast<kernel::Time>(static_cast<double>(ctx.now() - start_->wall_ns) * speed_));
-  // Actuations take effect at their own virtual time, or now if that has passed.
+  // Actuations take effect at their own virtual time, or now if that has
+  // passed; one for a later time waits (with the later ones of its loop).
   act_buf_.clear();
   actuations_->take(act_buf_);
   for (auto& s : act_buf_)
@@ -171,6 +185,10 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
                        std::move(s.data));
   for (auto it = pending_.begin(); it != pending_.end();) {
     const auto l = it->second.loop_id;
+    if (kernel::from_seconds(it->second.virtual_time) > v) {
+      ++it;
+      continue;
+    }
     const double late = kernel::to_seconds(v) - it->second.virtual_time;
     worst_delay_ = std::max(worst_delay_, late);
     if (late > opt_.max_actuation_delay && late_actuations_++ == 0) {
@@ -185,6 +203,7 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
         std::max(now_at_[l], std::min(v, kernel::from_seconds(it->second.virtual_time)));
     sim_->actuate(l, at, it->second.u.empty() ? 0.0 : it->second.u[0]);
     now_at_[l] = at;
+    applied_[l] = it->second.seq;
     it = pending_.erase(it);
   }
   for (std::size_t l = 0; l < sc_.loops.size(); ++l) {
@@ -194,7 +213,8 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
     const kernel::Time at = std::max(v, now_at_[l]);
     m.virtual_time = kernel::to_seconds(at);
     m.output = {sim_->sample(l, at)};
-    m.state = sim_->state(l);  // lets the executor predict to its sampling instant
+    m.state = sim_->state(l);     // lets the executor predict to its sampling instant
+    m.request_seq = applied_[l];  // ... from the input the plant had here
     now_at_[l] = at;
     m.wall_ns = ctx.now();
     // Best effort by design: the next tick carries a newer state.
@@ -225,11 +245,15 @@ void PlantNode::deactivate(node::NodeContext& ctx, bool aborted) {
   if (opt_.require_logger && any_run_ && !aborted && !ctx.stop_requested())
     (void)ctx.await_logger_done(*peers_, 15.0);
   if (opt_.realtime && any_run_) {
-    char text[160];
-    std::snprintf(text, sizeof text, "actuation delay max %.1f ms, %llu over %.1f ms",
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "actuation delay max %.1f ms, %llu over %.1f ms, %llu of %lld ticks missed their "
+                  "pacing deadline",
                   worst_delay_ * 1e3, static_cast<unsigned long long>(late_actuations_),
-                  opt_.max_actuation_delay * 1e3);
-    ctx.status().set(msg::ComponentState::stopped, last_time_, text);
+                  opt_.max_actuation_delay * 1e3, static_cast<unsigned long long>(missed_ticks_),
+                  static_cast<long long>(tick_));
+    ctx.status().set(msg::ComponentState::stopped, last_time_,
+                     priority_.empty() ? std::string(text) : std::string(text) + ", " + priority_);
     return;
   }
   ctx.status().set(msg::ComponentState::stopped, last_time_);

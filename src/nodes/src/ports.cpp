@@ -341,51 +341,50 @@ RealtimePlantPort::RealtimePlantPort(node::NodeContext& ctx, std::uint32_t id,
       outputs_(ctx.reader<msg::PlantOutput>(transport::topics::plant_output,
                                             ctx.participant().qos().profile(qos))),
       actuations_(ctx.writer<msg::ActuatorCommand>(transport::topics::actuator_command)),
-      newest_(loops.size()),
-      u_(loops.size(), 0.0),
-      seq_(loops.size(), 0) {
-  for (const auto& l : loops) model_.emplace_back(l.plant);
-}
+      predictor_(loops),
+      seq_(loops.size(), 0) {}
 
+// A sample older than the newest one taken is dropped (best effort may
+// reorder); its request_seq is the last actuation the plant had applied.
 void RealtimePlantPort::take() {
   buf_.clear();
   outputs_.take(buf_);
-  for (auto& s : buf_)
-    if (s.info.valid_data && s.data.executor_id == id_ && s.data.loop_id < newest_.size() &&
-        !s.data.output.empty() &&
-        (!newest_[s.data.loop_id] || s.data.virtual_time >= newest_[s.data.loop_id]->virtual_time))
-      newest_[s.data.loop_id] = std::move(s.data);
+  for (const auto& s : buf_) {
+    const auto& d = s.data;
+    if (!s.info.valid_data || d.executor_id != id_ || d.loop_id >= predictor_.loops() ||
+        d.output.empty())
+      continue;
+    const auto have = predictor_.state_time(d.loop_id);
+    if (have && d.virtual_time < *have) continue;
+    predictor_.on_state(d.loop_id, d.virtual_time, d.state.data(), d.state.size(), d.output[0],
+                        d.request_seq);
+  }
 }
 
 bool RealtimePlantPort::running() {
   take();
-  return std::all_of(newest_.begin(), newest_.end(), [](const auto& o) { return o.has_value(); });
+  for (std::size_t l = 0; l < predictor_.loops(); ++l)
+    if (!predictor_.state_time(l)) return false;
+  return true;
 }
 
 double RealtimePlantPort::sample(std::size_t loop, sim::Time t) {
   take();
-  const auto& o = newest_.at(loop);
-  const double age =
-      o ? kernel::to_seconds(t) - o->virtual_time : std::numeric_limits<double>::infinity();
+  const double at = kernel::to_seconds(t);
+  const auto from = predictor_.state_time(loop);
+  const double age = from ? at - *from : std::numeric_limits<double>::infinity();
   stale_.worst = std::max(stale_.worst, age);
   if (age > max_age_ && stale_.over++ == 0) {
-    stale_.first_at = kernel::to_seconds(t);
+    stale_.first_at = at;
     stale_.first_loop = loop;
     stale_.first_age = age;
   }
-  if (!o) return 0.0;
-  auto& m = model_[loop];
-  if (static_cast<Eigen::Index>(o->state.size()) != m.model().states()) return o->output[0];
-  m.set_state(Eigen::Map<const Eigen::VectorXd>(o->state.data(),
-                                                static_cast<Eigen::Index>(o->state.size())));
-  m.set_input(u_[loop]);
-  m.advance(kernel::to_seconds(t) - o->virtual_time);  // no-op if the plant is ahead
-  return m.output0();
+  return predictor_.predict(loop, at).value_or(0.0);
 }
 
 void RealtimePlantPort::actuate(std::size_t loop, sim::Time t, double u) {
-  u_.at(loop) = u;
   const sim::Actuation a{id_, static_cast<std::uint32_t>(loop), ++seq_.at(loop), t, u};
+  predictor_.on_actuation(loop, a.seq, kernel::to_seconds(t), u);
   // Never waits: a lost actuation is superseded by the next job's.
   if (auto st = actuations_.write(wire::to_msg(a, clock_.now())); !st) ++write_errors_;
 }

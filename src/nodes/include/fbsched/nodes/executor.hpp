@@ -73,6 +73,9 @@ struct ExecutorOptions {
   /// Real time with a DDS plant: the run starts this long after its start is
   /// announced, and the executor paces only once the plant's samples arrive [s].
   double start_lead = 0.1;
+  /// Real time: SCHED_FIFO priority of the pacing thread, with memory locked
+  /// (node::enter_realtime); 0: the normal scheduler.
+  int rt_priority = 0;
 };
 
 class ExecutorNode final : public node::Node {
@@ -126,6 +129,9 @@ class ExecutorNode final : public node::Node {
   /// Real time: the pacer's lag behind the wall clock (worst, steps over the bound).
   std::int64_t worst_lag_ = 0;
   std::uint64_t late_steps_ = 0;
+  /// Steps that ran after the next one was due (a missed pacing deadline), of all steps.
+  std::uint64_t missed_steps_ = 0, steps_ = 0;
+  std::string priority_;  ///< what --rt-priority got
   void degrade(double t, const std::string& why);
 };
 

@@ -36,6 +36,8 @@ struct PlantOptions {
   /// Real time: an actuation applied later than this after its own virtual
   /// time makes the run degraded [virtual s] (docs/realtime.md).
   double max_actuation_delay = 0.004;
+  /// Real time: SCHED_FIFO priority of the pacing thread (node::enter_realtime); 0: none.
+  int rt_priority = 0;
 };
 
 class PlantNode final : public node::Node {
@@ -78,6 +80,8 @@ class PlantNode final : public node::Node {
   // Real time: how late actuations were applied after their own virtual time.
   double worst_delay_ = 0.0;
   std::uint64_t late_actuations_ = 0;
+  std::uint64_t missed_ticks_ = 0;  // ticks that ran after the next one was due
+  std::string priority_;            // what --rt-priority got
 
   // Lockstep.
   std::unique_ptr<sim::PlantHost> host_;
@@ -91,6 +95,7 @@ class PlantNode final : public node::Node {
   double speed_ = 1.0;
   std::unique_ptr<sim::PlantSim> sim_;
   std::vector<kernel::Time> now_at_;
+  std::vector<std::uint64_t> applied_;  // per loop: the last actuation applied (its seq)
   std::vector<std::size_t> published_;
   std::map<std::uint64_t, msg::ActuatorCommand> pending_;
   std::int64_t tick_ = 0;

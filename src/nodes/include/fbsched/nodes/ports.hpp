@@ -20,6 +20,7 @@
 #include "fbsched/node/node.hpp"
 #include "fbsched/sim/acceptance.hpp"
 #include "fbsched/sim/ports.hpp"
+#include "fbsched/sim/predictor.hpp"
 
 namespace fbsched::nodes {
 
@@ -150,7 +151,8 @@ class RealtimeSchedulerPort final : public sim::SchedulerPort {
 };
 
 /// Real-time plant: a sample is the newest state received, predicted to the
-/// sampling instant with the loop's model and the input last sent.
+/// sampling instant with the loop's model and the actuations sent since the
+/// one that state had applied (sim::StatePredictor).
 class RealtimePlantPort final : public sim::PlantPort {
  public:
   RealtimePlantPort(node::NodeContext& ctx, std::uint32_t id,
@@ -181,9 +183,7 @@ class RealtimePlantPort final : public sim::PlantPort {
   std::uint32_t id_;
   transport::Reader<msg::PlantOutput> outputs_;
   transport::Writer<msg::ActuatorCommand> actuations_;
-  std::vector<std::optional<msg::PlantOutput>> newest_;
-  std::vector<core::LtiPlant> model_;
-  std::vector<double> u_;
+  sim::StatePredictor predictor_;
   std::vector<std::uint64_t> seq_;
   std::vector<transport::Sample<msg::PlantOutput>> buf_;
   std::uint64_t write_errors_ = 0;
