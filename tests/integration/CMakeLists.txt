@@ -163,6 +163,26 @@ foreach(vendor fastdds cyclonedds)
   set_tests_properties(dist.realtime.${vendor} dist.fleet.${vendor} PROPERTIES
     ENVIRONMENT "${_env}" LABELS "distributed;realtime" TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
+# Issue 13: honest real time (realtime_honest.sh), each test in a network namespace of its own.
+# One run per condition here, to keep CI short; scripts/realtime-acceptance.sh repeats them as the
+# issue asks (10 of 10 under load and loss, 20 of 20 idle) and is not part of CI.
+set(_domain 180)
+foreach(vendor fastdds cyclonedds)
+  foreach(case "busy2;1;2;busy;2" "loss5;1;2;loss;0.05" "late_plant;2;2;late-plant;-"
+               "diverged;1;2;unstable;-")
+    list(GET case 0 name)
+    list(GET case 1 runs)
+    list(GET case 2 ratio)
+    list(GET case 3 mode)
+    list(GET case 4 arg)
+    add_test(NAME dist.realtime_honest.${vendor}.${name} COMMAND
+      ${CMAKE_CURRENT_SOURCE_DIR}/realtime_honest.sh ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${vendor}
+      ${runs} ${ratio} ${mode} ${arg})
+    set_tests_properties(dist.realtime_honest.${vendor}.${name} PROPERTIES ENVIRONMENT "${_env}"
+      LABELS "distributed;realtime;netns" TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endforeach()
 add_test(NAME dist.fleet100 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet100.sh ${_bin} ${PROJECT_SOURCE_DIR} 57)
 set_tests_properties(dist.fleet100 PROPERTIES
   ENVIRONMENT "${_env}" LABELS "distributed;realtime" TIMEOUT 120 RUN_SERIAL TRUE)
