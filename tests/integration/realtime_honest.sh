@@ -134,7 +134,7 @@ EOF
   # The executor's and the plant's own timing figures (their last status line).
   for c in executor plant; do
     grep -h "^@status stopped" "$out/logs/$c.log" 2>/dev/null | tail -n 1 |
-      sed -n "s/^@status stopped [0-9.]* \(done: \)\{0,1\}/    $c: /p" | sed 's/ [0-9]* executors, //'
+      sed -n "s/^@status stopped [0-9.]* \(done: \)\{0,1\}/    $c: /p" | sed 's/: [0-9]* executors, /: /'
   done
   case $verdict in
     TRACKED*) tracked=$((tracked + 1)); ratios+=("$(echo "$verdict" | sed -n 's/.*(\([0-9.]*\)x).*/\1/p')") ;;
@@ -145,7 +145,8 @@ EOF
   esac
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "summary ($vendor, $mode $arg): $runs runs: $tracked tracked within ${ratio}x" \
+[ "$mode" = unstable ] && echo "summary ($vendor, $mode): $runs runs: $tracked ended diverged, as they must"
+[ "$mode" = unstable ] || echo "summary ($vendor, $mode $arg): $runs runs: $tracked tracked within ${ratio}x" \
   "(ratios ${ratios[*]:-none}), $degraded degraded (exit 3), $((runs - tracked - degraded)) failed"
 stop_busy
 exit $fail

@@ -32,6 +32,16 @@ std::int64_t lockstep_spin_ns() {
                           v + "'");
   return us * 1000;
 }
+
+// Decision latencies for a status line; none recorded is said, never printed as NaN.
+std::string latency_text(const std::vector<double>& v) {
+  if (v.empty()) return "no decision latency recorded";
+  char t[96];
+  std::snprintf(t, sizeof t, "latency p50 %.0f us p99 %.0f us max %.0f us", percentile(v, 50) * 1e6,
+                percentile(v, 99) * 1e6, percentile(v, 100) * 1e6);
+  return t;
+}
+
 }  // namespace
 
 struct ExecutorNode::Instance {
@@ -364,15 +374,11 @@ node::StepResult ExecutorNode::step(node::NodeContext& ctx) {
       missed += in->rt_sched->missed();
     }
     char text[200];
-    std::snprintf(text, sizeof text,
-                  "%u executors, %.0f decisions/s, latency p50 %.0f us p99 %.0f us max %.0f us, "
-                  "missed %llu",
+    std::snprintf(text, sizeof text, "%u executors, %.0f decisions/s, %s, missed %llu",
                   opt_.executors,
                   static_cast<double>(decisions - decisions_before_) /
                       (static_cast<double>(now - last_print_) * 1e-9),
-                  percentile(window_latencies_, 50) * 1e6, percentile(window_latencies_, 99) * 1e6,
-                  percentile(window_latencies_, 100) * 1e6,
-                  static_cast<unsigned long long>(missed));
+                  latency_text(window_latencies_).c_str(), static_cast<unsigned long long>(missed));
     ctx.status().progress(virtual_s, text);
     all_latencies_.insert(all_latencies_.end(), window_latencies_.begin(), window_latencies_.end());
     window_latencies_.clear();
@@ -443,13 +449,12 @@ std::string ExecutorNode::fleet_text(const char* head) const {
   char text[512];
   std::snprintf(
       text, sizeof text,
-      "%s: %u executors, %llu reports, %llu missed decisions, latency p50 %.0f us p99 "
-      "%.0f us max %.0f us, %llu report write errors, %llu commands for other executors, "
+      "%s: %u executors, %llu reports, %llu missed decisions, %s, %llu report write errors, "
+      "%llu commands for other executors, "
       "lag max %.1f ms (%llu steps over %.1f ms), %llu of %llu steps missed their "
       "pacing deadline",
       head, opt_.executors, static_cast<unsigned long long>(reports),
-      static_cast<unsigned long long>(missed), percentile(all_latencies_, 50) * 1e6,
-      percentile(all_latencies_, 99) * 1e6, percentile(all_latencies_, 100) * 1e6,
+      static_cast<unsigned long long>(missed), latency_text(all_latencies_).c_str(),
       static_cast<unsigned long long>(write_errors),
       static_cast<unsigned long long>(desk_->foreign()), static_cast<double>(worst_lag_) * 1e-6,
       static_cast<unsigned long long>(late_steps_), opt_.max_lag * 1e3,

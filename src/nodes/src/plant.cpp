@@ -21,7 +21,12 @@ void PlantNode::configure(node::NodeContext& ctx) {
     outputs_.emplace(ctx.writer<msg::PlantOutput>(transport::topics::plant_output,
                                                   ctx.participant().qos().profile(opt_.qos)));
   }
-  actuations_.emplace(ctx.reader<msg::ActuatorCommand>(transport::topics::actuator_command));
+  // Real time: the state samples' profile for the actuations too (RealtimePlantPort).
+  if (opt_.realtime)
+    actuations_.emplace(ctx.reader<msg::ActuatorCommand>(
+        transport::topics::actuator_command, ctx.participant().qos().profile(opt_.qos)));
+  else
+    actuations_.emplace(ctx.reader<msg::ActuatorCommand>(transport::topics::actuator_command));
   time_.emplace(ctx.reader<msg::TimeControl>(transport::topics::time_control));
   trace_.emplace(ctx.writer<msg::PlantTrace>(transport::topics::plant_trace));
   peers_ = std::make_unique<node::NodeContext::PeerTable>(ctx);

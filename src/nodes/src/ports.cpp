@@ -340,7 +340,12 @@ RealtimePlantPort::RealtimePlantPort(node::NodeContext& ctx, std::uint32_t id,
       id_(id),
       outputs_(ctx.reader<msg::PlantOutput>(transport::topics::plant_output,
                                             ctx.participant().qos().profile(qos))),
-      actuations_(ctx.writer<msg::ActuatorCommand>(transport::topics::actuator_command)),
+      // The same profile both ways: best effort by default, so a lost actuation is
+      // superseded by the next job's instead of holding the later ones back until it is
+      // repaired (reliable in-order delivery under 5 % loss delayed them by up to 0.5 s,
+      // a delay that destabilised the plant itself).
+      actuations_(ctx.writer<msg::ActuatorCommand>(transport::topics::actuator_command,
+                                                   ctx.participant().qos().profile(qos))),
       predictor_(loops),
       seq_(loops.size(), 0) {}
 
