@@ -12,8 +12,9 @@
 #                 (exit 4, a "diverged" verdict), as it does in lockstep (diverged.sh)
 # Each run must either track (exit 0, "valid": true, mean error within RATIO x the lockstep
 # reference, computed here with fbsched simulate) or end degraded (exit 3, a "degraded" verdict
-# naming the bound it passed). Never diverged, never a non-finite or blown-up number
-# (in trajectory.csv every err below 1 m and every pos_* below 10 m; the path spans 2 m x 1 m), never exit 0 with an error above the ratio.
+# naming the bound it passed), or, where real time failed first and said so, diverged (exit 4:
+# so late a control destabilises the plant itself; counted apart). Never a non-finite number or a
+# numerical jump in trajectory.csv, never exit 0 with an error above the ratio.
 # Degraded runs are counted and reported separately; with REQUIRE_VALID=1 they fail the test too
 # (an idle machine must hold real time). The load average is printed before and after.
 # RT_PRIORITY=N in the environment runs the plant's and executor's pacing under SCHED_FIFO N.
@@ -68,7 +69,7 @@ ref=$($py -c 'import json,sys; print(json.load(open(sys.argv[1]))["error"]["mean
 echo "lockstep reference: mean error $($py -c "print(f'{$ref*1e3:.3f}')") mm; bound for a valid run ${ratio}x"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 
-fail=0 tracked=0 degraded=0 ratios=()
+fail=0 tracked=0 degraded=0 late=0 ratios=()
 for i in $(seq "$runs"); do
   out="$tmp/run$i"
   d=$dep
@@ -106,26 +107,43 @@ except Exception as e:  # noqa: BLE001
     print(f"FAIL no summary.json ({e})"); sys.exit()
 v, e = s["verdict"], s["error"]["mean"]
 e = math.inf if e is None else e  # null: not a finite number
-worst = 0.0
+# A numerical blow-up jumps (pos_x went from 0.0129 m to -2.5e51 m in one grid step, issue 13); a
+# loop that the late control destabilises grows by a few per cent a step. So every value is
+# finite, and no position more than doubles (+ 1 m) from one grid point to the next.
+jump = None
+prev = {}
 with open(os.path.join(out, "trajectory.csv"), newline="") as f:
     for row in csv.DictReader(f):
         for k, val in row.items():
             if k == "err" or k.startswith("pos_"):
                 x = float(val) if val else math.nan
-                # the path spans x in [0, 2] m, y in [0, 1] m: 10 m bounds a position
-                x = abs(x) * (10.0 if k == "err" else 1.0)
-                worst = max(worst, x) if math.isfinite(x) else math.inf
+                if not math.isfinite(x):
+                    jump = jump or f"{k} = {val} at t = {row['t']}"
+                elif k in prev and abs(x) > 2 * abs(prev[k]) + 1.0:
+                    jump = jump or f"{k} from {prev[k]:.4g} to {x:.4g} m at t = {row['t']}"
+                prev[k] = x
+# Did a timing bound fail before (the components' status lines say "real time not held")?
+timing = ""
+for c in ("executor", "plant"):
+    try:
+        timing = timing or next((ln.split(" ", 3)[3].strip() for ln in open(os.path.join(out, "logs", c + ".log"))
+                                 if ln.startswith("@status degraded") and "real time not held" in ln), "")
+    except (OSError, IndexError):
+        pass
 tail = f"mean {e * 1e3:.3f} mm ({e / ref:.2f}x)"
 if mode == "unstable":
     ok = rc == 4 and not s["valid"] and v["kind"] == "diverged" and v["reason"].startswith("diverged at t = ")
     print(("DIVERGED " if ok else f"FAIL exit {rc}, verdict {v['kind']}: ") + f"{v['reason']}; reached {v.get('reached')} s")
-    sys.exit()
-if not math.isfinite(worst) or worst >= 10.0:
-    print(f"FAIL numbers blew up: {tail}; verdict {v['kind']} {v['reason']}")
+elif jump:
+    print(f"FAIL the numbers blew up: {jump}; exit {rc}, verdict {v['kind']} {v['reason']}")
 elif rc == 0 and s["valid"] and v["kind"] == "valid":
     print(("TRACKED " if e <= ratio * ref else "FAIL valid but off: ") + tail)
 elif rc == 3 and not s["valid"] and v["kind"] == "degraded" and v["reason"]:
     print(f"DEGRADED {tail}; {v['reason']}")
+elif rc == 4 and v["kind"] == "diverged" and timing:
+    # Honest too: real time failed first (said so), and the late control then destabilised the
+    # plant, which grew smoothly until the bound stopped the run.
+    print(f"LATE-DIVERGED {v['reason']}; first: {timing}")
 else:
     print(f"FAIL exit {rc}, valid {s['valid']}, verdict {v['kind']}: {v['reason']}; {tail}")
 EOF
@@ -140,6 +158,7 @@ EOF
     TRACKED*) tracked=$((tracked + 1)); ratios+=("$(echo "$verdict" | sed -n 's/.*(\([0-9.]*\)x).*/\1/p')") ;;
     DIVERGED*) tracked=$((tracked + 1)) ;;  # what an unstable loop must do
     DEGRADED*) degraded=$((degraded + 1)); [ "${REQUIRE_VALID:-0}" = 1 ] && fail=1 ;;
+    LATE-DIVERGED*) late=$((late + 1)); [ "${REQUIRE_VALID:-0}" = 1 ] && fail=1 ;;
     *) fail=1; tail -n 20 "$tmp/launch$i.out"
        for f in "$out"/logs/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 5 "$f"; }; done ;;
   esac
@@ -147,6 +166,7 @@ done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 [ "$mode" = unstable ] && echo "summary ($vendor, $mode): $runs runs: $tracked ended diverged, as they must"
 [ "$mode" = unstable ] || echo "summary ($vendor, $mode $arg): $runs runs: $tracked tracked within ${ratio}x" \
-  "(ratios ${ratios[*]:-none}), $degraded degraded (exit 3), $((runs - tracked - degraded)) failed"
+  "(ratios ${ratios[*]:-none}), $degraded degraded (exit 3), $late diverged after real time failed" \
+  "(exit 4), $((runs - tracked - degraded - late)) failed"
 stop_busy
 exit $fail

@@ -258,6 +258,14 @@ void ExecutorNode::check_collisions(node::NodeContext& ctx) {
 
 void ExecutorNode::start_realtime(node::NodeContext& ctx) {
   Instance& front = *fleet_.front();
+  if (opt_.rt_priority > 0) {
+    // This thread paces the run (the command desk's, made before, stays normal). Before the
+    // start is announced: locking the memory takes a while.
+    const auto prio = node::enter_realtime(opt_.rt_priority);
+    priority_ = prio.text;
+    if (!prio.ok())
+      std::fprintf(stderr, "%s: --rt-priority: %s\n", opt_.id.c_str(), prio.text.c_str());
+  }
   std::vector<node::NodeContext::Peer> peers;
   if (opt_.peer_timeout > 0 && front.fs)
     peers.push_back({"scheduler (topics fbsched/utilisation_report, fbsched/period_command)",
@@ -291,14 +299,7 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
     ctx.missing_peer("state sample from the real-time plant after the run start", peer_timeout);
   }
   std::string text = std::to_string(opt_.executors) + " executors";
-  if (opt_.rt_priority > 0) {
-    // This thread paces the run (the command desk's, made before, stays normal).
-    const auto prio = node::enter_realtime(opt_.rt_priority);
-    priority_ = prio.text;
-    text += "; " + prio.text;
-    if (!prio.ok())
-      std::fprintf(stderr, "%s: --rt-priority: %s\n", opt_.id.c_str(), prio.text.c_str());
-  }
+  if (!priority_.empty()) text += "; " + priority_;
   // A plant that started late makes the pacer catch up: that shows as lag.
   pacer_->start(start_wall_);
   last_print_ = std::max(start_wall_, ctx.now());

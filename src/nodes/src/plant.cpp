@@ -34,6 +34,13 @@ void PlantNode::configure(node::NodeContext& ctx) {
 
 void PlantNode::activate(node::NodeContext& ctx) {
   started_ = ctx.now();
+  if (opt_.realtime && opt_.rt_priority > 0) {
+    // Before any run starts: locking the memory takes a while.
+    const auto prio = node::enter_realtime(opt_.rt_priority);
+    priority_ = prio.text;
+    if (!prio.ok())
+      std::fprintf(stderr, "%s: --rt-priority: %s\n", opt_.id.c_str(), prio.text.c_str());
+  }
   if (opt_.realtime)
     ctx.status().set(msg::ComponentState::ready, 0.0,
                      "real time, " + std::to_string(opt_.rate) + " Hz, QoS " + opt_.qos);
@@ -159,15 +166,7 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
     now_at_.assign(sc_.loops.size(), 0);
     applied_.assign(sc_.loops.size(), 0);
     published_.assign(sc_.loops.size(), 0);
-    std::string text;
-    if (opt_.rt_priority > 0) {
-      const auto prio = node::enter_realtime(opt_.rt_priority);
-      priority_ = prio.text;
-      text = prio.text;
-      if (!prio.ok())
-        std::fprintf(stderr, "%s: --rt-priority: %s\n", opt_.id.c_str(), prio.text.c_str());
-    }
-    ctx.status().set(msg::ComponentState::running, 0.0, text);
+    ctx.status().set(msg::ComponentState::running, 0.0, priority_);
   }
   const std::int64_t due =
       start_->wall_ns + static_cast<std::int64_t>(static_cast<double>(tick_ + 1) * 1e9 / opt_.rate);
