@@ -69,6 +69,11 @@ ref=$($py -c 'import json,sys; print(json.load(open(sys.argv[1]))["error"]["mean
 echo "lockstep reference: mean error $($py -c "print(f'{$ref*1e3:.3f}')") mm; bound for a valid run ${ratio}x"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 
+# The processes under PID (timeout -> fbsched-launch -> its components), ours all.
+descendants() {
+  local p
+  for p in $(ps --ppid "$1" -o pid= 2>/dev/null); do echo "$p"; descendants "$p"; done
+}
 fail=0 tracked=0 degraded=0 late=0 ratios=()
 for i in $(seq "$runs"); do
   out="$tmp/run$i"
@@ -81,10 +86,9 @@ for i in $(seq "$runs"); do
   if [ "$mode" = late-plant ] && [ $((i % 2)) -eq 0 ]; then
     # The plant, once the launcher has started it: stopped for 1 s just after its start.
     plant=""
-    for _ in $(seq 100); do
-      plant=$(ps --ppid "$launcher" -o pid=,comm= 2>/dev/null | awk '$2 == "fbsched-plant" {print $1}')
-      [ -z "$plant" ] && plant=$(for c in $(ps --ppid "$launcher" -o pid=); do
-        ps --ppid "$c" -o pid=,comm=; done 2>/dev/null | awk '$2 == "fbsched-plant" {print $1}')
+    for _ in $(seq 250); do
+      plant=$(for p in $(descendants "$launcher"); do ps -o pid=,comm= -p "$p"; done 2>/dev/null |
+        awk '$2 == "fbsched-plant" {print $1}')
       [ -n "$plant" ] && break
       sleep 0.02
     done
