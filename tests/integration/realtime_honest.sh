@@ -5,8 +5,8 @@
 # one condition:
 #   busy K        K competing busy loops (processes this script starts and always reaps)
 #   loss P        packet loss P (0..1) on the namespace's lo (tests/support/netns.sh, cBPF)
-#   late-plant    the plant starts 1 s late (start_delay), or is stopped (SIGSTOP) for 1 s just
-#                 after it starts, in turn
+#   late-plant    the plant starts 1 s late (start_delay), or is stopped (SIGSTOP) for 1 s as soon
+#                 as it starts (its process exists, its samples do not), in turn
 #   idle          nothing added: the machine as it is
 #   unstable      a PID that destabilises the loop (K = -0.96): every run must end diverged
 #                 (exit 4, a "diverged" verdict), as it does in lockstep (diverged.sh)
@@ -93,9 +93,8 @@ for i in $(seq "$runs"); do
       sleep 0.02
     done
     if [ -n "$plant" ]; then
-      sleep 0.3
       kill -STOP "$plant"; sleep 1; kill -CONT "$plant"
-      echo "run $i: plant $plant stopped for 1 s, 0.3 s after it started"
+      echo "run $i: plant $plant stopped for 1 s as soon as it started"
     else
       echo "FAIL: run $i: did not find the plant process"; fail=1
     fi
