@@ -19,6 +19,11 @@ processes:
   - name: scheduler
     component: scheduler
     until: stop
+    # The executor falls back while it is gone: restart it, and never end the run for it.
+    restart: on-failure
+    restart_limit: 3
+    restart_backoff: 0.5
+    required: false
   - name: executors-a
     component: executor
     args: [--mode, realtime, --scenarios, "${scenarios}", --executors, "50", --executor-id, "1",

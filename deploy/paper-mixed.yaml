@@ -45,6 +45,11 @@ processes:
     host: edge
     component: scheduler
     until: stop
+    # The executor falls back while it is gone: restart it, and never end the run for it.
+    restart: on-failure
+    restart_limit: 3
+    restart_backoff: 0.5
+    required: false
     vendor: cyclonedds           # the scheduler speaks Cyclone DDS; the rest Fast DDS
   - name: executor
     host: robot

@@ -180,6 +180,42 @@ TEST(Deployment, AnUnknownTransportIsAnErrorNamingTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "d.yaml:1:12: transport: 'tcp' is not one of: udp, shm");
   }
+
+TEST(Deployment, RestartPolicyIsReadAndDefaultsToNeverAndRequired) {
+  const Deployment d = parse(R"(
+processes:
+  - {name: a, component: test-child}
+  - {name: b, component: test-child, restart: on-failure, restart_limit: 5, restart_backoff: 0.25, required: false}
+)");
+  EXPECT_EQ(d.processes[0].restart, Restart::never);
+  EXPECT_TRUE(d.processes[0].required);
+  EXPECT_EQ(d.processes[0].restart_limit, 3);
+  EXPECT_DOUBLE_EQ(d.processes[0].restart_backoff, 0.5);
+  EXPECT_EQ(d.processes[1].restart, Restart::on_failure);
+  EXPECT_EQ(d.processes[1].restart_limit, 5);
+  EXPECT_DOUBLE_EQ(d.processes[1].restart_backoff, 0.25);
+  EXPECT_FALSE(d.processes[1].required);
+}
+
+TEST(Deployment, BadRestartPoliciesNameTheirKey) {
+  const auto error = [](const std::string& entry) {
+    try {
+      (void)parse("processes:\n  - {name: a, component: test-child, " + entry + "}\n");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("restart: always"),
+            "d.yaml:2:52: processes[0].restart: 'always' is not one of: never, on-failure");
+  EXPECT_EQ(error("restart: on-failure, restart_limit: 1.5"),
+            "d.yaml:2:86: processes[0].restart_limit: must be a whole number in [0, 1000]");
+  EXPECT_EQ(error("restart: on-failure, restart_backoff: 31"),
+            "d.yaml:2:88: processes[0].restart_backoff: must be in [0, 30] seconds");
+  EXPECT_EQ(error("restart_limit: 2"),
+            "d.yaml:2:58: processes[0].restart_limit: has no effect without 'restart: on-failure'");
+  EXPECT_EQ(error("required: maybe"),
+            "d.yaml:2:53: processes[0].required: expected true or false, got 'maybe'");
 }
 
 TEST(Deployment, OutMayNotUseALaterVariable) {

@@ -97,6 +97,77 @@ TEST_P(KillOne, KillingAnyComponentStopsTheRestAndNamesIt) {
 INSTANTIATE_TEST_SUITE_P(EachComponent, KillOne,
                          ::testing::Values("plant", "executor", "scheduler"));
 
+TEST_F(LauncherTest, AFailingProcessIsRestartedUpToItsLimitThenEndsTheRun) {
+  auto l = launch("restart.yaml");
+  EXPECT_EQ(l->wait(), 1);
+  // The first start and two restarts, each a new process.
+  const auto flaky = wait_pids(out() / "flaky.pid", 3);
+  ASSERT_EQ(flaky.size(), 3u);
+  EXPECT_NE(flaky[0], flaky[1]);
+  EXPECT_NE(flaky[1], flaky[2]);
+  const std::string o = l->out(), e = l->err();
+  EXPECT_NE(o.find("restarting component 'flaky' in 0.2 s (restart 1 of 2)"), std::string::npos)
+      << o;
+  // The back-off doubles.
+  EXPECT_NE(o.find("restarting component 'flaky' in 0.4 s (restart 2 of 2)"), std::string::npos)
+      << o;
+  EXPECT_NE(
+      o.find("component 'flaky' restarted (pid " + std::to_string(flaky[2]) + ", restart 2 of 2)"),
+      std::string::npos)
+      << o;
+  EXPECT_NE(e.find("component 'flaky' (pid " + std::to_string(flaky[2]) + ") exited with status 5"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("component 'flaky': no restart left (restart_limit 2)"), std::string::npos) << e;
+  // One log for all three, each restart marked.
+  const std::string lg = log("flaky");
+  EXPECT_NE(lg.find("fbsched-launch: restart 1 of 2"), std::string::npos) << lg;
+  EXPECT_NE(lg.find("fbsched-launch: restart 2 of 2"), std::string::npos) << lg;
+  auto all = flaky;
+  all.push_back(wait_pids(out() / "worker.pid", 1).at(0));
+  expect_gone(all);
+}
+
+TEST_F(LauncherTest, AProcessThatIsNotRequiredMayFailWithoutEndingTheRun) {
+  auto l = launch("optional.yaml");
+  EXPECT_EQ(l->wait(), 0) << l->err();
+  const std::string o = l->out(), e = l->err();
+  EXPECT_NE(e.find("component 'helper'"), std::string::npos) << e;
+  EXPECT_NE(e.find("exited with status 5"), std::string::npos) << e;
+  EXPECT_NE(o.find("component 'helper' is not required; the run goes on without it"),
+            std::string::npos)
+      << o;
+  EXPECT_NE(o.find("run finished"), std::string::npos) << o;
+}
+
+TEST_F(LauncherTest, AKilledSchedulerIsRestartedAndTheRunGoesOn) {
+  auto l = launch("respawn.yaml");
+  const auto first = wait_pids(out() / "scheduler.pid", 1);
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(::kill(first[0], SIGKILL), 0);
+  const auto both = wait_pids(out() / "scheduler.pid", 2);
+  ASSERT_EQ(both.size(), 2u);
+  // Killed again, with no restart left: not required, so the run still goes on.
+  ASSERT_EQ(::kill(both[1], SIGKILL), 0);
+  const auto executor = wait_pids(out() / "executor.pid", 1);
+  ASSERT_EQ(executor.size(), 1u);
+  const std::string not_required = "component 'scheduler' is not required";
+  for (int i = 0; i < 100 && l->out().find(not_required) == std::string::npos; ++i)
+    ::usleep(50'000);
+  EXPECT_NE(l->out().find(not_required), std::string::npos) << l->out();
+  EXPECT_EQ(::kill(executor[0], 0), 0) << "the executor still runs";
+  // The run is stopped from outside; the executor gets SIGTERM.
+  ASSERT_EQ(::kill(l->pid(), SIGTERM), 0);
+  EXPECT_EQ(l->wait(), 128 + SIGTERM);
+  const std::string e = l->err();
+  EXPECT_NE(e.find("component 'scheduler' (pid " + std::to_string(both[0]) +
+                   ") was killed by signal 9 (Killed)"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(log("executor").find("got SIGTERM"), std::string::npos);
+  expect_gone({both[0], both[1], executor[0]});
+}
+
 TEST_F(LauncherTest, NonZeroExitIsReportedWithTheLastLinesOfTheLog) {
   auto l = launch("fail.yaml");
   EXPECT_EQ(l->wait(), 1);

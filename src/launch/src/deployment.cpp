@@ -333,7 +333,8 @@ class Parser {
 
   ProcessSpec process(const Node& p) {
     p.expect_map({"name", "component", "command", "args", "vendor", "env", "until", "start_delay",
-                  "fbsched_args", "run_args", "host"});
+                  "fbsched_args", "run_args", "host", "restart", "restart_limit",
+                  "restart_backoff", "required"});
     ProcessSpec s;
     s.line = p.line();
 
@@ -398,6 +399,23 @@ class Parser {
       s.until = a.choice<Until>({{"exit", Until::exit}, {"stop", Until::stop}});
     if (const Node a = p["start_delay"])
       s.start_delay = a.number([](double v) { return v >= 0.0; }, "must be >= 0 seconds");
+    if (const Node a = p["restart"])
+      s.restart =
+          a.choice<Restart>({{"never", Restart::never}, {"on-failure", Restart::on_failure}});
+    if (const Node a = p["restart_limit"]) {
+      const double v =
+          a.number([](double x) { return x >= 0.0 && x <= 1000.0 && x == std::floor(x); },
+                   "must be a whole number in [0, 1000]");
+      s.restart_limit = static_cast<int>(v);
+    }
+    if (const Node a = p["restart_backoff"])
+      s.restart_backoff =
+          a.number([](double v) { return v >= 0.0 && v <= kMaxRestartBackoff; },
+                   "must be in [0, " + number_text(kMaxRestartBackoff) + "] seconds");
+    if (const Node a = p["required"]) s.required = a.boolean();
+    if (s.restart == Restart::never && (p["restart_limit"] || p["restart_backoff"]))
+      (p["restart_limit"] ? p["restart_limit"] : p["restart_backoff"])
+          .fail("has no effect without 'restart: on-failure'");
     if (const Node a = p["fbsched_args"]) s.fbsched_args = a.boolean();
     s.run_args = s.fbsched_args;
     if (const Node a = p["run_args"]) s.run_args = a.boolean();

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <optional>
 #include <system_error>
 #include <utility>
 
@@ -131,6 +132,11 @@ struct Child {
   bool started = false, reaped = false, group_alive = false, term_sent = false, killed = false;
   bool ready = false;  // printed its ready_line (if it has one)
   int status = 0;
+  /// Restarts so far, and when the next one is due (restart: on-failure).
+  int restarts = 0;
+  std::optional<Clock::time_point> restart_at;
+  /// Failed, not required, and not restarted: the run goes on without it.
+  bool given_up = false;
   Stream out, err;
   std::string state = "pending";
   double vt = 0.0;
@@ -353,18 +359,66 @@ class Supervisor {
     for (Child& c : children_) {
       if (stopping_) return;
       if (!c.started && now >= t0_ + from_seconds(c.spec->start_delay)) start(c);
+      if (c.restart_at && now >= *c.restart_at) restart(c);
       // The processes after one that must become ready wait for it.
       if (!c.spec->ready_line.empty() && !c.ready) return;
     }
   }
 
+  // The same command again, its output appended to the same log.
+  void restart(Child& c) {
+    c.restart_at.reset();
+    close_streams(c, false);
+    ++c.restarts;
+    write_log(c, "fbsched-launch: restart " + std::to_string(c.restarts) + " of " +
+                     std::to_string(c.spec->restart_limit));
+    c.reaped = c.group_alive = c.term_sent = c.killed = false;
+    c.status = 0;
+    c.has_vt = false;
+    c.message.clear();
+    c.tail.clear();
+    start(c);
+    if (c.started && !c.reaped)
+      console_.info(c.label() + " restarted (pid " + std::to_string(c.pid) + ", restart " +
+                    std::to_string(c.restarts) + " of " + std::to_string(c.spec->restart_limit) +
+                    ")");
+  }
+
+  // A failed process that is restarted or may be left dead does not end the run.
+  // Returns false when the run must end.
+  bool tolerate_failure(Child& c, Clock::time_point now) {
+    const ProcessSpec& p = *c.spec;
+    // Whatever it left in its group goes with it: a restart must not meet an orphan.
+    if (c.group_alive && ::kill(-c.pid, SIGKILL) != 0 && errno == ESRCH) c.group_alive = false;
+    if (p.restart == Restart::on_failure && c.restarts < p.restart_limit) {
+      const double wait =
+          std::min(kMaxRestartBackoff, p.restart_backoff * std::pow(2.0, c.restarts));
+      c.restart_at = now + from_seconds(wait);
+      c.state = "restarting";
+      console_.info("restarting " + c.label() + " in " + fmt("%g", wait) + " s (restart " +
+                    std::to_string(c.restarts + 1) + " of " + std::to_string(p.restart_limit) +
+                    ")");
+      return true;
+    }
+    if (p.required) {
+      if (p.restart == Restart::on_failure)
+        console_.error(c.label() + ": no restart left (restart_limit " +
+                       std::to_string(p.restart_limit) + ")");
+      return false;
+    }
+    c.given_up = true;
+    console_.info(c.label() + " is not required; the run goes on without it");
+    return true;
+  }
+
   void check_end(Clock::time_point now) {
     bool any_exit = false, exits_done = true, all_done = true;
     for (const Child& c : children_) {
-      all_done = all_done && c.exited_ok();
+      const bool done = c.exited_ok() || c.given_up;
+      all_done = all_done && done;
       if (c.spec->until != Until::exit) continue;
       any_exit = true;
-      exits_done = exits_done && c.exited_ok();
+      exits_done = exits_done && done;
     }
     if ((any_exit && exits_done) || all_done) {
       begin_stop(Ending::success, "", 0);
@@ -559,6 +613,8 @@ class Supervisor {
         if (!c.started) wake = std::min(wake, t0_ + from_seconds(c.spec->start_delay));
         if (!c.spec->ready_line.empty() && !c.ready) break;  // the rest wait for its line
       }
+      for (const Child& c : children_)
+        if (c.restart_at) wake = std::min(wake, *c.restart_at);
       if (d_.timeout) wake = std::min(wake, t0_ + from_seconds(*d_.timeout));
     }
     const auto ms = std::chrono::ceil<std::chrono::milliseconds>(wake - now).count();
@@ -638,6 +694,7 @@ class Supervisor {
       }
       console_.error(what);
       report_tail(c);
+      if (tolerate_failure(c, Clock::now())) return;
       begin_stop(Ending::process_failed, what, 1);
       std::size_t others = 0;
       for (const Child& o : children_) others += o.started && !o.reaped ? 1 : 0;
@@ -693,14 +750,14 @@ class Supervisor {
     if (s.buf.size() > kMaxLine) line(c, std::exchange(s.buf, {}), is_err);
   }
 
-  void close_streams(Child& c) {
+  void close_streams(Child& c, bool close_log = true) {
     drain(c, c.out, false);
     drain(c, c.err, true);
     for (auto [s, is_err] : {std::pair{&c.out, false}, std::pair{&c.err, true}}) {
       if (!s->buf.empty()) line(c, std::exchange(s->buf, {}), is_err);
       s->fd.reset();
     }
-    c.log.reset();
+    if (close_log) c.log.reset();
   }
 
   void write_log(Child& c, const std::string& l) {

@@ -42,6 +42,17 @@ struct HostSpec {
   int line = 0;
 };
 
+/// What the launcher does when a process fails during the run.
+enum class Restart {
+  /// Nothing: a required process's failure ends the run.
+  never,
+  /// Start it again after a back-off, up to a limit.
+  on_failure,
+};
+
+/// The longest wait before a restart [s]: the doubling back-off stops there.
+inline constexpr double kMaxRestartBackoff = 30.0;
+
 struct ProcessSpec {
   /// Unique; names the log file and is passed as `--id`.
   std::string name;
@@ -70,6 +81,18 @@ struct ProcessSpec {
   Until until = Until::exit;
   /// Seconds after the run starts before this process is started.
   double start_delay = 0.0;
+  /// `restart:` what the launcher does when the process fails (exits non-zero other
+  /// than 3/4, or dies by a signal) before the run ends: like systemd's Restart=.
+  Restart restart = Restart::never;
+  /// `restart_limit:` restarts at most, over the run (on-failure only).
+  int restart_limit = 3;
+  /// `restart_backoff:` seconds before the first restart; each further one waits twice
+  /// as long as the one before, at most `kMaxRestartBackoff`.
+  double restart_backoff = 0.5;
+  /// `required:` whether the run can go on without this process. A required process
+  /// that fails (with no restart left) ends the run; one that is not required is left
+  /// dead and the run goes on.
+  bool required = true;
   /// Append `--dds-vendor V --dds-domain N --id NAME` (default: true for components, false
   /// for commands).
   bool fbsched_args = true;
