@@ -22,6 +22,7 @@
 #include "fbsched/nodes/policies.hpp"
 #include "fbsched/report/outputs.hpp"
 #include "fbsched/report/table.hpp"
+#include "fbsched/report/trace_files.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/sim/sweep.hpp"
@@ -98,8 +99,12 @@ int cmd_simulate(const Cli& a) {
     if (!composed.result) throw std::runtime_error("composed run: the logger has no result");
     result = std::move(*composed.result);
   } else {
-    result = fbsched::sim::simulate(sc, reg, {!a.has("--no-jobs")});
-    fbsched::report::write_outputs(result, out, context);
+    // Streamed: each row goes to its file when it is final, so memory does not grow with
+    // the duration, and what was written is on disk whatever stops the run.
+    fbsched::report::TraceFileSink files(out);
+    result = fbsched::sim::simulate_streamed(sc, reg, files, {!a.has("--no-jobs")});
+    files.close();
+    fbsched::report::write_summary(out, fbsched::report::summary_document(result, context));
   }
   if (!a.has("--quiet")) {
     fbsched::report::print_run(std::cout, result.summary);

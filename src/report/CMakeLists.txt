@@ -3,7 +3,7 @@
 # the one CSV writer, and the results tables.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the scenario file
-add_library(fbsched_report src/file.cpp src/csv.cpp src/table.cpp src/outputs.cpp
+add_library(fbsched_report src/file.cpp src/csv.cpp src/table.cpp src/outputs.cpp src/trace_files.cpp
   src/summary_read.cpp)
 add_library(fbsched::report ALIAS fbsched_report)
 target_include_directories(fbsched_report PUBLIC include)

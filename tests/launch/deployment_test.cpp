@@ -180,6 +180,7 @@ TEST(Deployment, AnUnknownTransportIsAnErrorNamingTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "d.yaml:1:12: transport: 'tcp' is not one of: udp, shm");
   }
+}
 
 TEST(Deployment, RestartPolicyIsReadAndDefaultsToNeverAndRequired) {
   const Deployment d = parse(R"(

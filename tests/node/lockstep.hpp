@@ -24,12 +24,13 @@ inline config::Scenario ffs_paper(double duration = 4.0) {
 }
 
 struct Lockstep {
-  explicit Lockstep(std::uint32_t domain, config::Scenario scenario, nodes::ExecutorOptions eo = {})
+  explicit Lockstep(std::uint32_t domain, config::Scenario scenario, nodes::ExecutorOptions eo = {},
+                    nodes::LoggerOptions lo = {})
       : participant(inproc(domain)),
         sc(std::move(scenario)),
         status(participant),
         plant(sc, {}),
-        logger(sc, true, {}),
+        logger(sc, true, std::move(lo)),
         executor({sc}, registry, eo) {}
 
   /// Runs plant, `scheduler` (if any), logger and executor to their end.

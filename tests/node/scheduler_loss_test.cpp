@@ -84,6 +84,10 @@ TEST(SchedulerLoss, ExecutorFallsBackWhenTheSchedulerIsLostAndResumesWhenItRetur
   EXPECT_EQ(s.invocations, 200u);
   EXPECT_EQ(s.unanswered_reports, 25u);
   EXPECT_EQ(s.rejected_commands, 0u);
+  // summary.json counts the fallback invocations and says when they were.
+  EXPECT_EQ(s.fallback_invocations, 25u);
+  EXPECT_DOUBLE_EQ(s.fallback_first, 2.1);
+  EXPECT_DOUBLE_EQ(s.fallback_last, 2.58);
 }
 
 TEST(SchedulerLoss, ExecutorHoldsItsPeriodsWhenASilentSchedulerTimesOutAtLowLoad) {

@@ -17,6 +17,7 @@
 #include "fbsched/report/csv.hpp"
 #include "fbsched/report/file.hpp"
 #include "fbsched/report/table.hpp"
+#include "fbsched/report/trace_files.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 
@@ -148,7 +149,9 @@ TEST(WriteOutputs, EachFileThatCannotBeWrittenIsNamed) {
                         "jobs.csv", "summary.json"}) {
     fs::remove_all(dir);
     fs::create_directories(dir);
-    fs::create_symlink("/dev/full", dir / f);  // this one file is on a full disk
+    // This one file is on a full disk (summary.json is written beside it, then renamed).
+    const std::string name = f;
+    fs::create_symlink("/dev/full", dir / (name == "summary.json" ? "summary.json.part" : name));
     try {
       fbsched::report::write_outputs(r, dir);
       ADD_FAILURE() << f << ": no error";
@@ -224,3 +227,67 @@ TEST(ReadSummary, ReadsBackWhatWasWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+// The same files, byte for byte: fbsched simulate streams them (simulate_streamed into
+// TraceFileSink) and the logger rebuilds the whole run (write_outputs).
+void expect_streamed_equals_whole(const fbsched::config::Scenario& sc, const char* name) {
+  const auto& reg = fbsched::sched::PolicyRegistry::builtin();
+  const fs::path whole = temp_dir((std::string(name) + "-whole").c_str());
+  const fs::path streamed = temp_dir((std::string(name) + "-streamed").c_str());
+  fs::remove_all(whole);
+  fs::remove_all(streamed);
+  const auto r = fbsched::sim::simulate(sc, reg, {true});
+  const fbsched::report::RunContext context;
+  fbsched::report::write_outputs(r, whole, context);
+  fbsched::report::TraceFileSink sink(streamed);
+  const auto s = fbsched::sim::simulate_streamed(sc, reg, sink, {true});
+  sink.close();
+  fbsched::report::write_summary(streamed, fbsched::report::summary_document(s, context));
+  EXPECT_TRUE(s.grid_t.empty() && s.jobs.empty());  // the traces went to the files only
+  for (const char* f :
+       {"trajectory.csv", "scheduler.csv", "periods.csv", "utilisation.csv", "jobs.csv"}) {
+    const std::string a = read(whole / f), b = read(streamed / f);
+    EXPECT_GT(a.size(), 20u) << f;
+    EXPECT_TRUE(a == b) << name << ": " << f << " differs (" << a.size() << " vs " << b.size()
+                        << " bytes)";
+  }
+  EXPECT_EQ(fbsched::report::comparable_summary(read(whole / "summary.json")),
+            fbsched::report::comparable_summary(read(streamed / "summary.json")));
+  fs::remove_all(whole);
+  fs::remove_all(streamed);
+}
+
+fbsched::config::Scenario paper_scenario() {
+  return fbsched::config::load_scenario(fs::path(FBSCHED_SOURCE_DIR) /
+                                        "deploy/scenarios/paper.yaml");
+}
+
+}  // namespace
+
+TEST(SimulateStreamed, WritesTheSameBytesAsTheWholeRun) {
+  expect_streamed_equals_whole(paper_scenario(), "fbsched-stream-paper");
+}
+
+TEST(SimulateStreamed, ADivergedRunIsCutWhereTheWholeRunIsCut) {
+  auto sc = paper_scenario();
+  for (auto& t : sc.tasks)
+    if (t.kind == fbsched::config::TaskKind::control) t.pid.K = -0.96;  // unstable at once
+  expect_streamed_equals_whole(sc, "fbsched-stream-diverged");
+  sc = paper_scenario();
+  sc.scheduler.policy.name = "open";
+  sc.diverge_above = 1.0;  // diverges after t = 2 s, in the second chunk
+  expect_streamed_equals_whole(sc, "fbsched-stream-open");
+}
+
+TEST(SummaryDocument, ARunWithoutFallbackCountsNone) {
+  auto sc = paper_scenario();
+  const auto r =
+      fbsched::sim::simulate(sc, fbsched::sched::PolicyRegistry::builtin(), {false}).summary;
+  EXPECT_EQ(r.fallback_invocations, 0u);
+  EXPECT_TRUE(std::isnan(r.fallback_first));
+  const std::string j = fbsched::report::summary_json(r);
+  EXPECT_NE(j.find("\"fallback_invocations\": 0"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"fallback_first\": null"), std::string::npos) << j;
+}

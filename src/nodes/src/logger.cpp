@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/nodes/logger.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "fbsched/report/csv.hpp"
 #include "fbsched/report/outputs.hpp"
@@ -12,11 +14,16 @@ namespace {
 
 // Heartbeats come every 200 ms; a second of silence names the lost component.
 constexpr std::int64_t kSilence = 1'000'000'000;
+// How often the streamed files are flushed and summary.json is rewritten [ns].
+constexpr std::int64_t kCheckpoint = 250'000'000;
+// What a summary.json written while the run goes says, if nothing replaces it.
+constexpr const char* kRunning =
+    "the run had not ended when this was written (still running, or the logger was killed)";
 
 }  // namespace
 
 LoggerNode::LoggerNode(const config::Scenario& sc, bool fs_task, LoggerOptions options)
-    : sc_(sc), opt_(std::move(options)), assembler_(sc, fs_task) {}
+    : sc_(sc), opt_(std::move(options)), assembler_(sc, fs_task), fs_task_(fs_task) {}
 
 void LoggerNode::event(const std::string& component, const std::string& what,
                        std::optional<double> virtual_time) {
@@ -25,11 +32,15 @@ void LoggerNode::event(const std::string& component, const std::string& what,
   events_.push_back({wall, virtual_time, component, what});
 }
 
-void LoggerNode::write_events() const {
-  report::CsvWriter c(opt_.out / "events.csv");
-  c.text("wall_s").text("virtual_s").text("component").text("event").end();
-  const std::lock_guard lock(events_mutex_);
-  for (const auto& e : events_) {
+void LoggerNode::write_events() {
+  if (!events_csv_) return;
+  std::vector<Event> events;
+  {
+    const std::lock_guard lock(events_mutex_);
+    events.swap(events_);
+  }
+  auto& c = *events_csv_;
+  for (const auto& e : events) {
     // Microseconds, as before: the wall clock is not more exact than that.
     c.number(std::round(e.wall * 1e6) / 1e6);
     if (e.virtual_time)
@@ -38,7 +49,59 @@ void LoggerNode::write_events() const {
       c.missing();
     c.text(e.component).text(e.what).end();
   }
-  c.close();
+}
+
+void LoggerNode::stream(bool all) {
+  if (!files_) return;
+  // Until the end is in, the last grid point and the last window wait: the end
+  // of a diverged run cuts the grid, and its totals would look like one more window.
+  all = all || assembler_.ended();
+  // The grid: every loop's point k, with the reference and the error as collect() computes them.
+  const std::size_t ready = assembler_.grid_ready();
+  const std::size_t until = all ? ready : (ready > 0 ? ready - 1 : 0);
+  const std::size_t loops = sc_.loops.size();
+  std::vector<double> pos(loops), ref(target_->dimension());
+  const sim::Time period = assembler_.grid_period();
+  for (; grid_written_ < until; ++grid_written_) {
+    const sim::Time t = static_cast<sim::Time>(grid_written_) * period;
+    target_->at(kernel::to_seconds(t), ref.data());
+    for (std::size_t l = 0; l < loops; ++l) pos[l] = assembler_.grid_value(l, grid_written_);
+    const auto r = std::span<const double>(ref).first(loops);
+    files_->grid(t, pos, r, sim::tracking_error(pos, r));
+  }
+  // Invocations, and the period change each applied.
+  while (const sim::Invocation* inv = assembler_.invocation(invocations_written_)) {
+    files_->invocation(*inv);
+    if (inv->applied_at >= 0) files_->period({inv->applied_at, inv->periods});
+    ++invocations_written_;
+  }
+  for (; auto w = assembler_.window(windows_written_); ++windows_written_) {
+    if (!all && !assembler_.window(windows_written_ + 1)) break;
+    files_->window(*w);
+  }
+  for (; const auto* b = assembler_.batch(batches_written_); ++batches_written_)
+    for (const auto& e : *b) files_->job(e);
+  write_events();
+}
+
+void LoggerNode::checkpoint(const std::string& reason) {
+  if (!files_) return;
+  files_->flush();
+  if (events_csv_) events_csv_->flush();
+  // The summary covers what is on disk: the grid rows written, not those held back.
+  sim::RunResult part = assembler_.partial_result(grid_written_);
+  report::write_summary(
+      opt_.out,
+      report::summary_document(part, context_, report::Incomplete{reason, part.summary.reached}));
+}
+
+std::string LoggerNode::stop_reason(node::NodeContext& ctx) const {
+  std::string why = ctx.error().empty() ? "stopped before the run ended" : ctx.error();
+  std::string lost;
+  for (const auto& [name, c] : seen_)
+    if (c.lost) lost += (lost.empty() ? "" : ", ") + name;
+  if (!lost.empty()) why += " (no heartbeat from: " + lost + ")";
+  return why;
 }
 
 void LoggerNode::configure(node::NodeContext& ctx) {
@@ -69,6 +132,23 @@ void LoggerNode::configure(node::NodeContext& ctx) {
 
 void LoggerNode::activate(node::NodeContext& ctx) {
   ctx.status().set(msg::ComponentState::starting, 0.0, "writing to " + opt_.out.string());
+  if (opt_.out.empty()) return;
+  // The files exist from the start, so a run that dies at once still leaves them, marked.
+  std::vector<std::string> loops, controls, tasks;
+  for (const auto& l : sc_.loops) loops.push_back(l.name);
+  for (const std::size_t i : sc_.control_tasks()) controls.push_back(sc_.tasks[i].name);
+  for (const auto& t : sc_.tasks) tasks.push_back(t.name);
+  if (fs_task_) tasks.emplace_back("FS");
+  files_.emplace(opt_.out, loops, controls, tasks);
+  std::vector<double> p0;
+  for (const std::size_t i : sc_.control_tasks()) p0.push_back(sc_.tasks[i].period);
+  files_->period({0, std::move(p0)});
+  events_csv_.emplace(opt_.out / "events.csv");
+  events_csv_->text("wall_s").text("virtual_s").text("component").text("event").end();
+  target_ = sc_.make_target();
+  checkpoint(kRunning);
+  last_checkpoint_ = ctx.now();
+  checkpoint_every_ = kCheckpoint;
 }
 
 node::StepResult LoggerNode::step(node::NodeContext& ctx) {
@@ -162,6 +242,17 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
       }
   }
   ctx.status().progress(assembler_.progress());
+  stream(false);
+  if (files_ && ctx.now() - last_checkpoint_ >= checkpoint_every_ &&
+      assembler_.progress() != checkpoint_progress_) {
+    const std::int64_t start = ctx.now();
+    checkpoint(kRunning);
+    last_checkpoint_ = ctx.now();
+    checkpoint_progress_ = assembler_.progress();
+    // The summary is rebuilt from all that is in: a long run checkpoints less often,
+    // so that it costs at most about 5 % of the logger's time.
+    checkpoint_every_ = std::max(kCheckpoint, 20 * (last_checkpoint_ - start));
+  }
   if (assembler_.complete()) return node::StepResult::done();
   if (assembler_.ended() && static_cast<double>(ctx.now() - end_seen_) * 1e-9 > opt_.drain_timeout)
     throw node::NodeError("the run ended but its traces are incomplete after " +
@@ -188,18 +279,32 @@ void LoggerNode::shutdown(node::NodeContext&) {
 
 void LoggerNode::deactivate(node::NodeContext& ctx, bool aborted) {
   if (aborted || !assembler_.complete()) {
+    // What came in is on disk, marked incomplete with the reason and how far it got.
+    std::string written;
+    if (files_) {
+      stream(true);
+      checkpoint(stop_reason(ctx));
+      files_->close();
+      events_csv_->close();
+      files_.reset();
+      written = "; wrote what there was to " + opt_.out.string();
+    }
     if (ctx.error().empty())
-      ctx.status().set(msg::ComponentState::stopped, 0.0, "stopped before the run ended");
+      ctx.status().set(msg::ComponentState::stopped, 0.0, "stopped before the run ended" + written);
     return;
   }
   result_ = assembler_.result();
   if (degraded_)
     result_->summary.verdict.mark(sim::Verdict::Kind::degraded, degraded_->first,
                                   degraded_->second);
-  if (!opt_.out.empty()) {
+  if (files_) {
     // A write that fails (a full disk) fails the logger, naming the file.
-    report::write_outputs(*result_, opt_.out, context_);
+    stream(true);
+    files_->close();
+    files_.reset();
     write_events();
+    events_csv_->close();
+    report::write_summary(opt_.out, report::summary_document(*result_, context_));
   }
   ctx.status().set(msg::ComponentState::stopped, sc_.duration, "wrote " + opt_.out.string());
 }

@@ -13,11 +13,16 @@ OutputError::OutputError(const std::filesystem::path& file, const std::string& w
           (error_number != 0
                ? ": " + std::error_code(error_number, std::generic_category()).message()
                : "")),
-      file_(file) {}
+      file_(file),
+      action_(what),
+      error_number_(error_number) {}
 
 OutputFile::OutputFile(std::filesystem::path file)
     : path_(std::move(file)), f_(std::fopen(path_.c_str(), "wb")) {
   if (f_ == nullptr) throw OutputError(path_, "cannot create", errno);
+  // Unbuffered: the callers write whole records in blocks, and each block is
+  // then one write(2), so a process killed between two leaves no torn record.
+  (void)std::setvbuf(f_, nullptr, _IONBF, 0);
 }
 
 OutputFile::~OutputFile() {

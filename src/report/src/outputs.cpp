@@ -11,6 +11,7 @@
 
 #include "fbsched/report/csv.hpp"
 #include "fbsched/report/file.hpp"
+#include "fbsched/report/trace_files.hpp"
 #include "fbsched/version.hpp"
 
 namespace fbsched::report {
@@ -78,7 +79,10 @@ Json results(const sim::Summary& s) {
   j["scheduler"] = {{"invocations", s.invocations},
                     {"rejected_commands", s.rejected_commands},
                     {"unanswered_reports", s.unanswered_reports},
-                    {"foreign_commands", s.foreign_commands}};
+                    {"foreign_commands", s.foreign_commands},
+                    {"fallback_invocations", s.fallback_invocations},
+                    {"fallback_first", number(s.fallback_first)},
+                    {"fallback_last", number(s.fallback_last)}};
   return j;
 }
 
@@ -136,6 +140,9 @@ Json units() {
       {"error.per_second", "m"},
       {"utilisation.actual_per_second", "1"},
       {"utilisation.measured_per_second", "1"},
+      {"incomplete.reached", "s"},
+      {"scheduler.fallback_first", "s"},
+      {"scheduler.fallback_last", "s"},
       {"parameters.speed", "1"},
       {"parameters.exec_noise_variance", "1"},
       {"parameters.sample_period", "s"},
@@ -194,16 +201,32 @@ std::string summary_json(const sim::Summary& s) {
   return dump(results(s), 2) + "\n";
 }
 
-std::string summary_document(const sim::RunResult& r, const RunContext& context) {
+std::string summary_document(const sim::RunResult& r, const RunContext& context,
+                             const std::optional<Incomplete>& incomplete) {
   Json j;
   j["schema_version"] = kSummarySchemaVersion;
-  j["complete"] = true;  // write_outputs is given whole runs only
+  j["complete"] = !incomplete.has_value();
+  if (incomplete)
+    j["incomplete"] = {{"reason", text(incomplete->reason)},
+                       {"reached", number(incomplete->reached)}};
   Json res = results(r.summary);
   for (auto& [k, v] : res.items()) j[k] = std::move(v);
   j["parameters"] = parameters(r.scenario, context);
   j["units"] = units();
   j["provenance"] = provenance(r.scenario, context);  // last: comparable_summary() cuts here
   return dump(j, 2) + "\n";
+}
+
+void write_summary(const std::filesystem::path& dir, std::string_view text) {
+  const auto file = dir / "summary.json";
+  try {
+    write_file(dir / "summary.json.part", text);
+  } catch (const OutputError& e) {
+    throw OutputError(file, e.action(), e.error_number());  // the file the user knows
+  }
+  std::error_code ec;
+  std::filesystem::rename(dir / "summary.json.part", file, ec);
+  if (ec) throw OutputError(file, "cannot write", ec.value());
 }
 
 std::string_view comparable_summary(std::string_view text) {
@@ -230,71 +253,19 @@ std::string file_sha256(const std::filesystem::path& file) {
 
 void write_outputs(const sim::RunResult& r, const std::filesystem::path& dir,
                    const RunContext& context) {
-  create_output_dir(dir);
-  {
-    CsvWriter c(dir / "trajectory.csv");
-    c.text("t");
-    for (const auto& l : r.loop_names) c.text("pos_" + l);
-    for (const auto& l : r.loop_names) c.text("ref_" + l);
-    c.text("err").end();
-    for (std::size_t k = 0; k < r.grid_t.size(); ++k) {
-      c.number(kernel::to_seconds(r.grid_t[k]));
-      for (const auto& p : r.position) c.number(p[k]);
-      for (const auto& p : r.reference) c.number(p[k]);
-      c.number(r.error[k]).end();
-    }
-    c.close();
+  TraceFiles files(dir, r);
+  std::vector<double> pos(r.position.size()), ref(r.reference.size());
+  for (std::size_t k = 0; k < r.grid_t.size(); ++k) {
+    for (std::size_t l = 0; l < pos.size(); ++l) pos[l] = r.position[l][k];
+    for (std::size_t l = 0; l < ref.size(); ++l) ref[l] = r.reference[l][k];
+    files.grid(r.grid_t[k], pos, ref, r.error[k]);
   }
-  {
-    CsvWriter c(dir / "scheduler.csv");
-    c.text("seq").text("t").text("u_measured").text("u_actual").text("outcome");
-    for (const auto& n : r.control_names) c.text("h_" + n);
-    c.end();
-    for (const auto& inv : r.invocations) {
-      c.integer(inv.seq)
-          .number(kernel::to_seconds(inv.t))
-          .number(inv.measured_utilisation)
-          .number(inv.actual_utilisation)
-          .text(sim::to_string(inv.outcome));
-      for (const double p : inv.periods) c.number(p);
-      c.end();
-    }
-    c.close();
-  }
-  {
-    CsvWriter c(dir / "periods.csv");
-    c.text("t");
-    for (const auto& n : r.control_names) c.text("h_" + n);
-    c.end();
-    for (const auto& p : r.periods) {
-      c.number(kernel::to_seconds(p.t));
-      for (const double v : p.periods) c.number(v);
-      c.end();
-    }
-    c.close();
-  }
-  {
-    CsvWriter c(dir / "utilisation.csv");
-    c.text("t0").text("t1").text("u_actual").end();
-    for (const auto& w : r.windows)
-      c.number(kernel::to_seconds(w.t0))
-          .number(kernel::to_seconds(w.t1))
-          .number(w.busy_fraction)
-          .end();
-    c.close();
-  }
-  {
-    CsvWriter c(dir / "jobs.csv");
-    c.text("t").text("task").text("job").text("event").end();
-    for (const auto& e : r.jobs)
-      c.number(kernel::to_seconds(e.t))
-          .text(r.task_names.at(e.task))
-          .integer(std::uint64_t{e.job})
-          .text(kernel::to_string(e.kind))
-          .end();
-    c.close();
-  }
-  write_file(dir / "summary.json", summary_document(r, context));
+  for (const auto& inv : r.invocations) files.invocation(inv);
+  for (const auto& p : r.periods) files.period(p);
+  for (const auto& w : r.windows) files.window(w);
+  for (const auto& e : r.jobs) files.job(e);
+  files.close();
+  write_summary(dir, summary_document(r, context));
 }
 
 }  // namespace fbsched::report

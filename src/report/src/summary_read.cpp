@@ -58,6 +58,11 @@ sim::Summary read_summary(const std::filesystem::path& file) {
     s.rejected_commands = count(sched["rejected_commands"]);
     s.unanswered_reports = count(sched["unanswered_reports"]);
     if (const Node f = sched["foreign_commands"]) s.foreign_commands = count(f);
+    if (const Node f = sched["fallback_invocations"]) {
+      s.fallback_invocations = count(f);
+      s.fallback_first = num(sched["fallback_first"]);
+      s.fallback_last = num(sched["fallback_last"]);
+    }
     if (const Node v = j["verdict"]) {
       const std::string kind = v["kind"].require().text();
       s.verdict.kind = kind == "diverged"   ? sim::Verdict::Kind::diverged

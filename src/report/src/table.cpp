@@ -84,6 +84,10 @@ void print_run(std::ostream& os, const sim::Summary& s) {
   os << "\n  FS invocations        " << s.invocations << " (rejected commands "
      << s.rejected_commands << ", unanswered " << s.unanswered_reports << ", for other executors "
      << s.foreign_commands << ")\n";
+  if (s.fallback_invocations > 0)
+    os << "  fallback              " << s.fallback_invocations
+       << " invocations, t = " << fmt("%.3f", s.fallback_first) << " .. "
+       << fmt("%.3f", s.fallback_last) << " s\n";
 }
 
 void print_sweep(std::ostream& os, const std::string& scenario, int seeds,

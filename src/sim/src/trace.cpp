@@ -16,7 +16,8 @@ TraceAssembler::TraceAssembler(const config::Scenario& sc, bool fs_task)
       windows_n_(static_cast<std::size_t>((end_time_ + window_ - 1) / window_)),
       grid_(sc.loops.size(), std::vector<double>(grid_n_)),
       grid_have_(sc.loops.size(), std::vector<bool>(grid_n_)),
-      grid_got_(sc.loops.size(), 0) {}
+      grid_got_(sc.loops.size(), 0),
+      grid_contig_(sc.loops.size(), 0) {}
 
 void TraceAssembler::add(Invocation inv) {
   const std::uint64_t seq = inv.seq;
@@ -47,6 +48,8 @@ void TraceAssembler::add(const GridBlock& g) {
       ++grid_got_[g.loop];
     }
   }
+  auto& c = grid_contig_[g.loop];
+  while (c < grid_n_ && have[c]) ++c;
 }
 
 void TraceAssembler::end(const RunEnd& e) {
@@ -61,6 +64,7 @@ void TraceAssembler::end(const RunEnd& e) {
       grid_have_[l].resize(grid_n_);
       grid_got_[l] =
           static_cast<std::size_t>(std::count(grid_have_[l].begin(), grid_have_[l].end(), true));
+      grid_contig_[l] = std::min(grid_contig_[l], grid_n_);
     }
   }
 }
@@ -100,6 +104,65 @@ std::string TraceAssembler::missing() const {
 
 double TraceAssembler::progress() const {
   return inv_.empty() ? 0.0 : kernel::to_seconds(inv_.rbegin()->second.t);
+}
+
+std::size_t TraceAssembler::grid_ready() const noexcept {
+  std::size_t n = grid_n_;
+  for (const std::size_t c : grid_contig_) n = std::min(n, c);
+  return grid_contig_.empty() ? 0 : n;
+}
+
+const Invocation* TraceAssembler::invocation(std::uint64_t seq) const {
+  const auto it = inv_.find(seq);
+  return it == inv_.end() ? nullptr : &it->second;
+}
+
+std::optional<Window> TraceAssembler::window(std::size_t k) const {
+  if (k >= windows_n_) return std::nullopt;
+  const auto it = windows_.find(k);
+  if (it == windows_.end()) return std::nullopt;
+  Window win;
+  win.t0 = static_cast<Time>(k) * window_;
+  win.t1 = std::min(end_time_, win.t0 + window_);
+  win.busy_fraction = it->second.busy_fraction;
+  for (const auto& t : it->second.tasks) win.missed.push_back(t.missed);
+  return win;
+}
+
+const std::vector<kernel::JobEvent>* TraceAssembler::batch(std::uint64_t seq) const {
+  const auto it = batches_.find(seq);
+  return it == batches_.end() ? nullptr : &it->second;
+}
+
+RunResult TraceAssembler::partial_result(std::size_t grid_limit) const {
+  ExecutorRecord rec;
+  for (std::uint64_t s = 0; const Invocation* inv = invocation(s); ++s)
+    rec.invocations.push_back(*inv);
+  std::size_t k = 0;
+  for (; auto w = window(k); ++k) rec.windows.push_back(std::move(*w));
+  // The totals after the run, or the counts at the end of the last window in.
+  auto totals = windows_.end();
+  if (k == windows_n_) totals = windows_.find(windows_n_);
+  if (totals == windows_.end() && k > 0) totals = windows_.find(k - 1);
+  if (totals != windows_.end())
+    for (const auto& t : totals->second.tasks)
+      rec.totals.push_back({t.released, t.completed, t.missed});
+  for (std::uint64_t s = 0; const auto* b = batch(s); ++s)
+    rec.jobs.insert(rec.jobs.end(), b->begin(), b->end());
+  if (end_) {
+    rec.rejected = end_->rejected;
+    rec.foreign = end_->foreign;
+    rec.verdict = end_->verdict;
+  }
+  const std::size_t n = std::min(grid_ready(), grid_limit);
+  std::vector<std::vector<double>> grid;
+  for (const auto& g : grid_) grid.emplace_back(g.begin(), g.begin() + static_cast<long>(n));
+  const Time reached = std::min(static_cast<Time>(n) * grid_period_,
+                                rec.windows.empty() ? Time{0} : rec.windows.back().t1);
+  rec.reached = reached;
+  RunResult r = collect(sc_, fs_, rec, grid, grid_period_);
+  r.summary.reached = kernel::to_seconds(std::min(reached, end_time_));
+  return r;
 }
 
 ExecutorRecord TraceAssembler::record() const {

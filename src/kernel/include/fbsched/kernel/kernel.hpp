@@ -15,6 +15,7 @@
 #include <deque>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fbsched::kernel {
@@ -121,6 +122,9 @@ class Kernel {
   /// The job log; off by default to spare memory in long runs.
   void set_logging(bool on) { logging_ = on; }
   [[nodiscard]] const std::vector<JobEvent>& log() const noexcept { return log_; }
+  /// The job log so far, which the kernel then forgets: a long run streams its
+  /// log instead of holding it (log() then holds what came after).
+  [[nodiscard]] std::vector<JobEvent> take_log() noexcept { return std::exchange(log_, {}); }
 
  private:
   struct Task {

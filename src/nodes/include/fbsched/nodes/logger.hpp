@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The logger as a node: a TraceAssembler fed from the trace topics, which
-// writes the run's outputs (the same bytes as the in-process runner) and
-// events.csv once every piece the executor announced is in.
+// The logger as a node: a TraceAssembler fed from the trace topics. It
+// streams the trace files and events.csv as the pieces come in (in order,
+// in blocks of whole records) and keeps summary.json up to date, marked
+// incomplete, until every piece the executor announced is in; then the
+// summary of the whole run (the same bytes as the in-process runner).
 
 #include <filesystem>
 #include <map>
@@ -13,8 +15,11 @@
 #include <vector>
 
 #include "fbsched/config/scenario.hpp"
+#include "fbsched/core/trajectory.hpp"
 #include "fbsched/node/node.hpp"
+#include "fbsched/report/csv.hpp"
 #include "fbsched/report/outputs.hpp"
+#include "fbsched/report/trace_files.hpp"
 #include "fbsched/sim/simulate.hpp"
 #include "fbsched/sim/trace.hpp"
 
@@ -57,11 +62,18 @@ class LoggerNode final : public node::Node {
   /// `virtual_time` nullopt: the event has none (a middleware callback's).
   void event(const std::string& component, const std::string& what,
              std::optional<double> virtual_time);
-  void write_events() const;
+  /// Writes what is in, in order, up to the first missing piece; `all`: the
+  /// grid's last point too (held back while the run goes: a diverged run's end cuts it).
+  void stream(bool all);
+  /// Every whole record to the kernel, and summary.json (incomplete) rewritten.
+  void checkpoint(const std::string& reason);
+  void write_events();
+  [[nodiscard]] std::string stop_reason(node::NodeContext& ctx) const;
 
   const config::Scenario& sc_;
   LoggerOptions opt_;
   sim::TraceAssembler assembler_;
+  bool fs_task_;
   std::optional<transport::Reader<msg::PlantTrace>> grid_;
   std::optional<transport::Reader<msg::InvocationRecord>> invocations_;
   std::optional<transport::Reader<msg::JobStatistics>> windows_;
@@ -90,6 +102,14 @@ class LoggerNode final : public node::Node {
   /// The first `degraded` status of a component other than the executor: when, who and why.
   std::optional<std::pair<double, std::string>> degraded_;
   node::Clock* clock_ = nullptr;
+  // The streamed outputs and how far each has got.
+  std::optional<report::TraceFiles> files_;
+  std::optional<report::CsvWriter> events_csv_;
+  std::size_t grid_written_ = 0, windows_written_ = 0;
+  std::uint64_t invocations_written_ = 0, batches_written_ = 0;
+  std::unique_ptr<core::Trajectory> target_;
+  std::int64_t last_checkpoint_ = 0, checkpoint_every_ = 0;
+  double checkpoint_progress_ = -1.0;
 };
 
 }  // namespace fbsched::nodes

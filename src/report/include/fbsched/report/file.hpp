@@ -17,9 +17,14 @@ class OutputError : public std::runtime_error {
  public:
   OutputError(const std::filesystem::path& file, const std::string& what, int error_number);
   [[nodiscard]] const std::filesystem::path& file() const noexcept { return file_; }
+  /// What failed ("cannot write") and the errno (0 for none).
+  [[nodiscard]] const std::string& action() const noexcept { return action_; }
+  [[nodiscard]] int error_number() const noexcept { return error_number_; }
 
  private:
   std::filesystem::path file_;
+  std::string action_;
+  int error_number_ = 0;
 };
 
 /// Not thread-safe. Writes are buffered; call close() to learn whether the

@@ -46,8 +46,22 @@ struct RunContext {
 void write_outputs(const sim::RunResult& r, const std::filesystem::path& dir,
                    const RunContext& context = {});
 
-/// The whole summary.json of a run.
-[[nodiscard]] std::string summary_document(const sim::RunResult& r, const RunContext& context);
+/// What summary.json says of a run that did not end: `"complete": false` and
+/// `"incomplete": {"reason", "reached"}`.
+struct Incomplete {
+  /// Why the outputs stop where they do, e.g. "stopped before the run ended".
+  std::string reason;
+  /// The virtual time up to which the traces are on disk [s].
+  double reached = 0.0;
+};
+
+/// The whole summary.json of a run; `incomplete` for the part of a run that did not end.
+[[nodiscard]] std::string summary_document(const sim::RunResult& r, const RunContext& context,
+                                           const std::optional<Incomplete>& incomplete = {});
+/// Replaces `dir`/summary.json with `text` at once (written beside it, then
+/// renamed), so that a reader, or what is left after a crash, sees the old
+/// summary or the new one, never half of one. Throws OutputError.
+void write_summary(const std::filesystem::path& dir, std::string_view text);
 /// The results alone (scenario, policy, noise, seed, duration, diverged, error,
 /// utilisation, tasks, scheduler) as a JSON object: a pure function of `s`.
 [[nodiscard]] std::string summary_json(const sim::Summary& s);

@@ -123,6 +123,9 @@ class Executor final : private kernel::Hooks {
   void on_invocation(std::function<void(const Invocation&)> f) { invocation_hook_ = std::move(f); }
 
   [[nodiscard]] const kernel::Kernel& kernel() const noexcept { return kernel_; }
+  /// The job log so far, which the executor then forgets (a streamed run);
+  /// finish() puts only the rest into record().jobs.
+  [[nodiscard]] std::vector<kernel::JobEvent> take_job_log() noexcept { return kernel_.take_log(); }
   [[nodiscard]] const ExecutorRecord& record() const noexcept { return record_; }
   /// Index of the FS task in the kernel, or kernel().size() if none.
   [[nodiscard]] std::size_t fs_index() const noexcept { return fs_; }

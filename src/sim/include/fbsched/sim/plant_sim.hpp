@@ -3,6 +3,7 @@
 // The plant simulator: one LTI plant per loop, advanced exactly between the
 // executor's events, with each loop's output recorded on a fixed time grid.
 
+#include <utility>
 #include <vector>
 
 #include "fbsched/config/scenario.hpp"
@@ -32,6 +33,11 @@ class PlantSim final : public PlantPort {
   }
   [[nodiscard]] const std::vector<double>& recorded(std::size_t loop) const {
     return loops_.at(loop).grid;
+  }
+  /// Streams a loop's record: the outputs recorded since the last call, which
+  /// the plant then forgets (recorded() then holds only what came after).
+  [[nodiscard]] std::vector<double> take_recorded(std::size_t loop) {
+    return std::exchange(loops_.at(loop).grid, {});
   }
 
  private:

@@ -5,6 +5,7 @@
 // missing. Pure: no clock, no I/O, no DDS.
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -62,6 +63,24 @@ class TraceAssembler {
   /// Newest invocation time seen [s], for progress.
   [[nodiscard]] double progress() const;
 
+  /// Grid points every loop has, from the first without a gap.
+  [[nodiscard]] std::size_t grid_ready() const noexcept;
+  /// Grid points of the run: all of them, or up to where a diverged run stopped.
+  [[nodiscard]] std::size_t grid_points() const noexcept { return grid_n_; }
+  /// Grid outputs of every loop at point k < grid_ready().
+  [[nodiscard]] double grid_value(std::size_t loop, std::size_t k) const { return grid_[loop][k]; }
+  /// Invocation `seq`, if it is in.
+  [[nodiscard]] const Invocation* invocation(std::uint64_t seq) const;
+  /// Window k, if it is in and belongs to the run (not the totals).
+  [[nodiscard]] std::optional<Window> window(std::size_t k) const;
+  /// Job-event batch `seq`, if it is in.
+  [[nodiscard]] const std::vector<kernel::JobEvent>* batch(std::uint64_t seq) const;
+  /// What is in of a run that did not end, up to the first missing piece of
+  /// each trace, and at most `grid_limit` grid points (e.g. those written so
+  /// far); summary.reached is the time every trace is in up to [s].
+  [[nodiscard]] RunResult partial_result(
+      std::size_t grid_limit = std::numeric_limits<std::size_t>::max()) const;
+
   /// The executor's record exactly as the executor had it. Precondition: complete().
   [[nodiscard]] ExecutorRecord record() const;
   /// Grid outputs per loop.
@@ -78,6 +97,7 @@ class TraceAssembler {
   std::vector<std::vector<double>> grid_;
   std::vector<std::vector<bool>> grid_have_;
   std::vector<std::size_t> grid_got_;
+  std::vector<std::size_t> grid_contig_;  // per loop: points from 0 without a gap
   std::map<std::uint64_t, Invocation> inv_;
   std::map<std::uint64_t, WindowSample> windows_;
   std::map<std::uint64_t, std::vector<kernel::JobEvent>> batches_;
