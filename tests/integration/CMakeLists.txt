@@ -201,3 +201,14 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
       LABELS "distributed;netns" TIMEOUT 200 SKIP_RETURN_CODE 77)
   endforeach()
 endforeach()
+
+# ---- Fault injection (issue 11, acceptance): 3 random SIGKILLs per component per vendor
+# setup; each leaves its outputs on disk (scripts/fault-injection.sh does 30) ----
+set(_domain 80)
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  add_test(NAME dist.fault_injection.${deployment} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ${_domain} 3)
+  set_tests_properties(dist.fault_injection.${deployment} PROPERTIES
+    ENVIRONMENT "${_env}" LABELS "distributed;faults" TIMEOUT 400)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
