@@ -208,15 +208,15 @@ TEST(Deployment, BadRestartPoliciesNameTheirKey) {
     return std::string("no error");
   };
   EXPECT_EQ(error("restart: always"),
-            "d.yaml:2:52: processes[0].restart: 'always' is not one of: never, on-failure");
-  EXPECT_EQ(error("restart: on-failure, restart_limit: 1.5"),
-            "d.yaml:2:86: processes[0].restart_limit: must be a whole number in [0, 1000]");
+            "d.yaml:2:47: processes[0].restart: 'always' is not one of: never, on-failure");
+  EXPECT_EQ(
+      error("restart: on-failure, restart_limit: 1.5"),
+      "d.yaml:2:74: processes[0].restart_limit: must be a whole number in [0, 1000], got 1.5");
   EXPECT_EQ(error("restart: on-failure, restart_backoff: 31"),
-            "d.yaml:2:88: processes[0].restart_backoff: must be in [0, 30] seconds");
+            "d.yaml:2:76: processes[0].restart_backoff: must be in [0, 30] seconds, got 31");
   EXPECT_EQ(error("restart_limit: 2"),
-            "d.yaml:2:58: processes[0].restart_limit: has no effect without 'restart: on-failure'");
-  EXPECT_EQ(error("required: maybe"),
-            "d.yaml:2:53: processes[0].required: expected true or false, got 'maybe'");
+            "d.yaml:2:53: processes[0].restart_limit: has no effect without 'restart: on-failure'");
+  EXPECT_EQ(error("required: maybe"), "d.yaml:2:48: processes[0].required: expected true or false");
 }
 
 TEST(Deployment, OutMayNotUseALaterVariable) {
