@@ -15,26 +15,33 @@ fail=0
 n=0
 
 # expect NAME EXPECTED_MESSAGE COMMAND...: COMMAND exits 1 and prints EXPECTED_MESSAGE.
-expect() {
-  local name=$1 message=$2
-  shift 2
+# expect_re: the same with an extended regular expression.
+expect() { expect_with -F "$@"; }
+expect_re() { expect_with -E "$@"; }
+expect_with() {
+  local how=$1 name=$2 message=$3
+  shift 3
   n=$((n + 1))
   "$@" > "$tmp/out.$n" 2>&1
   local rc=$?
   if [ $rc -ne 1 ]; then
     echo "FAIL: $name: exit $rc, expected 1"; tail -n 5 "$tmp/out.$n"; fail=1
-  elif ! grep -qF -- "$message" "$tmp/out.$n"; then
+  elif ! grep -q "$how" -- "$message" "$tmp/out.$n"; then
     echo "FAIL: $name: no '$message' in:"; tail -n 5 "$tmp/out.$n"; fail=1
   else
-    echo "ok: $name: $(grep -F -- "$message" "$tmp/out.$n" | head -n 1)"
+    echo "ok: $name: $(grep "$how" -- "$message" "$tmp/out.$n" | head -n 1)"
   fi
 }
 
-# A directory whose FILE is on a full disk.
+# A directory whose FILE is on a full disk. summary.json is written beside itself as
+# summary.json.part and renamed into place (docs/outputs.md), so that is the file that meets the
+# full disk; the error still names summary.json.
 full() {
   rm -rf "$tmp/$1"
   mkdir -p "$tmp/$1"
-  ln -s /dev/full "$tmp/$1/$2"
+  local f=$2
+  [ "$f" = summary.json ] && f=summary.json.part
+  ln -s /dev/full "$tmp/$1/$f"
 }
 
 # COMMAND with a file-size limit of KiB kilobytes; SIGXFSZ ignored turns the kill into EFBIG.
@@ -55,8 +62,9 @@ if [ -z "$deployment" ]; then
   expect "simulate --composed, events.csv full" \
     "$tmp/composed/events.csv: cannot write: No space left on device" \
     "$bin/fbsched" simulate "$scenario" --composed --out "$tmp/composed" --quiet
-  # trajectory.csv is 291 kB: a 100 KiB limit cuts it.
-  expect "simulate, 100 KiB file-size limit" "$tmp/limit/trajectory.csv: cannot write: File too large" \
+  # The traces are written as the run goes; jobs.csv (386 kB) grows fastest: a 100 KiB limit
+  # cuts it first.
+  expect "simulate, 100 KiB file-size limit" "$tmp/limit/jobs.csv: cannot write: File too large" \
     limited 100 "$bin/fbsched" simulate "$scenario" --out "$tmp/limit" --quiet
   expect "sweep --out /dev/full" "/dev/full: cannot write: No space left on device" \
     "$bin/fbsched" sweep "$scenario" --policies open --noise 0 --seeds 1 --out /dev/full
@@ -73,8 +81,10 @@ else
   expect "fbsched-launch $deployment, summary.json full" \
     "$tmp/launch-full/summary.json: cannot write: No space left on device" \
     timeout -s KILL 100 "${launch[@]}" --out "$tmp/launch-full"
-  expect "fbsched-launch $deployment, 40 KiB file-size limit" \
-    "$tmp/launch-limit/trajectory.csv: cannot write: File too large" \
+  # The logger writes each trace as its samples arrive: trajectory.csv or jobs.csv (the two
+  # that outgrow 40 KiB) meets the limit first, depending on the order of arrival.
+  expect_re "fbsched-launch $deployment, 40 KiB file-size limit" \
+    "$tmp/launch-limit/(trajectory|jobs)\\.csv: cannot write: File too large" \
     limited 40 timeout -s KILL 100 "${launch[@]}" --out "$tmp/launch-limit"
   # The launcher names the component that failed.
   for i in 1 2; do

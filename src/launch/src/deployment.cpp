@@ -333,8 +333,8 @@ class Parser {
 
   ProcessSpec process(const Node& p) {
     p.expect_map({"name", "component", "command", "args", "vendor", "env", "until", "start_delay",
-                  "fbsched_args", "run_args", "host", "restart", "restart_limit",
-                  "restart_backoff", "required"});
+                  "fbsched_args", "run_args", "host", "restart", "restart_limit", "restart_backoff",
+                  "required"});
     ProcessSpec s;
     s.line = p.line();
 
