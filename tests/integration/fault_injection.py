@@ -33,7 +33,10 @@ rng = random.Random(seed)
 components = ["plant", "executor", "scheduler", "logger"]
 # Ten simulated seconds paced at 4x real time: 2.5 s of wall time in which to kill.
 run_wall = 2.5
-run_args = ["--set", "duration=10"]
+# The deployment's lockstep executor, paced so that a kill lands inside the run, and waiting
+# 0.1 s (not 1 s) for each command, so that a lost scheduler is fallen back on (the shipped
+# deployments' variables).
+run_args = ["--set", "duration=10", "--set", "executor_speed=4", "--set", "scheduler_timeout=0.1"]
 print(f"fault injection on {deployment}, {kills} kill(s) per component, seed {seed}")
 
 
@@ -74,16 +77,7 @@ category = [None]
 def one(victim, i):
     with Group() as g:
         out = os.path.join(g.tmp, "out")
-        # The deployment's lockstep executor, paced so that a kill lands inside the run, and
-        # waiting 0.1 s (not 1 s) for each command, so that a lost scheduler is fallen back on.
-        dep = os.path.join(g.tmp, "dep.yaml")
-        with open(os.path.join(src, "deploy", deployment + ".yaml")) as f:
-            text = f.read()
-        text = text.replace("scenarios/paper.yaml", os.path.join(src, "deploy/scenarios/paper.yaml"))
-        text = re.sub(r"(  - name: executor\n    component: executor\n)",
-                      r"\1    args: [--speed, '4', --scheduler-timeout, '0.1']\n", text)
-        with open(dep, "w") as f:
-            f.write(text)
+        dep = os.path.join(src, "deploy", deployment + ".yaml")
         launch = g.start("launch", [os.path.join(bin_dir, "fbsched-launch"), dep, "--domain", domain,
                                     "--out", out, *run_args])
         running = launch.wait_line(lambda l: re.search(r"executor \(pid \d+\): running", l) is not None, 60)
@@ -96,7 +90,10 @@ def one(victim, i):
             if m:
                 pids.setdefault(m.group(1), set()).add(int(m.group(2)))
         victim_pid = max(pids[victim])
-        os.kill(victim_pid, signal.SIGKILL)
+        try:
+            os.kill(victim_pid, signal.SIGKILL)
+        except ProcessLookupError:
+            check(False, f"{victim} #{i}: still running {delay:.2f} s into the run, when killed")
         rc = launch.wait(60)
         text = launch.output()
         check(re.search(rf"component '{victim}' \(pid {victim_pid}\) was killed by signal 9", text) is not None,
