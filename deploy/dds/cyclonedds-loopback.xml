@@ -19,6 +19,25 @@
       <!-- A killed process's writers unmatch after this, not after 10 s. -->
       <LeaseDuration>2s</LeaseDuration>
     </Discovery>
+    <!-- Repair of lost samples (docs/topics.md, "Repairing lost samples"): in lockstep
+         the peer waits for the very sample that was lost, and only the writer's next
+         heartbeat shows the gap. -->
+    <Internal>
+      <!-- Heartbeats every 1 ms (default 100 ms, at least 20 ms apart) while a sample is
+           unacknowledged; none when everything is acknowledged. -->
+      <HeartbeatInterval min="1ms" minsched="1ms" max="100ms">1ms</HeartbeatInterval>
+      <!-- A heartbeat that shows a gap is NACKed at once (default 100 ms later). -->
+      <NackDelay>0ms</NackDelay>
+      <!-- A fixed high-water mark: the adaptive one (default) drops towards WhcLow when
+           retransmits are asked for, and a lockstep writer then blocked until every sample
+           was acknowledged, failing "reliable history full" after max_blocking at 10 %
+           loss. 500 kB is far more than a lockstep run ever has in flight. -->
+      <Watermarks>
+        <WhcAdaptive>false</WhcAdaptive>
+        <WhcHigh>500kB</WhcHigh>
+        <WhcHighInit>500kB</WhcHighInit>
+      </Watermarks>
+    </Internal>
     <Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>
   </Domain>
 </CycloneDDS>

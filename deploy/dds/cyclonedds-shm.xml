@@ -25,6 +25,16 @@
       <Enable>true</Enable>
       <LogLevel>warn</LogLevel>
     </SharedMemory>
+    <!-- Repair of lost samples: as in cyclonedds-loopback.xml, which gives the reasons. -->
+    <Internal>
+      <HeartbeatInterval min="1ms" minsched="1ms" max="100ms">1ms</HeartbeatInterval>
+      <NackDelay>0ms</NackDelay>
+      <Watermarks>
+        <WhcAdaptive>false</WhcAdaptive>
+        <WhcHigh>500kB</WhcHigh>
+        <WhcHighInit>500kB</WhcHighInit>
+      </Watermarks>
+    </Internal>
     <Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>
   </Domain>
 </CycloneDDS>

@@ -212,3 +212,14 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
     ENVIRONMENT "${_env}" LABELS "distributed;faults" TIMEOUT 400)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
+
+# ---- Lockstep under loss (issue 11 point 3): each paper deployment in one network namespace
+# with 10 % random loss on its lo, byte-equal to `fbsched simulate`. The wall-time ratio to the
+# loss-free run is printed, not asserted (loaded 2-core CI; docs/performance.md has the figures).
+# Skipped without root; the namespace isolates the DDS traffic (domain nominal).
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
+  add_test(NAME netns.lockstep_loss.${deployment} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_loss.sh
+    ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} 230 0 0.1)
+  set_tests_properties(netns.lockstep_loss.${deployment} PROPERTIES ENVIRONMENT "${_env}"
+    LABELS "distributed;netns" TIMEOUT 200 SKIP_RETURN_CODE 77)
+endforeach()

@@ -126,6 +126,9 @@ void apply_common(const QosProfile& p, Q& q) {
   q.data_sharing().off();
 }
 
+// A reliable writer's heartbeat period while it has unacknowledged samples (docs/topics.md).
+constexpr Duration kRepairHeartbeatPeriod = std::chrono::milliseconds(1);
+
 class FastParticipant;
 
 class FastWriter final : public detail::WriterImpl, private dds::DataWriterListener {
@@ -464,8 +467,14 @@ FastWriter::FastWriter(FastParticipant& participant, const detail::EndpointSpec&
     // Assert well inside the lease so that a live writer is never declared lost.
     qos.liveliness().announcement_period = to_fast(spec.qos.liveliness_lease / 3);
   }
-  // The default 3 s heartbeat makes late joiners and lost packets wait seconds.
-  qos.reliable_writer_qos().times.heartbeatPeriod = to_fast(std::chrono::milliseconds(100));
+  // Repair of a lost sample (docs/topics.md, "Repairing lost samples"). In lockstep the
+  // peer waits for exactly the sample that was lost and nothing later shows the gap, so
+  // only the writer's next heartbeat does: the default period (3 s) made a run at 10 %
+  // loss take minutes. A heartbeat goes out only while a sample is unacknowledged, so a
+  // short period costs nothing when idle; and a NACK is answered at once (default 5 ms).
+  qos.reliable_writer_qos().times.heartbeatPeriod = to_fast(kRepairHeartbeatPeriod);
+  qos.reliable_writer_qos().times.nackResponseDelay = to_fast(Duration(0));
+  qos.reliable_writer_qos().times.nackSupressionDuration = to_fast(Duration(0));
   writer_ = participant_.publisher()->create_datawriter(topic_, qos, this, dds::StatusMask::all());
   if (writer_ == nullptr) {
     participant_.release_topic(topic_);
@@ -490,6 +499,8 @@ FastReader::FastReader(FastParticipant& participant, const detail::EndpointSpec&
       topic_(participant_.acquire_topic(spec)) {
   dds::DataReaderQos qos = participant_.subscriber()->get_default_datareader_qos();
   apply_common(spec.qos, qos);
+  // A heartbeat that shows a gap is answered with a NACK at once (default 5 ms later).
+  qos.reliable_reader_qos().times.heartbeatResponseDelay = to_fast(Duration(0));
   reader_ = participant_.subscriber()->create_datareader(topic_, qos, this, dds::StatusMask::all());
   if (reader_ == nullptr) {
     participant_.release_topic(topic_);
