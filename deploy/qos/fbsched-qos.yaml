@@ -34,11 +34,20 @@ profiles:
     liveliness: {kind: automatic, lease: 1s}   # silent executor is noticed
 
   # Lockstep request/response streams (plant requests, plant outputs,
-  # actuation, time control): nothing may be dropped or overwritten.
+  # actuation): nothing may be dropped or overwritten.
   lockstep:
     reliability: reliable
     durability: volatile
     history: {kind: keep_all}
+
+  # Run control (the executor's run start, run end or abort, each run's
+  # parameters): a few samples per executor and run, none of which may be lost,
+  # and a monitor, logger or plant that joins late still gets the run's start
+  # and parameters (and its end): transient-local, 4 per executor kept.
+  run_control:
+    reliability: reliable
+    durability: transient_local
+    history: {kind: keep_last, depth: 4}
 
   # Real-time plant samples: only the newest matters, and a retransmitted old
   # sample is worse than none.
@@ -93,4 +102,4 @@ topics:
   fbsched/job_events: trace
   fbsched/component_status: status
   fbsched/heartbeat: heartbeat
-  fbsched/time_control: lockstep
+  fbsched/time_control: run_control
