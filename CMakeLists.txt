@@ -42,6 +42,13 @@ include(cmake/FbschedVersion.cmake)
 add_subdirectory(src)
 add_subdirectory(components)
 
+# The outside monitors of docs/topics.md ("Integrate with fbsched"), run by the
+# observers.* tests.
+option(FBSCHED_BUILD_EXAMPLES "Build the DDS monitor examples (examples/monitor)" ON)
+if(FBSCHED_BUILD_EXAMPLES)
+  add_subdirectory(examples/monitor)
+endif()
+
 fbsched_write_version_header()
 # Every executable answers --version through fbsched::cli (components/common).
 
