@@ -54,6 +54,9 @@ void add_options(Cli& cli) {
       .option("--host", "NAME",
               "run only the processes placed on host NAME (hosts:, docs/multi-host.md), with "
               "network configuration generated for it")
+      .option("--wait-for-observers", "N",
+              "hold the run start until N outside readers (monitors) matched the run control "
+              "(fbsched/time_control); the executor fails naming them after its --peer-timeout")
       .flag("--quiet", "print only errors and the final results table (no live status)")
       .flag("--accept-degraded",
             "exit 0 when the run completed with a degraded result (exit 3 otherwise); a "
@@ -79,6 +82,8 @@ struct Options {
   launch::Overrides overrides;
   launch::SupervisorOptions supervisor;
   bool dry_run = false;
+  /// --wait-for-observers N: passed to every executor process.
+  int observers = 0;
 };
 
 Options options(const Cli& cli) {
@@ -131,6 +136,11 @@ Options options(const Cli& cli) {
   if (const auto v = cli.get("--host")) {
     if (v->empty()) throw UsageError("--host: must not be empty");
     o.overrides.host = *v;
+  }
+  if (const auto v = cli.get("--wait-for-observers")) {
+    const auto [p, ec] = std::from_chars(v->data(), v->data() + v->size(), o.observers);
+    if (ec != std::errc{} || p != v->data() + v->size() || o.observers < 0 || o.observers > 64)
+      throw UsageError("--wait-for-observers: '" + *v + "' is not a count in 0..64");
   }
   if (const auto v = cli.get("--grace")) o.supervisor.grace = parse_seconds("--grace", *v, true);
   if (const auto v = cli.get("--timeout"))
@@ -263,8 +273,21 @@ int main(int argc, char** argv) {
     // then its scenario with the run parameters, as every component will read it.
     launch::Deployment d = launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
     launch::check_security(d);
+    // The executor holds the run start (it owns the run control): it waits for the observers.
+    if (opt.observers > 0) {
+      bool executor = false;
+      for (auto& p : d.processes)
+        if (p.component == "executor") {
+          p.args.insert(p.args.end(), {"--wait-for-observers", std::to_string(opt.observers)});
+          executor = true;
+        }
+      if (!executor && !opt.overrides.host)
+        throw UsageError(
+            "--wait-for-observers: the deployment has no executor process, which "
+            "holds the run start");
+    }
     // Multi-host (--host): this host's network configuration and the run-wide watch.
-    const auto network = launch::host_network(d, 0);
+    const auto network = launch::host_network(d, opt.observers);
     launch::add_watch_process(d, bin_dir(argv[0]));
     const std::optional<fbsched::config::Scenario> scenario = launch::load_run_scenario(d);
     if (network && !opt.dry_run) launch::write_host_network(*network);

@@ -119,6 +119,9 @@ void add_executor_options(Cli& cli) {
       .option("--rt-priority", "N",
               "realtime: run the pacing thread under SCHED_FIFO at priority N (1-99) with "
               "memory locked, or say why the host refuses (default: the normal scheduler)")
+      .option("--wait-for-observers", "N",
+              "hold the run start until N outside readers (not the deployment's plants and "
+              "loggers) matched fbsched/time_control, for at most --peer-timeout (default 0)")
       .flag("--no-logger", "run without a logger (do not wait for one)");
 }
 
@@ -190,6 +193,7 @@ nodes::ExecutorOptions executor_options(const Cli& a) {
   o.max_staleness = a.number("--max-staleness", 1e-4, 3600).value_or(o.max_staleness);
   o.start_lead = a.number("--start-lead", 0.0, 60).value_or(o.start_lead);
   o.rt_priority = static_cast<int>(a.uint("--rt-priority", 99).value_or(0));
+  o.observers = static_cast<std::uint32_t>(a.uint("--wait-for-observers", 64).value_or(0));
   return o;
 }
 

@@ -157,6 +157,13 @@ bool NodeContext::PeerTable::any(msg::ComponentKind kind,
   return false;
 }
 
+std::size_t NodeContext::PeerTable::count(std::initializer_list<msg::ComponentKind> kinds) {
+  update();
+  return static_cast<std::size_t>(std::count_if(latest_.begin(), latest_.end(), [&](const auto& e) {
+    return std::find(kinds.begin(), kinds.end(), e.second.kind) != kinds.end();
+  }));
+}
+
 bool NodeContext::await_logger_done(PeerTable& peers, double timeout_s) {
   const bool done = await(
       [&] {

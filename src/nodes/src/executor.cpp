@@ -180,6 +180,35 @@ void ExecutorNode::publish_time(msg::TimeControl tc, const char* what, bool must
   }
 }
 
+// Outside readers are readers beyond the deployment's own, which have
+// published a status by the time the peers before this one are there (the
+// plant answered, the logger is ready): fbsched/time_control is read by the
+// plants and loggers, and in lockstep every other writer of the executor must
+// have matched the observers too (requests and actuations: plants; reports:
+// schedulers; traces: loggers), or a monitor whose run-control reader was
+// discovered first would miss the start of the other streams.
+void ExecutorNode::add_observers_peer(std::vector<node::NodeContext::Peer>& peers) {
+  if (opt_.observers == 0 || !time_) return;
+  const auto n = opt_.observers;
+  peers.push_back(
+      {std::to_string(n) + (n == 1 ? " outside observer" : " outside observers") +
+           " (readers of fbsched/time_control other than the deployment's plants and loggers, "
+           "--wait-for-observers " +
+           std::to_string(n) + ")",
+       [this, n] {
+         const auto count = [&](std::initializer_list<msg::ComponentKind> kinds) {
+           return static_cast<std::int64_t>(peers_ ? peers_->count(kinds) : 0) + n;
+         };
+         using K = msg::ComponentKind;
+         if (time_->matched_count() < count({K::plant, K::logger})) return false;
+         if (opt_.time != TimeModel::lockstep) return true;
+         const Instance& in = *fleet_.front();
+         return (!in.lock_plant || in.lock_plant->fewest_readers() >= count({K::plant})) &&
+                (!in.lock_sched || in.lock_sched->fewest_readers() >= count({K::scheduler})) &&
+                (!in.traces || in.traces->fewest_readers() >= count({K::logger}));
+       }});
+}
+
 void ExecutorNode::activate(node::NodeContext& ctx) {
   if (opt_.time == TimeModel::lockstep)
     start_lockstep(ctx);
@@ -206,6 +235,7 @@ void ExecutorNode::start_lockstep(node::NodeContext& ctx) {
                   peers_->any(msg::ComponentKind::logger,
                               {msg::ComponentState::ready, msg::ComponentState::running});
          }});
+  add_observers_peer(peers);
   if (!ctx.await_peers(peers, opt_.peer_timeout)) return;
   if (!in.lock_plant->handshake(opt_.peer_timeout) && !ctx.stop_requested())
     ctx.missing_peer("answer from the plant to the start-up handshake", opt_.peer_timeout);
@@ -281,6 +311,7 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
                   peers_->any(msg::ComponentKind::logger, {msg::ComponentState::ready});
          }});
   }
+  add_observers_peer(peers);
   const double peer_timeout = opt_.peer_timeout > 0 ? opt_.peer_timeout : 15.0;
   if (!ctx.await_peers(peers, peer_timeout)) return;
   // With a DDS plant the start is announced ahead: both clocks start at the

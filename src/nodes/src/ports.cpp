@@ -129,6 +129,15 @@ LockstepSchedulerPort::LockstepSchedulerPort(node::NodeContext& ctx, std::uint32
     truth_.emplace(ctx.writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
 }
 
+std::int32_t LockstepPlantPort::fewest_readers() const {
+  return std::min(requests_.matched_count(), actuations_.matched_count());
+}
+
+std::int32_t LockstepSchedulerPort::fewest_readers() const {
+  return truth_ ? std::min(reports_.matched_count(), truth_->matched_count())
+                : reports_.matched_count();
+}
+
 bool LockstepSchedulerPort::connected() const {
   return reports_.matched_count() > 0 && commands_.matched_count() > 0 &&
          (!truth_ || truth_->matched_count() > 0);

@@ -18,6 +18,10 @@ TracePublisher::TracePublisher(node::NodeContext& ctx, std::uint32_t executor_id
       windows_(ctx.writer<msg::JobStatistics>(transport::topics::job_statistics), threaded(ctx)),
       jobs_(ctx.writer<msg::JobEventBatch>(transport::topics::job_events), threaded(ctx)) {}
 
+std::int32_t TracePublisher::fewest_readers() const {
+  return std::min({invocations_.matched_count(), windows_.matched_count(), jobs_.matched_count()});
+}
+
 bool TracePublisher::connected() const {
   return invocations_.matched_count() > 0 && windows_.matched_count() > 0 &&
          jobs_.matched_count() > 0;

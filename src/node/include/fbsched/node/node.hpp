@@ -146,6 +146,8 @@ class NodeContext {
     /// A component of `kind` (other than ourselves) is in one of `states`.
     [[nodiscard]] bool any(msg::ComponentKind kind,
                            std::initializer_list<msg::ComponentState> states);
+    /// How many components (other than ourselves) of these kinds have a status.
+    [[nodiscard]] std::size_t count(std::initializer_list<msg::ComponentKind> kinds);
 
    private:
     std::string self_;

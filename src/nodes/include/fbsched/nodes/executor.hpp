@@ -55,6 +55,10 @@ struct ExecutorOptions {
   double peer_timeout = 15.0;
   /// A logger records the run: wait for it at start and for it to finish.
   bool require_logger = true;
+  /// Hold the run start until this many outside readers (monitors: readers of
+  /// fbsched/time_control that are not the deployment's plants and loggers)
+  /// have matched, for at most peer_timeout (docs/topics.md, "Integrate with fbsched").
+  std::uint32_t observers = 0;
   /// Keep the kernel's job log (jobs.csv).
   bool log_jobs = true;
   /// Real time: per-executor outputs under out/executor-<id>/, fleet.csv, latency.csv.
@@ -105,6 +109,8 @@ class ExecutorNode final : public node::Node {
   void check_collisions(node::NodeContext& ctx);
   void start_lockstep(node::NodeContext& ctx);
   void start_realtime(node::NodeContext& ctx);
+  /// --wait-for-observers: appends the wait for the outside readers to `peers`.
+  void add_observers_peer(std::vector<node::NodeContext::Peer>& peers);
   void end_lockstep(node::NodeContext& ctx, bool aborted);
   void end_realtime(node::NodeContext& ctx, bool aborted);
   void write_fleet_outputs(node::NodeContext& ctx);

@@ -35,6 +35,8 @@ class LockstepPlantPort final : public sim::PlantPort {
   void actuate(std::size_t loop, sim::Time t, double u) override;
   void finish(sim::Time) override {}
   [[nodiscard]] bool connected() const;
+  /// The fewest readers matched by any of its writers (--wait-for-observers).
+  [[nodiscard]] std::int32_t fewest_readers() const;
   /// Proves both directions carry data before the run: sends probes until
   /// the plant answers one.
   [[nodiscard]] bool handshake(double timeout_s);
@@ -61,6 +63,8 @@ class LockstepSchedulerPort final : public sim::SchedulerPort {
                         bool send_truth);
   sim::Answer decide(const sim::Report& report, sim::CommandAcceptance& accept) override;
   [[nodiscard]] bool connected() const;
+  /// The fewest readers matched by any of its writers (--wait-for-observers).
+  [[nodiscard]] std::int32_t fewest_readers() const;
   [[nodiscard]] bool handshake(double timeout_s);
   /// Keep waiting the whole timeout for each command even while the scheduler is
   /// known to be gone (a network partition: the run then resumes exactly where it
