@@ -1,0 +1,200 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Issue 12 point 6, late observers: the outside monitors of examples/monitor on a run.
+
+usage: observers.py BIN SRC MODE DEPLOYMENT DOMAIN [MONITOR...]
+  MONITOR: c (fbsched-monitor-c, Cyclone DDS) or cpp (fbsched-monitor-cpp, Fast DDS)
+  MODE first:   the monitors start first, the run waits for them (--wait-for-observers),
+                and every sample of every topic reaches each of them: the counts equal
+                the run's totals in summary.json and the logger's outputs.
+  MODE late:    one monitor joins after the run started (executor paced at real time):
+                it still gets the run start, its parameters and every component's status
+                (transient-local), and the run's end.
+  MODE missing: --wait-for-observers 1 and no monitor: the run does not start, and the
+                launcher fails naming the missing observer.
+"""
+import json
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import Group, check, read_csv  # noqa: E402
+
+BIN, SRC, MODE, DEPLOYMENT, DOMAIN = sys.argv[1:6]
+MONITORS = sys.argv[6:]
+COMPONENTS = ["plant", "executor", "scheduler", "logger"]
+LOOPS = 2  # deploy/scenarios/paper.yaml: two control loops (tau1, tau2), one other task
+
+
+def monitor_env():
+    """The vendors' loopback configurations that fbsched ships (BRIEF §6)."""
+    env = dict(os.environ)
+    env.pop("FBSCHED_DDS_DOMAIN", None)
+    env["CYCLONEDDS_URI"] = f"file://{SRC}/deploy/dds/cyclonedds-loopback.xml"
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = f"{SRC}/deploy/dds/fastdds-loopback.xml"
+    return env
+
+
+def start_monitor(g, kind, *extra):
+    return g.start(f"monitor-{kind}", [f"{BIN}/fbsched-monitor-{kind}", "--domain", DOMAIN,
+                                       "--timeout", "90", *extra], monitor_env())
+
+
+def finish(proc, timeout):
+    """Exit status, once the process ended and all of its output was read."""
+    rc = proc.wait(timeout)
+    if rc is not None:
+        proc._t.join(5)
+    return rc
+
+
+def parse(out):
+    """The monitor's report: samples and probes per topic, entries, components."""
+    topics, entries, comps, start = {}, {}, {}, None
+    for line in out.splitlines():
+        w = line.split()
+        if len(w) == 6 and w[0] == "topic" and w[2] == "samples" and w[4] == "probes":
+            topics[w[1]] = (int(w[3]), int(w[5]))
+        elif len(w) == 3 and w[0] in ("entries", "newest"):
+            entries[w[0] + " " + w[1]] = int(w[2])
+        elif len(w) == 8 and w[0] == "component":
+            comps[w[1]] = {"statuses": int(w[3]), "heartbeats": int(w[5]), "last": w[7]}
+        elif line.startswith("monitor: run '") and " started by executor " in line:
+            start = line
+    return topics, entries, comps, start
+
+
+def launch(g, out, *extra):
+    return g.start("launch", [f"{BIN}/fbsched-launch", f"{SRC}/deploy/{DEPLOYMENT}.yaml", "--domain", DOMAIN,
+                              "--out", out, *extra])
+
+
+def check_components(name, comps):
+    for c in COMPONENTS:
+        check(c in comps and comps[c]["statuses"] >= 1,
+              f"{name}: a status of component {c} arrived ({comps.get(c)})")
+        check(comps[c]["last"] == "stopped", f"{name}: the last status of {c} is stopped ({comps[c]['last']})")
+
+
+def first(g):
+    out = os.path.join(g.tmp, "run")
+    mons = [start_monitor(g, m) for m in MONITORS]
+    for m in mons:
+        check(m.wait_line(lambda s: s.startswith("monitor: listening"), 20) is not None,
+              f"{m.name} is listening")
+    t0 = time.monotonic()
+    run = launch(g, out, "--wait-for-observers", str(len(mons)), "--quiet")
+    rc = finish(run, 150)
+    check(rc == 0, f"fbsched-launch --wait-for-observers {len(mons)} exited 0 (got {rc})")
+    print(f"wall time of the run with {len(mons)} monitors: {time.monotonic() - t0:.2f} s")
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    inv = summary["scheduler"]["invocations"]
+    check(inv == 200, f"the run made 200 FS invocations ({inv})")
+    tasks = {t["name"]: t for t in summary["tasks"]}
+    released = tasks["tau1"]["jobs"] + tasks["tau2"]["jobs"]
+    completed = tasks["tau1"]["completed"] + tasks["tau2"]["completed"]
+    windows = len(read_csv(os.path.join(out, "utilisation.csv")))
+    job_events = len(read_csv(os.path.join(out, "jobs.csv")))
+    grid = len(read_csv(os.path.join(out, "trajectory.csv")))
+    decisions = len(read_csv(os.path.join(out, "scheduler.csv")))
+    check(decisions == inv, f"scheduler.csv has one row per invocation ({decisions})")
+    for m in mons:
+        rc = finish(m, 30)
+        check(rc == 0, f"{m.name} exited 0 (got {rc}): the run's end and every announced sample arrived")
+        topics, entries, comps, start = parse(m.output())
+        check(len(topics) == 13, f"{m.name} counted 13 topics ({len(topics)})")
+        check(start is not None and "'paper'" in start and "horizon 4 s" in start,
+              f"{m.name} got the run start: {start}")
+
+        def real(t):
+            n, p = topics[t]
+            return n - p
+
+        want = {
+            "fbsched/time_control": (2, 0),
+            "fbsched/invocation_record": (inv, 0),
+            "fbsched/job_statistics": (windows + 1, 0),  # one per window, then the totals
+            "fbsched/true_execution_times": (0, 0),  # only for the ideal policy
+        }
+        for t, v in want.items():
+            check(topics[t] == v, f"{m.name}: {t} samples, probes {topics[t]} == {v}")
+        # Batches are numbered from 0: as many as the newest number + 1 means none is missing.
+        batches = topics["fbsched/job_events"][0]
+        check(batches == entries["newest fbsched/job_events"] + 1 and batches >= math.ceil(job_events / 256),
+              f"{m.name}: job-event batches 0..{batches - 1}, none missing")
+        check(topics["fbsched/plant_trace"][0] >= LOOPS * math.ceil(grid / 256),
+              f"{m.name}: plant trace blocks {topics['fbsched/plant_trace']} (at most 256 points each)")
+        check(entries["entries fbsched/job_events"] == job_events,
+              f"{m.name}: job events {entries['entries fbsched/job_events']} == rows of jobs.csv {job_events}")
+        check(entries["entries fbsched/plant_trace"] == LOOPS * grid,
+              f"{m.name}: plant trace points {entries['entries fbsched/plant_trace']} == {LOOPS} x {grid} grid points")
+        # Keep-last 1 at the writer (a late executor or scheduler needs only the newest):
+        # every reader gets the newest of each executor, but a monitor that acknowledges
+        # later than the scheduler may miss older ones. Every decision is in
+        # fbsched/invocation_record, checked above.
+        for t in ["fbsched/utilisation_report", "fbsched/period_command"]:
+            newest = entries["newest " + t]
+            check(newest == inv and 1 <= real(t) <= inv and topics[t][1] >= 1,
+                  f"{m.name}: {t} {topics[t]}: the newest (seq {newest}) == {inv}, at most {inv} "
+                  "besides the start-up probes (>= 1)")
+        for t in ["fbsched/plant_sample_request", "fbsched/plant_output"]:
+            check(real(t) == released and topics[t][1] >= 1,
+                  f"{m.name}: {t} {topics[t]}: one per control job released ({released}) besides probes")
+        check(real("fbsched/actuator_command") == completed,
+              f"{m.name}: fbsched/actuator_command {topics['fbsched/actuator_command']}: one per control "
+              f"job completed ({completed}) besides probes")
+        check_components(m.name, comps)
+        for c in COMPONENTS:
+            check(comps[c]["heartbeats"] >= 1, f"{m.name}: heartbeats of {c} arrived ({comps[c]['heartbeats']}; "
+                  "best-effort, so not counted exactly)")
+
+
+def late(g):
+    out = os.path.join(g.tmp, "run")
+    # Paced at real time, the 4-s run is still running when the monitor joins.
+    run = launch(g, out, "--set", "executor_speed=1")
+    log = os.path.join(out, "logs", "executor.log")
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and run.p.poll() is None:
+        if os.path.exists(log) and "@status running" in open(log).read():
+            break
+        time.sleep(0.05)
+    check(os.path.exists(log) and "@status running" in open(log).read(), "the executor started the run")
+    time.sleep(0.5)  # well after the run start
+    m = start_monitor(g, MONITORS[0], "--late")
+    rc = finish(m, 60)
+    check(rc == 0, f"{m.name} --late exited 0 (got {rc})")
+    check(run.wait(60) == 0, "the run succeeded")
+    topics, _, comps, start = parse(m.output())
+    check(start is not None and "'paper'" in start and "horizon 4 s" in start,
+          f"{m.name}, started 0.5 s after the executor said running, got the run start and its "
+          f"parameters published before it joined: {start}")
+    inv = topics["fbsched/invocation_record"][0]
+    check(0 < inv < 200, f"{m.name} joined late indeed: {inv} of the 200 invocation records (volatile)")
+    check(topics["fbsched/time_control"][0] == 2, f"{m.name}: run start and run end ({topics['fbsched/time_control']})")
+    check_components(m.name, comps)
+
+
+def missing(g):
+    # A copy of the deployment whose executor waits 3 s for its peers.
+    text = open(f"{SRC}/deploy/{DEPLOYMENT}.yaml").read()
+    text = text.replace("scenario: scenarios/", f"scenario: {SRC}/deploy/scenarios/")
+    text = text.replace('--speed, "${executor_speed}"]', '--speed, "${executor_speed}", --peer-timeout, "3"]')
+    check("--peer-timeout" in text, "the deployment copy sets the executor's --peer-timeout 3")
+    dep = os.path.join(g.tmp, f"{DEPLOYMENT}.yaml")
+    open(dep, "w").write(text)
+    run = g.start("launch", [f"{BIN}/fbsched-launch", dep, "--domain", DOMAIN, "--out", os.path.join(g.tmp, "run"),
+                             "--wait-for-observers", "1", "--quiet"])
+    rc = finish(run, 60)
+    check(rc == 1, f"fbsched-launch --wait-for-observers 1 without a monitor exits 1 (got {rc})")
+    log = open(os.path.join(g.tmp, "run", "logs", "executor.log")).read()
+    text = run.output() + log
+    check("no 1 outside observer (readers of fbsched/time_control" in text and "within 3 s" in text,
+          "the failure names the missing observer and the timeout")
+    check(not os.path.exists(os.path.join(g.tmp, "run", "summary.json")), "no run was recorded")
+
+
+with Group() as g:
+    {"first": first, "late": late, "missing": missing}[MODE](g)
+print("PASS")
