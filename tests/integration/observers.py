@@ -3,7 +3,7 @@
 
 usage: observers.py BIN SRC MODE DEPLOYMENT DOMAIN [MONITOR...]
   MONITOR: c (fbsched-monitor-c, Cyclone DDS) or cpp (fbsched-monitor-cpp, Fast DDS)
-  MODE first:   the monitors start first, the run waits for them (--wait-for-observers),
+  MODE first:   the monitors start first, the run waits for them (--wait-for-observers, paced),
                 and every sample of every topic reaches each of them: the counts equal
                 the run's totals in summary.json and the logger's outputs.
   MODE late:    one monitor joins after the run started (executor paced at real time):
@@ -84,7 +84,10 @@ def first(g):
         check(m.wait_line(lambda s: s.startswith("monitor: listening"), 20) is not None,
               f"{m.name} is listening")
     t0 = time.monotonic()
-    run = launch(g, out, "--wait-for-observers", str(len(mons)), "--quiet")
+    # Paced at real time (4 s): at full lockstep speed on a loaded machine, a writer that a
+    # monitor has not discovered yet when it starts writing can block past its max_blocking
+    # (1 s) and fail the run (docs/topics.md, "Integrate with fbsched").
+    run = launch(g, out, "--wait-for-observers", str(len(mons)), "--set", "executor_speed=1", "--quiet")
     rc = finish(run, 150)
     check(rc == 0, f"fbsched-launch --wait-for-observers {len(mons)} exited 0 (got {rc})")
     print(f"wall time of the run with {len(mons)} monitors: {time.monotonic() - t0:.2f} s")
