@@ -136,13 +136,16 @@ def first(g):
         # every reader gets the newest of each executor, but a monitor that acknowledges
         # later than the scheduler may miss older ones. Every decision is in
         # fbsched/invocation_record, checked above.
+        # The executor's own probes come after the observers matched its writers (>= 1); the
+        # answers come from the plant's and the scheduler's writers, which it cannot check.
         for t in ["fbsched/utilisation_report", "fbsched/period_command"]:
             newest = entries["newest " + t]
-            check(newest == inv and 1 <= real(t) <= inv and topics[t][1] >= 1,
+            probes_ok = topics[t][1] >= 1 or t == "fbsched/period_command"
+            check(newest == inv and 1 <= real(t) <= inv and probes_ok,
                   f"{m.name}: {t} {topics[t]}: the newest (seq {newest}) == {inv}, at most {inv} "
-                  "besides the start-up probes (>= 1)")
+                  "besides the start-up probes")
         for t in ["fbsched/plant_sample_request", "fbsched/plant_output"]:
-            check(real(t) == released and topics[t][1] >= 1,
+            check(real(t) == released and (topics[t][1] >= 1 or t == "fbsched/plant_output"),
                   f"{m.name}: {t} {topics[t]}: one per control job released ({released}) besides probes")
         check(real("fbsched/actuator_command") == completed,
               f"{m.name}: fbsched/actuator_command {topics['fbsched/actuator_command']}: one per control "
