@@ -201,6 +201,10 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
       LABELS "distributed;netns" TIMEOUT 200 SKIP_RETURN_CODE 77)
   endforeach()
 endforeach()
+add_test(NAME netns.remote_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_study.sh
+  ${_bin} ${PROJECT_SOURCE_DIR})
+set_tests_properties(netns.remote_study PROPERTIES ENVIRONMENT "${_env}"
+  LABELS "distributed;netns;script" TIMEOUT 200 SKIP_RETURN_CODE 77)
 
 # ---- Fault injection (issue 11, acceptance): 3 random SIGKILLs per component per vendor
 # setup; each leaves its outputs on disk (scripts/fault-injection.sh does 30) ----
