@@ -59,6 +59,17 @@ void StatusReporter::set(msg::ComponentState state, double virtual_time, const s
     std::fprintf(stderr, "%s: status not published: %s\n", id_.c_str(), st.message().c_str());
 }
 
+void StatusReporter::progress(double virtual_time) {
+  virtual_time_ = virtual_time;
+  const std::int64_t now = clock_.coarse_now();
+  if (now - last_print_ < 100'000'000) return;
+  last_print_ = now;
+  if (print_) {
+    std::printf("@status %s %.6f \n", to_string(state_), virtual_time);  // as with an empty text
+    std::fflush(stdout);
+  }
+}
+
 void StatusReporter::progress(double virtual_time, const std::string& text) {
   virtual_time_ = virtual_time;
   const std::int64_t now = clock_.coarse_now();

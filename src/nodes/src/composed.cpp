@@ -43,7 +43,7 @@ ComposedResult run_composed(const config::Scenario& sc, const sched::PolicyRegis
   runtime.add(executor);
   ComposedResult r;
   r.report = runtime.run();
-  r.result = logger.result();
+  r.result = logger.take_result();
   return r;
 }
 

@@ -78,6 +78,10 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
   std::vector<double> h_max;
   for (const std::size_t i : control_) h_max.push_back(sc.tasks[i].h_max);
   accept_ = CommandAcceptance(std::move(h_max), {settings.realtime, settings.fallback_after});
+  // The record's size is known: reserving it keeps its growth off the hot path.
+  if (sc.scheduler.period > 0 && sc.duration > 0)
+    record_.invocations.reserve(static_cast<std::size_t>(sc.duration / sc.scheduler.period) + 2);
+  if (sc.window > 0) record_.windows.reserve(static_cast<std::size_t>(sc.duration / sc.window) + 2);
 }
 
 kernel::Time Executor::on_arrival(std::size_t task, std::uint64_t, kernel::Time t) {

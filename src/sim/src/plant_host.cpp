@@ -12,7 +12,10 @@ namespace fbsched::sim {
 PlantHost::PlantHost(const config::Scenario& sc) : sc_(sc), loops_(sc.loops.size()) {}
 
 PlantHost::Instance& PlantHost::instance(std::uint32_t executor_id) {
+  if (last_ != nullptr && last_id_ == executor_id) return *last_;
   auto& in = instances_[executor_id];
+  last_id_ = executor_id;
+  last_ = &in;
   if (!in.sim) {
     in.sim = std::make_unique<PlantSim>(sc_);
     in.requests.resize(loops_);
@@ -49,19 +52,28 @@ void PlantHost::on_actuation(const Actuation& a) {
                                 std::to_string(loops_));
   auto& in = instance(a.executor_id);
   if (a.seq <= in.applied[a.loop]) return;  // applied already: a duplicate
-  in.acts[a.loop].emplace(a.seq, a);
+  auto& q = in.acts[a.loop];
+  auto at =
+      std::find_if(q.rbegin(), q.rend(), [&](const Actuation& x) { return x.seq <= a.seq; }).base();
+  if (at != q.begin() && std::prev(at)->seq == a.seq) return;  // queued already (the first counts)
+  q.insert(at, a);
 }
 
 bool PlantHost::apply_until(Instance& in, std::size_t loop, std::uint64_t upto) {
   auto& pending = in.acts[loop];
+  std::size_t used = 0;
+  bool complete = true;
   while (in.applied[loop] < upto) {
-    const auto it = pending.find(in.applied[loop] + 1);
-    if (it == pending.end()) return false;
-    in.sim->actuate(loop, it->second.t, it->second.u);
-    in.applied[loop] = it->first;
-    pending.erase(it);
+    if (used == pending.size() || pending[used].seq != in.applied[loop] + 1) {
+      complete = false;
+      break;
+    }
+    in.sim->actuate(loop, pending[used].t, pending[used].u);
+    in.applied[loop] = pending[used].seq;
+    ++used;
   }
-  return true;
+  pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(used));
+  return complete;
 }
 
 void PlantHost::answer(std::vector<SampleAnswer>& out) {
@@ -69,13 +81,15 @@ void PlantHost::answer(std::vector<SampleAnswer>& out) {
     for (std::size_t l = 0; l < loops_; ++l) {
       auto& q = in.requests[l];
       // The plant only moves forward: a request waits for every earlier one.
-      while (!q.empty() && q.front().seq == in.answered[l] + 1 &&
-             apply_until(in, l, q.front().actuation_seq)) {
-        const SampleRequest& r = q.front();
+      std::size_t done = 0;
+      while (done < q.size() && q[done].seq == in.answered[l] + 1 &&
+             apply_until(in, l, q[done].actuation_seq)) {
+        const SampleRequest& r = q[done];
         out.push_back({e, r.loop, r.seq, r.t, in.sim->sample(l, r.t)});
         in.answered[l] = r.seq;
-        q.pop_front();
+        ++done;
       }
+      q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(done));
     }
 }
 
@@ -83,7 +97,7 @@ void PlantHost::end(std::uint32_t executor_id, Time t, bool finished) {
   auto& in = instance(executor_id);
   // The executor sent every actuation before its end, so all of them count.
   for (std::size_t l = 0; l < loops_; ++l) {
-    const auto last = in.acts[l].empty() ? in.applied[l] : in.acts[l].rbegin()->first;
+    const auto last = in.acts[l].empty() ? in.applied[l] : in.acts[l].back().seq;
     (void)apply_until(in, l, last);  // false at a gap: what follows a lost actuation stays out
   }
   if (finished) in.sim->finish(t);
@@ -117,8 +131,12 @@ void cut_grid_blocks(const PlantSim& sim, std::uint32_t executor_id, std::size_t
 void PlantHost::grid_blocks(std::size_t block, bool all, std::vector<GridBlock>& out) {
   if (block == 0) throw std::invalid_argument("plant: grid blocks of 0 points");
   for (auto& [e, in] : instances_)
-    for (std::size_t l = 0; l < loops_; ++l)
-      cut_grid_blocks(*in.sim, e, l, block, all || in.ended, in.published[l], out);
+    for (std::size_t l = 0; l < loops_; ++l) {
+      const bool everything = all || in.ended;
+      // Called after every answer: most calls have no full block yet.
+      if (!everything && in.sim->recorded(l).size() - in.published[l] < block) continue;
+      cut_grid_blocks(*in.sim, e, l, block, everything, in.published[l], out);
+    }
 }
 
 std::vector<std::size_t> PlantHost::published(std::uint32_t executor_id) const {

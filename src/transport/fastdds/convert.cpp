@@ -60,8 +60,10 @@ struct ToWire {
       wire.resize(dom.size());
       detail::each_element<Wire<typename D::value_type>>(dom.data(), wire.data(), dom.size(),
                                                          *this);
-    } else if constexpr (std::is_same_v<D, std::string> || is_sequence_v<D>) {
+    } else if constexpr (std::is_same_v<D, std::string>) {
       wire = dom;
+    } else if constexpr (is_sequence_v<D>) {
+      wire.assign(dom.begin(), dom.end());  // reuses the generated vector's capacity
     } else {
       wire = static_cast<W>(dom);  // a scalar, or an enum of the same values
     }
@@ -82,7 +84,7 @@ struct FromWire {
     } else if constexpr (std::is_same_v<D, std::string>) {
       dom.assign(wire.c_str(), wire.size());
     } else if constexpr (is_sequence_v<D>) {
-      dom = wire;
+      dom.assign(wire.begin(), wire.end());
     } else {
       dom = static_cast<D>(wire);
     }

@@ -12,9 +12,16 @@
 // - transient_local writers replay their newest `depth` samples per instance
 //   to readers that match later;
 // - matched/unmatched events fire when endpoints of one topic appear or go;
-//   data-available callbacks run on the writer's thread, after the lock is released.
+//   data-available callbacks run on the writer's thread, once the sample is
+//   takeable; the bus lock is recursive, so a callback may take or write.
+//
+// One lock per write and per take: every queue of a domain is guarded by its
+// bus's (recursive) mutex, and nothing is allocated per sample once the
+// readers' recycled sample objects exist (the messages carry their sequences
+// inline, msg::Bounded). This is the hot path of a composed run.
 #include <algorithm>
 #include <array>
+#include <condition_variable>
 #include <ctime>
 #include <deque>
 #include <fbsched/transport/backend.hpp>
@@ -91,50 +98,53 @@ struct End {
 };
 
 struct ReaderEnd : End {
-  std::mutex mutex;
-  std::condition_variable ready;
+  // Guarded by the bus mutex, like everything below but `size`.
+  std::condition_variable_any ready;
   std::vector<Owned> queue;
   std::atomic<std::size_t> size{0};  // queue.size(), readable without the lock
   // Taken samples' objects, reused by the next writes: no allocation per
-  // sample once a run is going (vector members still allocate).
+  // sample once a run is going.
   std::vector<void*> spare;
   const TypeOps* ops = nullptr;
+  int waiters = 0;  // threads in wait_for_data
+  bool keep_last = false;
+  std::int32_t depth = 1;
   static constexpr std::size_t kMaxSpare = 64;
 
   ~ReaderEnd() {
     for (void* p : spare) ops->destroy(p);
   }
+  void configure() {
+    keep_last = qos.history == History::keep_last;
+    depth = std::max(1, qos.depth);
+  }
+  void queued() {
+    size.store(queue.size(), std::memory_order_release);
+    if (waiters > 0) ready.notify_all();
+  }
   void push(Owned s) {
-    std::uint64_t key = s.key;
-    {
-      const std::lock_guard lock(mutex);
-      queue.push_back(std::move(s));
-      if (qos.history == History::keep_last) trim(queue, key, std::max(1, qos.depth));
-      size.store(queue.size(), std::memory_order_release);
-    }
-    ready.notify_all();
+    const std::uint64_t key = s.key;
+    queue.push_back(std::move(s));
+    if (keep_last) trim(queue, key, depth);
+    queued();
   }
   /// Queues a copy of `sample` (or `sample` itself, moved, if `owned`), in a
   /// recycled object when there is one.
-  void push_copy(const void* sample, std::uint64_t key, std::int64_t stamp, bool owned = false) {
-    {
-      const std::lock_guard lock(mutex);
-      void* p = nullptr;
-      if (spare.empty()) {
-        p = ops->clone(sample);
-      } else {
-        p = spare.back();
-        spare.pop_back();
-        if (owned)
-          ops->move_assign(const_cast<void*>(sample), p);
-        else
-          ops->copy_into(sample, p);
-      }
-      queue.emplace_back(p, ops, key, stamp);
-      if (qos.history == History::keep_last) trim(queue, key, std::max(1, qos.depth));
-      size.store(queue.size(), std::memory_order_release);
+  void push_copy(const void* sample, std::uint64_t key, std::int64_t stamp, bool owned) {
+    void* p = nullptr;
+    if (spare.empty()) {
+      p = ops->clone(sample);
+    } else {
+      p = spare.back();
+      spare.pop_back();
+      if (owned)
+        ops->move_assign(const_cast<void*>(sample), p);
+      else
+        ops->copy_into(sample, p);
     }
-    ready.notify_all();
+    queue.emplace_back(p, ops, key, stamp);
+    if (keep_last) trim(queue, key, depth);
+    queued();
   }
 };
 
@@ -144,7 +154,7 @@ struct WriterEnd : End {
 
 // Every endpoint of one domain id in this process.
 struct Bus {
-  std::mutex mutex;
+  std::recursive_mutex mutex;
   std::vector<WriterEnd*> writers;
   std::vector<ReaderEnd*> readers;
   std::map<std::string, int, std::less<>> topics;  // topic name -> small id
@@ -243,33 +253,31 @@ class InprocWriter final : public WriterImpl {
   Status write(const void* sample) override { return deliver(sample, false); }
   Status write_owned(void* sample) override { return deliver(sample, true); }
   Status deliver(const void* sample, bool owned) {
-    // Callbacks run after the lock (a handler may take from the reader); the
-    // common case of a few readers needs no allocation.
-    constexpr std::size_t kInline = 4;
-    std::array<std::shared_ptr<EndpointState>, kInline> inline_targets;
-    std::vector<std::shared_ptr<EndpointState>> more;
-    std::size_t n = 0;
-    const std::uint64_t key = ops_->key(sample);
     const std::int64_t stamp = now_ns();
-    {
-      const std::lock_guard lock(bus_->mutex);
-      if (end_.qos.durability == Durability::transient_local) {
-        end_.history.emplace_back(ops_->clone(sample), ops_, key, stamp);
-        trim(end_.history, key, std::max(1, end_.qos.depth));
-      }
-      const auto& readers = bus_->by_topic[static_cast<std::size_t>(end_.topic_id)];
-      for (std::size_t i = 0; i < readers.size(); ++i) {
-        ReaderEnd* r = readers[i];
-        // An owned sample is moved into the last reader; the others get copies.
-        r->push_copy(sample, key, stamp, owned && i + 1 == readers.size());
-        if (n < kInline)
-          inline_targets[n++] = r->state;
-        else
-          more.push_back(r->state);
-      }
+    const std::lock_guard lock(bus_->mutex);
+    // The key only matters where instances are told apart: keep_last
+    // histories and the transient-local replay buffer.
+    std::uint64_t key = 0;
+    bool have_key = false;
+    const auto key_of = [&] {
+      if (!have_key) key = ops_->key(sample);
+      have_key = true;
+      return key;
+    };
+    if (end_.qos.durability == Durability::transient_local) {
+      end_.history.emplace_back(ops_->clone(sample), ops_, key_of(), stamp);
+      trim(end_.history, key, std::max(1, end_.qos.depth));
     }
-    for (std::size_t i = 0; i < n; ++i) inline_targets[i]->data_available();
-    for (auto& st : more) st->data_available();
+    const auto& readers = bus_->by_topic[static_cast<std::size_t>(end_.topic_id)];
+    const std::size_t n = readers.size();
+    // An owned sample is moved into the last reader; the others get copies.
+    for (std::size_t i = 0; i < n; ++i)
+      readers[i]->push_copy(sample, readers[i]->keep_last ? key_of() : 0, stamp,
+                            owned && i + 1 == n);
+    // Under the (recursive) lock, so no reader can go meanwhile; by index,
+    // as a callback may create endpoints.
+    for (std::size_t i = 0; i < bus_->by_topic[static_cast<std::size_t>(end_.topic_id)].size(); ++i)
+      bus_->by_topic[static_cast<std::size_t>(end_.topic_id)][i]->state->data_available();
     return {};
   }
   Status dispose(const void*) override { return {}; }
@@ -292,6 +300,7 @@ class InprocReader final : public ReaderImpl {
       : bus_(std::move(bus)), ops_(spec.ops) {
     end_.set(spec);
     end_.ops = spec.ops;
+    end_.configure();
     Pending events;
     bool replayed = false;
     {
@@ -307,7 +316,7 @@ class InprocReader final : public ReaderImpl {
           events.emplace_back(w->state, match_event(true, readers));
           if (end_.qos.durability == Durability::transient_local)
             for (const auto& s : w->history) {
-              end_.push(s);
+              end_.push(s);  // a copy
               replayed = true;
             }
         }
@@ -331,7 +340,7 @@ class InprocReader final : public ReaderImpl {
     // The hot path of a composed run: one lock, and no allocation once the
     // buffers have grown. The sink only moves into the caller's vector.
     if (end_.size.load(std::memory_order_acquire) == 0) return 0;
-    const std::lock_guard lock(end_.mutex);
+    const std::lock_guard lock(bus_->mutex);
     const std::size_t n = std::min(max, end_.queue.size());
     for (std::size_t i = 0; i < n; ++i) {
       Owned& s = end_.queue[i];
@@ -343,13 +352,19 @@ class InprocReader final : public ReaderImpl {
         s.p = nullptr;
       }
     }
-    end_.queue.erase(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(n));
+    if (n == end_.queue.size())
+      end_.queue.clear();
+    else
+      end_.queue.erase(end_.queue.begin(), end_.queue.begin() + static_cast<std::ptrdiff_t>(n));
     end_.size.store(end_.queue.size(), std::memory_order_release);
     return n;
   }
   bool wait_for_data(Duration timeout) override {
-    std::unique_lock lock(end_.mutex);
-    return end_.ready.wait_for(lock, timeout, [&] { return !end_.queue.empty(); });
+    std::unique_lock lock(bus_->mutex);
+    ++end_.waiters;
+    const bool got = end_.ready.wait_for(lock, timeout, [&] { return !end_.queue.empty(); });
+    --end_.waiters;
+    return got;
   }
 
  private:

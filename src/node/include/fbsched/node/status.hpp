@@ -28,7 +28,9 @@ class StatusReporter {
 
   void set(msg::ComponentState state, double virtual_time, const std::string& text = {});
   /// Records progress; prints a line at most every 100 ms of clock time.
-  void progress(double virtual_time, const std::string& text = {});
+  void progress(double virtual_time, const std::string& text);
+  /// The same with no text: the hot path of every node step (no string built).
+  void progress(double virtual_time);
   /// Publishes a heartbeat if 200 ms passed since the last (the runtime calls it).
   void beat();
   [[nodiscard]] msg::ComponentState state() const noexcept { return state_; }

@@ -57,6 +57,8 @@ class LoggerNode final : public node::Node {
   [[nodiscard]] std::optional<Problem> problem() const override;
   /// The run's result, once the logger completed.
   [[nodiscard]] const std::optional<sim::RunResult>& result() const noexcept { return result_; }
+  /// The same, moved out (result() is empty afterwards).
+  [[nodiscard]] std::optional<sim::RunResult> take_result() noexcept { return std::move(result_); }
 
  private:
   /// `virtual_time` nullopt: the event has none (a middleware callback's).

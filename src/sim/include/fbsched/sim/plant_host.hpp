@@ -8,7 +8,6 @@
 // node's business, not the host's.
 
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <vector>
@@ -89,13 +88,16 @@ class PlantHost {
   [[nodiscard]] const PlantSim* plant(std::uint32_t executor_id) const;
 
  private:
+  // Per loop, requests and actuations wait in small vectors sorted by seq
+  // (nearly always one or two entries, appended at the back): their capacity
+  // is reused, so hosting allocates nothing per sample once running.
   struct Instance {
     std::unique_ptr<PlantSim> sim;
-    std::vector<std::deque<SampleRequest>> requests;       // per loop, in seq order
-    std::vector<std::map<std::uint64_t, Actuation>> acts;  // per loop, by seq
-    std::vector<std::uint64_t> applied;                    // last actuation applied, per loop
-    std::vector<std::uint64_t> answered;                   // last request answered, per loop
-    std::vector<std::size_t> published;                    // grid points handed out, per loop
+    std::vector<std::vector<SampleRequest>> requests;  // per loop, in seq order
+    std::vector<std::vector<Actuation>> acts;          // per loop, in seq order
+    std::vector<std::uint64_t> applied;                // last actuation applied, per loop
+    std::vector<std::uint64_t> answered;               // last request answered, per loop
+    std::vector<std::size_t> published;                // grid points handed out, per loop
     bool ended = false;
   };
   Instance& instance(std::uint32_t executor_id);
@@ -104,6 +106,9 @@ class PlantHost {
   const config::Scenario& sc_;
   std::size_t loops_;
   std::map<std::uint32_t, Instance> instances_;
+  // The instance last looked up (map nodes do not move): one executor is the common case.
+  std::uint32_t last_id_ = 0;
+  Instance* last_ = nullptr;
 };
 
 }  // namespace fbsched::sim

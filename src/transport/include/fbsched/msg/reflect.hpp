@@ -49,10 +49,14 @@ template <class T>
 inline constexpr bool is_sequence_v = false;
 template <class T, class A>
 inline constexpr bool is_sequence_v<std::vector<T, A>> = true;
+template <class T, std::size_t N>
+inline constexpr bool is_sequence_v<Bounded<T, N>> = true;
 template <class T>
 inline constexpr bool is_struct_sequence_v = false;
 template <class T, class A>
 inline constexpr bool is_struct_sequence_v<std::vector<T, A>> = Reflected<T>;
+template <class T, std::size_t N>
+inline constexpr bool is_struct_sequence_v<Bounded<T, N>> = Reflected<T>;
 /// A field whose table row must give a bound.
 template <class T>
 inline constexpr bool is_bounded_v = is_sequence_v<T> || std::is_same_v<T, std::string>;

@@ -83,8 +83,9 @@ class Reader {
     struct Sink final : detail::SampleSink {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
       std::vector<Sample<T>>* out;
       void* next(const SampleInfo& info) override {
-        out->push_back(Sample<T>{T{}, info});
-        return &out->back().data;
+        auto& s = out->emplace_back();  // constructed in place: no temporary to move
+        s.info = info;
+        return &s.data;
       }
       void discard_last() override { out->pop_back(); }
     } sink;
