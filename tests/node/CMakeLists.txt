@@ -9,6 +9,7 @@ add_executable(fbsched_node_tests
   inproc_test.cpp
   runtime_test.cpp
   composed_test.cpp
+  piggyback_test.cpp
   scheduler_loss_test.cpp
   command_rejection_test.cpp
   handshake_test.cpp

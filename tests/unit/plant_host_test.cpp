@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <tuple>
 #include <variant>
@@ -272,4 +273,44 @@ TEST(PlantHost, ALoopOutsideTheScenarioIsRefused) {
 
   EXPECT_THROW(host.on_request({1, 2, 1, 0, 0}), std::invalid_argument);
   EXPECT_THROW(host.on_actuation({1, 2, 1, 0, 0.0}), std::invalid_argument);
+}
+
+// The piggyback (one exchange per control job): an actuation carried by the
+// next request of its loop counts as if it had come on its own, first.
+TEST(PlantHost, ActuationsCarriedByTheNextRequestGiveTheSameAnswersAsOnTheirOwn) {
+  const auto sc = paper();
+  const auto alone = lockstep(3);
+  std::vector<Message> carried;
+  std::optional<Actuation> held[2];
+  for (const auto& m : alone)
+    if (const auto* a = std::get_if<Actuation>(&m)) {
+      held[a->loop] = *a;
+    } else {
+      auto r = std::get<SampleRequest>(m);
+      r.carried = held[r.loop];
+      held[r.loop].reset();
+      carried.emplace_back(r);
+    }
+  ASSERT_EQ(carried.size(), 8u);  // the last request of each loop carries actuation 3
+  auto both = carried;            // and each actuation also came on its own, late
+  both.insert(both.end(), alone.begin(), alone.end());
+  auto mixed = carried;
+  std::mt19937 rng(7);
+  std::shuffle(mixed.begin(), mixed.end(), rng);
+
+  PlantHost a(sc), b(sc), c(sc), d(sc);
+  const auto expected = run(a, alone);
+  ASSERT_EQ(expected.size(), 8u);
+  EXPECT_TRUE(same(run(b, carried), expected));
+  EXPECT_TRUE(same(run(c, both), expected));
+  EXPECT_TRUE(same(run(d, mixed), expected));
+}
+
+TEST(PlantHost, ARequestCarryingAnotherLoopsActuationIsRefused) {
+  const auto sc = paper();
+  PlantHost host(sc);
+  SampleRequest r{1, 0, 1, 0, 0, Actuation{1, 1, 1, 0, 0.5}};
+  EXPECT_THROW(host.on_request(r), std::invalid_argument);
+  r.carried = Actuation{2, 0, 1, 0, 0.5};
+  EXPECT_THROW(host.on_request(r), std::invalid_argument);
 }

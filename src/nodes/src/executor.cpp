@@ -437,6 +437,12 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
   tc.run_id = in.sc.name.substr(0, msg::kMaxName);
   if (aborted) {
     if (start_wall_ == 0) return;  // no run started: nothing to abort
+    // The actuations still held count as received, as they would have on their own topic.
+    try {
+      in.lock_plant->flush();
+    } catch (const node::NodeError& e) {
+      std::fprintf(stderr, "%s: %s\n", opt_.id.c_str(), e.what());
+    }
     tc.kind = msg::TimeControlKind::run_abort;
     tc.virtual_time = kernel::to_seconds(in.ex->now());
     tc.message = ctx.error().empty() ? "stopped by signal" : ctx.error().substr(0, msg::kMaxText);
@@ -457,10 +463,11 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
   char text[200];
   std::snprintf(
       text, sizeof text,
-      "done: %.3f s virtual in %.3f s wall (%.3f s with the traces sent), %llu plant round trips, "
-      "%llu scheduler round trips",
+      "done: %.3f s virtual in %.3f s wall (%.3f s with the traces sent), %llu plant round trips "
+      "(%llu actuations not carried by a request), %llu scheduler round trips",
       in.sc.duration, static_cast<double>(run_wall_ - start_wall_) * 1e-9, wall,
       static_cast<unsigned long long>(in.lock_plant->round_trips()),
+      static_cast<unsigned long long>(in.lock_plant->actuations_sent()),
       static_cast<unsigned long long>(in.lock_sched ? in.lock_sched->round_trips() : 0));
   ctx.status().set(msg::ComponentState::stopping, in.sc.duration, text);
   // Leave only after the logger has its data (its status says stopped), so

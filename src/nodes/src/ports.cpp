@@ -62,13 +62,20 @@ bool LockstepPlantPort::handshake(double timeout_s) {
       kProbePeriod, timeout_s);
 }
 
+void LockstepPlantPort::grow(std::size_t loop) {
+  if (loop < request_seq_.size()) return;
+  request_seq_.resize(loop + 1, 0);
+  actuation_seq_.resize(loop + 1, 0);
+  held_.resize(loop + 1);
+}
+
 double LockstepPlantPort::sample(std::size_t loop, sim::Time t) {
-  if (loop >= request_seq_.size()) {
-    request_seq_.resize(loop + 1, 0);
-    actuation_seq_.resize(loop + 1, 0);
-  }
-  const sim::SampleRequest r{id_, static_cast<std::uint32_t>(loop), ++request_seq_[loop], t,
-                             actuation_seq_[loop]};
+  grow(loop);
+  // The loop's held actuation rides along: the plant applies it before it answers.
+  const sim::SampleRequest r{
+      id_,        static_cast<std::uint32_t>(loop), ++request_seq_[loop], t, actuation_seq_[loop],
+      held_[loop]};
+  held_[loop].reset();
   if (auto st = requests_.write(wire::to_msg(r)); !st)
     throw node::NodeError("plant request: " + st.message());
   ++round_trips_;
@@ -97,13 +104,25 @@ double LockstepPlantPort::sample(std::size_t loop, sim::Time t) {
 }
 
 void LockstepPlantPort::actuate(std::size_t loop, sim::Time t, double u) {
-  if (loop >= actuation_seq_.size()) {
-    request_seq_.resize(loop + 1, 0);
-    actuation_seq_.resize(loop + 1, 0);
-  }
-  const sim::Actuation a{id_, static_cast<std::uint32_t>(loop), ++actuation_seq_[loop], t, u};
+  grow(loop);
+  // Held for the loop's next sample request; one already held (two jobs'
+  // actuations with no sample between) goes on its own first.
+  if (held_[loop]) send(*held_[loop]);
+  held_[loop] = sim::Actuation{id_, static_cast<std::uint32_t>(loop), ++actuation_seq_[loop], t, u};
+}
+
+void LockstepPlantPort::send(const sim::Actuation& a) {
   if (auto st = actuations_.write(wire::to_msg(a, ctx_.clock().coarse_now())); !st)
     throw node::NodeError("actuation: " + st.message());
+  ++actuations_sent_;
+}
+
+void LockstepPlantPort::flush() {
+  for (auto& h : held_)
+    if (h) {
+      send(*h);
+      h.reset();
+    }
 }
 
 // ---- lockstep scheduler ----

@@ -35,6 +35,11 @@ void PlantHost::on_request(const SampleRequest& r) {
   if (r.loop >= loops_)
     throw std::invalid_argument("plant: sample request for loop " + std::to_string(r.loop) +
                                 " of " + std::to_string(loops_));
+  if (r.carried) {
+    if (r.carried->executor_id != r.executor_id || r.carried->loop != r.loop)
+      throw std::invalid_argument("plant: a sample request carries an actuation of another loop");
+    on_actuation(*r.carried);
+  }
   auto& in = instance(r.executor_id);
   if (r.seq <= in.answered[r.loop]) return;  // answered already: a duplicate
   auto& q = in.requests[r.loop];

@@ -67,11 +67,28 @@ std::optional<sim::Command> from_msg(const msg::PeriodCommand& m) {
 }
 
 msg::PlantSampleRequest to_msg(const sim::SampleRequest& r) {
-  return {r.executor_id, r.loop, r.seq, kernel::to_seconds(r.t), r.actuation_seq};
+  msg::PlantSampleRequest m;
+  m.executor_id = r.executor_id;
+  m.loop_id = r.loop;
+  m.seq = r.seq;
+  m.virtual_time = kernel::to_seconds(r.t);
+  m.actuation_seq = r.actuation_seq;
+  if (r.carried) {
+    m.carried_seq = r.carried->seq;
+    m.carried_time = kernel::to_seconds(r.carried->t);
+    m.carried_u = {r.carried->u};
+  }
+  return m;
 }
 
 sim::SampleRequest from_msg(const msg::PlantSampleRequest& m) {
-  return {m.executor_id, m.loop_id, m.seq, kernel::from_seconds(m.virtual_time), m.actuation_seq};
+  sim::SampleRequest r{m.executor_id,   m.loop_id,   m.seq, kernel::from_seconds(m.virtual_time),
+                       m.actuation_seq, std::nullopt};
+  if (m.carried_seq != 0)
+    r.carried = sim::Actuation{m.executor_id, m.loop_id, m.carried_seq,
+                               kernel::from_seconds(m.carried_time),
+                               m.carried_u.empty() ? 0.0 : m.carried_u[0]};
+  return r;
 }
 
 msg::ActuatorCommand to_msg(const sim::Actuation& a, std::int64_t now_ns) {

@@ -19,6 +19,7 @@
 #include "fbsched/core/lti.hpp"
 #include "fbsched/node/node.hpp"
 #include "fbsched/sim/acceptance.hpp"
+#include "fbsched/sim/plant_host.hpp"
 #include "fbsched/sim/ports.hpp"
 #include "fbsched/sim/predictor.hpp"
 
@@ -27,13 +28,19 @@ namespace fbsched::nodes {
 /// Lockstep plant: each sample is a request answered before virtual time
 /// moves on. A request names the last actuation sent on its loop, so the
 /// plant applies them in order although no topic is ordered with another.
+/// An actuation is held and rides along with the loop's next sample request
+/// (one exchange per control job); it goes as an ActuatorCommand of its own
+/// only when a second one comes first, and at the end of the run (finish(),
+/// flush()).
 class LockstepPlantPort final : public sim::PlantPort {
  public:
   LockstepPlantPort(node::NodeContext& ctx, std::uint32_t executor_id, double timeout_s);
   /// Throws NodeError if the plant does not answer within the timeout.
   double sample(std::size_t loop, sim::Time t) override;
   void actuate(std::size_t loop, sim::Time t, double u) override;
-  void finish(sim::Time) override {}
+  /// Sends the actuations still held, before the run's end is announced.
+  void finish(sim::Time) override { flush(); }
+  void flush();
   [[nodiscard]] bool connected() const;
   /// The fewest readers matched by any of its writers (--wait-for-observers).
   [[nodiscard]] std::int32_t fewest_readers() const;
@@ -41,8 +48,12 @@ class LockstepPlantPort final : public sim::PlantPort {
   /// the plant answers one.
   [[nodiscard]] bool handshake(double timeout_s);
   [[nodiscard]] std::uint64_t round_trips() const noexcept { return round_trips_; }
+  /// Actuations sent as samples of their own (not carried by a request).
+  [[nodiscard]] std::uint64_t actuations_sent() const noexcept { return actuations_sent_; }
 
  private:
+  void grow(std::size_t loop);
+  void send(const sim::Actuation& a);
   node::NodeContext& ctx_;
   std::uint32_t id_;
   double timeout_s_;
@@ -50,8 +61,9 @@ class LockstepPlantPort final : public sim::PlantPort {
   transport::Writer<msg::ActuatorCommand> actuations_;
   transport::Reader<msg::PlantOutput> outputs_;
   std::vector<std::uint64_t> request_seq_, actuation_seq_;
+  std::vector<std::optional<sim::Actuation>> held_;  // per loop: waits for the next request
   std::vector<transport::Sample<msg::PlantOutput>> buf_;
-  std::uint64_t round_trips_ = 0;
+  std::uint64_t round_trips_ = 0, actuations_sent_ = 0;
 };
 
 /// Lockstep scheduler: waits a bounded time for the command answering the

@@ -10,12 +10,21 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "fbsched/config/scenario.hpp"
 #include "fbsched/sim/plant_sim.hpp"
 
 namespace fbsched::sim {
+
+struct Actuation {
+  std::uint32_t executor_id = 0;
+  std::uint32_t loop = 0;
+  std::uint64_t seq = 0;  ///< per (executor, loop), from 1
+  Time t = 0;
+  double u = 0.0;
+};
 
 /// "Give me loop `loop`'s output at t, after applying actuation `actuation_seq`."
 struct SampleRequest {
@@ -24,14 +33,9 @@ struct SampleRequest {
   std::uint64_t seq = 0;  ///< per (executor, loop), from 1
   Time t = 0;
   std::uint64_t actuation_seq = 0;  ///< 0: no actuation sent yet on this loop
-};
-
-struct Actuation {
-  std::uint32_t executor_id = 0;
-  std::uint32_t loop = 0;
-  std::uint64_t seq = 0;  ///< per (executor, loop), from 1
-  Time t = 0;
-  double u = 0.0;
+  /// The loop's latest actuation riding along (piggybacked), so a control job
+  /// costs one exchange: it counts as if it had come on its own, first.
+  std::optional<Actuation> carried;
 };
 
 struct SampleAnswer {
@@ -62,7 +66,8 @@ class PlantHost {
  public:
   explicit PlantHost(const config::Scenario& sc);
 
-  /// Both throw std::invalid_argument for a loop outside the scenario.
+  /// Both throw std::invalid_argument for a loop outside the scenario (or a
+  /// carried actuation for another executor or loop than its request's).
   void on_request(const SampleRequest& r);
   void on_actuation(const Actuation& a);
   /// Appends every request now answerable (its actuations applied), in

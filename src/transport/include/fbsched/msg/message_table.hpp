@@ -77,9 +77,14 @@
   F(key,  std::uint32_t, loop_id,       0, 0)                                            \
   F(data, std::uint64_t, seq,           0, 0)    /* per (executor, loop), from 1 */      \
   F(data, double,        virtual_time,  0, 0.0)  /* s */                                 \
-  /* The plant answers only after applying the ActuatorCommand with this seq        */  \
-  /* (topics are not ordered with each other); 0 when none was sent yet.            */  \
-  F(data, std::uint64_t, actuation_seq, 0, 0)
+  /* The plant answers only after applying the actuation with this seq (topics     */  \
+  /* are not ordered with each other); 0 when none was sent yet.                    */  \
+  F(data, std::uint64_t, actuation_seq, 0, 0)                                            \
+  /* The loop's latest actuation, carried here instead of in an ActuatorCommand of */  \
+  /* its own: one exchange per control job. carried_seq 0: none rides along.       */  \
+  F(data, std::uint64_t,       carried_seq,  0,           0)                             \
+  F(data, double,              carried_time, 0,           0.0)  /* s, when it takes effect */ \
+  F(data, std::vector<double>, carried_u,    kMaxSignals, {})
 
 /* Plant -> executor: state and measurement of one loop. */
 #define FBSCHED_MSG_FIELDS_PlantOutput(F)                                                      \
