@@ -84,7 +84,9 @@ TEST(Piggyback, EveryActuationRidesOnTheNextSampleRequestOfItsLoopButTheLastOnes
     for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(c[k], k + 1) << "loop " << l;
     // At most the last actuation goes alone, at the end of the run.
     ASSERT_LE(a.size(), 1u) << "loop " << l;
-    if (!a.empty()) EXPECT_EQ(a[0], c.size() + 1) << "loop " << l;
+    if (!a.empty()) {
+      EXPECT_EQ(a[0], c.size() + 1) << "loop " << l;
+    }
   }
   EXPECT_EQ(all_requests, 2498u);  // the 4-s case study's control jobs (docs/performance.md)
 }

@@ -30,13 +30,13 @@ using Message = std::variant<SampleRequest, Actuation>;
 std::vector<Message> lockstep(std::uint32_t executor) {
   std::vector<Message> m;
   for (std::uint32_t loop = 0; loop < 2; ++loop) {
-    m.emplace_back(SampleRequest{executor, loop, 1, 1 * kMs, 0});
+    m.emplace_back(SampleRequest{executor, loop, 1, 1 * kMs, 0, std::nullopt});
     m.emplace_back(Actuation{executor, loop, 1, 1 * kMs, 1.0 + loop});
-    m.emplace_back(SampleRequest{executor, loop, 2, 3 * kMs, 1});
+    m.emplace_back(SampleRequest{executor, loop, 2, 3 * kMs, 1, std::nullopt});
     m.emplace_back(Actuation{executor, loop, 2, 3 * kMs, -0.5});
-    m.emplace_back(SampleRequest{executor, loop, 3, 7 * kMs, 2});
+    m.emplace_back(SampleRequest{executor, loop, 3, 7 * kMs, 2, std::nullopt});
     m.emplace_back(Actuation{executor, loop, 3, 7 * kMs, 0.25});
-    m.emplace_back(SampleRequest{executor, loop, 4, 8 * kMs, 3});
+    m.emplace_back(SampleRequest{executor, loop, 4, 8 * kMs, 3, std::nullopt});
   }
   return m;
 }
@@ -124,8 +124,8 @@ TEST(PlantHost, ARequestWaitsForTheActuationItNames) {
   const auto sc = paper();
   PlantHost host(sc);
   std::vector<SampleAnswer> out;
-  host.on_request({1, 0, 1, 1 * kMs, 0});
-  host.on_request({1, 0, 2, 3 * kMs, 1});
+  host.on_request({1, 0, 1, 1 * kMs, 0, std::nullopt});
+  host.on_request({1, 0, 2, 3 * kMs, 1, std::nullopt});
   host.answer(out);
   const std::size_t before = out.size();
 
@@ -142,11 +142,11 @@ TEST(PlantHost, ALaterRequestWaitsForAnEarlierOneOnTheSameLoop) {
   const auto sc = paper();
   PlantHost host(sc);
   std::vector<SampleAnswer> out;
-  host.on_request({1, 0, 2, 3 * kMs, 0});
+  host.on_request({1, 0, 2, 3 * kMs, 0, std::nullopt});
   host.answer(out);
   const std::size_t before = out.size();
 
-  host.on_request({1, 0, 1, 1 * kMs, 0});
+  host.on_request({1, 0, 1, 1 * kMs, 0, std::nullopt});
   host.answer(out);
 
   EXPECT_EQ(before, 0u);
@@ -212,7 +212,8 @@ TEST(PlantHost, GridBlocksHandOutFullBlocksOnlyUnlessAllIsAsked) {
   const auto sc = paper();
   PlantHost host(sc);
   std::vector<SampleAnswer> answers;
-  host.on_request({4, 0, 1, 2 * kMs + 500'000, 0});  // records grid points 0, 1, 2 of loop 0
+  host.on_request(
+      {4, 0, 1, 2 * kMs + 500'000, 0, std::nullopt});  // records grid points 0, 1, 2 of loop 0
   host.answer(answers);
   std::vector<GridBlock> full, again, rest;
 
@@ -236,7 +237,7 @@ TEST(PlantHost, SetPublishedRewindsAFailedHandOut) {
   const auto sc = paper();
   PlantHost host(sc);
   std::vector<SampleAnswer> answers;
-  host.on_request({4, 1, 1, 2 * kMs + 500'000, 0});
+  host.on_request({4, 1, 1, 2 * kMs + 500'000, 0, std::nullopt});
   host.answer(answers);
   const auto before = host.published(4);
   std::vector<GridBlock> lost, retried;
@@ -271,7 +272,7 @@ TEST(PlantHost, ALoopOutsideTheScenarioIsRefused) {
   const auto sc = paper();
   PlantHost host(sc);
 
-  EXPECT_THROW(host.on_request({1, 2, 1, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(host.on_request({1, 2, 1, 0, 0, std::nullopt}), std::invalid_argument);
   EXPECT_THROW(host.on_actuation({1, 2, 1, 0, 0.0}), std::invalid_argument);
 }
 
