@@ -54,8 +54,10 @@ TEST(Piggyback, EveryActuationRidesOnTheNextSampleRequestOfItsLoopButTheLastOnes
 
   std::vector<transport::Sample<msg::PlantSampleRequest>> rq;
   std::vector<transport::Sample<msg::ActuatorCommand>> ac;
-  requests.take(rq);
-  actuations.take(ac);
+  while (requests.take(rq) > 0) {  // up to 256 a call
+  }
+  while (actuations.take(ac) > 0) {
+  }
   // Per loop: the actuation seqs in the order they went, and how.
   std::map<std::uint32_t, std::vector<std::uint64_t>> carried, alone;
   std::map<std::uint32_t, std::uint64_t> requests_per_loop;
@@ -88,7 +90,14 @@ TEST(Piggyback, EveryActuationRidesOnTheNextSampleRequestOfItsLoopButTheLastOnes
       EXPECT_EQ(a[0], c.size() + 1) << "loop " << l;
     }
   }
-  EXPECT_EQ(all_requests, 2498u);  // the 4-s case study's control jobs (docs/performance.md)
+  // One request per control job: the starts of the control tasks' jobs in process (2266 here).
+  const auto direct = sim::simulate(sc, registry, {true});
+  std::uint64_t starts = 0;
+  for (const auto& e : direct.jobs)
+    for (const std::size_t i : sc.control_tasks())
+      if (e.task == i && e.kind == kernel::EventKind::start) ++starts;
+  EXPECT_EQ(starts, 2266u);
+  EXPECT_EQ(all_requests, starts);
 }
 
 }  // namespace
