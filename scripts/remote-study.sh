@@ -15,11 +15,14 @@
 #
 # usage: scripts/remote-study.sh [--delays 0,0.5,1,2,5,10,20] [--losses 0,0.05,0.1,0.2,0.3]
 #          [--policies open,ideal,ffs] [--seeds N (3)] [--noise R (0.1)] [--vendor V (cyclonedds)]
-#          [--out DIR (results/remote)] [--img DIR (docs/img)] [--bin DIR (build/ci/bin)]
+#          [--rt-priority N (0)] [--out DIR (results/remote)] [--img DIR (docs/img)]
+#          [--bin DIR (build/ci/bin)]
+# --rt-priority N gives the plant's and the executor's pacing SCHED_FIFO priority N (root;
+# docs/realtime.md): on a shared machine it keeps other work from showing up as network effects.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 delays=0,0.5,1,2,5,10,20 losses=0,0.05,0.1,0.2,0.3 policies=open,ideal,ffs seeds=3 noise=0.1
-vendor=cyclonedds out=results/remote img=docs/img bin=build/ci/bin
+vendor=cyclonedds rt_priority=0 out=results/remote img=docs/img bin=build/ci/bin
 while [ $# -gt 0 ]; do
   [ $# -ge 2 ] || { echo "remote-study.sh: $1 needs a value" >&2; exit 2; }
   case $1 in
@@ -29,6 +32,7 @@ while [ $# -gt 0 ]; do
     --seeds) seeds=$2 ;;
     --noise) noise=$2 ;;
     --vendor) vendor=$2 ;;
+    --rt-priority) rt_priority=$2 ;;
     --out) out=$2 ;;
     --img) img=$2 ;;
     --bin) bin=$2 ;;
@@ -36,6 +40,8 @@ while [ $# -gt 0 ]; do
   esac
   shift 2
 done
+[[ $rt_priority =~ ^[0-9]+$ ]] && [ "$rt_priority" -le 99 ] ||
+  { echo "remote-study.sh: --rt-priority must be 0..99, got '$rt_priority'" >&2; exit 2; }
 [[ $seeds =~ ^[1-9][0-9]*$ ]] || { echo "remote-study.sh: --seeds must be a positive integer, got '$seeds'" >&2; exit 2; }
 case $vendor in fastdds | cyclonedds) ;; *)
   echo "remote-study.sh: --vendor must be fastdds or cyclonedds, got '$vendor'" >&2; exit 2 ;;
@@ -55,7 +61,7 @@ netns_on_exit "rm -rf '$tmp'"
 csv=$out/runs.csv
 echo "policy,delay_ms,loss,seed,mean_error_mm,max_error_mm,verdict,unanswered,reason" > "$csv"
 sets=(--set "robot_address=$(netns_addr robot)" --set "edge_address=$(netns_addr edge)"
-  --set "ops_address=$(netns_addr ops)" --set "noise=$noise")
+  --set "ops_address=$(netns_addr ops)" --set "noise=$noise" --set "rt_priority=$rt_priority")
 
 one() {  # POLICY DELAY_MS LOSS SEED
   local policy=$1 d=$2 p=$3 seed=$4 h rc=0
@@ -97,6 +103,6 @@ for policy in "${P[@]}"; do
     for p in "${L[@]}"; do [ "$p" = 0 ] || one "$policy" 0 "$p" "$seed"; done
   done
 done
-echo "remote-study.sh: $(($(tail -n +2 "$csv" | wc -l))) runs in $(($(date +%s) - start)) s, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "remote-study.sh: $(($(tail -n +2 "$csv" | wc -l))) runs ($vendor, rt priority $rt_priority) in $(($(date +%s) - start)) s, load $(cut -d' ' -f1-3 /proc/loadavg)" | tee "$out/provenance.txt"
 netns_assert_isolated || exit 1
 "$py" tools/remote_study.py "$csv" "$img" | tee "$out/table.md"

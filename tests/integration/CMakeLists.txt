@@ -201,6 +201,15 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
       LABELS "distributed;netns" TIMEOUT 200 SKIP_RETURN_CODE 77)
   endforeach()
 endforeach()
+# Real time across hosts, the scheduler's host cut off for 2 s: fallback within 3 T_FS, resume
+# within 2 T_FS, nothing applied twice (multihost_realtime.py; measured 2.26-2.89 and 1.16-1.70
+# T_FS at load 11, docs/multi-host.md).
+foreach(vendor fastdds cyclonedds)
+  add_test(NAME netns.realtime.partition.${vendor} COMMAND
+    ${CMAKE_CURRENT_SOURCE_DIR}/multihost_realtime.sh ${_bin} ${PROJECT_SOURCE_DIR} ${vendor})
+  set_tests_properties(netns.realtime.partition.${vendor} PROPERTIES ENVIRONMENT "${_env}"
+    LABELS "distributed;realtime;netns" TIMEOUT 200 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endforeach()
 add_test(NAME netns.remote_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_study.sh
   ${_bin} ${PROJECT_SOURCE_DIR})
 set_tests_properties(netns.remote_study PROPERTIES ENVIRONMENT "${_env}"
