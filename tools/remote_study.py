@@ -67,8 +67,11 @@ def plot(data, axis, path):
         if bad:
             ax.plot(bad, [top * 1.5] * len(bad), marker="x", linestyle="none", color=line.get_color())
     ax.set_yscale("log")
+    xs_all = sorted({x for p in data.values() for x in p})
     if axis == "delay":
         ax.set_xscale("symlog", linthresh=0.5)
+        ax.set_xlim(left=0, right=max(xs_all) * 1.1)
+        ax.set_xticks(xs_all, [f"{x:g}" for x in xs_all])
         ax.set_xlabel("one-way delay executor <-> scheduler [ms] (T_FS = 20 ms)")
     else:
         ax.set_xlabel("packet loss executor <-> scheduler (each direction)")
