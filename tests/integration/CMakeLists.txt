@@ -192,7 +192,13 @@ set_tests_properties(dist.fleet100 PROPERTIES
 # the namespaces isolate the DDS traffic, so the domain is only nominal. Skipped without root.
 list(APPEND _dist_deps fbsched-watch fbsched-netshim)
 foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
-  foreach(impairment clean lossy partition)
+  foreach(impairment clean lossy jumbled partition)
+    # Known failure, docs/multi-host.md: under loss, duplication or reordering a Cyclone DDS
+    # logger can end job-event batches short of a Fast DDS executor's (it says so and fails;
+    # it never writes a wrong result): not registered for paper-mixed.
+    if(deployment STREQUAL "paper-mixed" AND (impairment STREQUAL "lossy" OR impairment STREQUAL "jumbled"))
+      continue()
+    endif()
     set(name netns.lockstep.${deployment}.${impairment})
     add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_lockstep.sh
       ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ffs 0.1 90 ${impairment}

@@ -4,6 +4,7 @@
 # executor, edge the scheduler, ops the logger; tests/support/netns.sh), one
 # `fbsched-launch DEPLOYMENT --host NAME` per host, writes the same bytes as `fbsched simulate`.
 # IMPAIRMENT: clean | lossy (5 ms one-way delay and 10 % loss on every host's link) |
+# jumbled (1 ms delay with 1 ms jitter, 5 % duplication and 10 % reordering on every host's link) |
 # partition (the scheduler's host cut off for 2 s once the run is under way, then healed).
 # Prints the wall time of each host's launcher. Exits 77 (skip) without root/netns.
 # usage: multihost_lockstep.sh BIN_DIR SOURCE_DIR DEPLOYMENT POLICY NOISE DOMAIN IMPAIRMENT SHIM
@@ -18,6 +19,7 @@ netns_hosts robot edge ops
 case $impairment in
   clean | partition) ;;
   lossy) for h in robot edge ops; do netns_impair $h delay=5 loss=0.1 || exit 1; done ;;
+  jumbled) for h in robot edge ops; do netns_impair $h delay=1 jitter=1 dup=0.05 reorder=0.1 || exit 1; done ;;
   *) echo "unknown impairment $impairment"; exit 2 ;;
 esac
 sets=(--set "policy=$policy" --set "noise=$noise" --set "robot_address=$(netns_addr robot)"

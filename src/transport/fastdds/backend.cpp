@@ -127,7 +127,7 @@ void apply_common(const QosProfile& p, Q& q) {
 }
 
 // A reliable writer's heartbeat period while it has unacknowledged samples (docs/topics.md).
-constexpr Duration kRepairHeartbeatPeriod = std::chrono::milliseconds(1);
+constexpr Duration kRepairHeartbeatPeriod = std::chrono::milliseconds(10);
 
 class FastParticipant;
 
