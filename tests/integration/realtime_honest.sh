@@ -110,9 +110,11 @@ except Exception as e:  # noqa: BLE001
     print(f"FAIL no summary.json ({e})"); sys.exit()
 v, e = s["verdict"], s["error"]["mean"]
 e = math.inf if e is None else e  # null: not a finite number
-# A numerical blow-up jumps (pos_x went from 0.0129 m to -2.5e51 m in one grid step, issue 13); a
-# loop that the late control destabilises grows by a few per cent a step. So every value is
-# finite, and no position more than doubles (+ 1 m) from one grid point to the next.
+# A numerical blow-up jumps (pos_x went from 0.0129 m to -2.5e51 m in one grid step, issue 13). A
+# loop that late control destabilises grows fast too, as its controller has no saturation: on a
+# machine at load 11-21 (2026-12-16) such runs grew by factors of 3 to 85 in one 1-ms grid step
+# before diverge_above stopped them, and said so (degraded first). So every value is finite, and
+# no position grows more than 1000-fold (+ 1 m) from one grid point to the next.
 jump = None
 prev = {}
 with open(os.path.join(out, "trajectory.csv"), newline="") as f:
@@ -122,7 +124,7 @@ with open(os.path.join(out, "trajectory.csv"), newline="") as f:
                 x = float(val) if val else math.nan
                 if not math.isfinite(x):
                     jump = jump or f"{k} = {val} at t = {row['t']}"
-                elif k in prev and abs(x) > 2 * abs(prev[k]) + 1.0:
+                elif k in prev and abs(x) > 1000 * abs(prev[k]) + 1.0:
                     jump = jump or f"{k} from {prev[k]:.4g} to {x:.4g} m at t = {row['t']}"
                 prev[k] = x
 # Did a timing bound fail before (the components' status lines say "real time not held")?

@@ -331,7 +331,22 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
   }
   std::string text = std::to_string(opt_.executors) + " executors";
   if (!priority_.empty()) text += "; " + priority_;
-  // A plant that started late makes the pacer catch up: that shows as lag.
+  // A plant whose clock started after the announced instant (it heard the start late: a stalled
+  // or loaded process, a lost announcement repaired later) is waited for: the executor paces from
+  // the plant's own start, which its first state sample shows, instead of catching up on jobs
+  // whose plant did not run (that made runs under load start hundreds of ms behind and end
+  // metres off).
+  if (const auto plant = front.rt_plant ? front.rt_plant->plant_start(opt_.speed) : std::nullopt;
+      plant && *plant > start_wall_) {
+    const double late = static_cast<double>(*plant - start_wall_) * 1e-9;
+    if (late > 1e-3) {
+      char t[120];
+      std::snprintf(t, sizeof t, "; the plant started %.1f ms after the announced start",
+                    late * 1e3);
+      text += t;
+    }
+    start_wall_ = *plant;
+  }
   pacer_->start(start_wall_);
   last_print_ = std::max(start_wall_, ctx.now());
   ctx.status().set(msg::ComponentState::running, 0.0, text);

@@ -161,6 +161,10 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
       return node::StepResult::idle();
     }
     any_run_ = true;
+    // Heard after the announced instant (this process stalled, or the announcement was lost and
+    // repaired late): the clock starts now, never in the past (it would jump ahead with the old
+    // input); the executor paces from this start, which the first state sample shows.
+    start_->wall_ns = std::max(start_->wall_ns, ctx.now());
     speed_ = start_->speed > 0.0 ? start_->speed : 1.0;
     sim_ = std::make_unique<sim::PlantSim>(sc_);
     now_at_.assign(sc_.loops.size(), 0);

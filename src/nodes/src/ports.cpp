@@ -389,6 +389,7 @@ void RealtimePlantPort::take() {
       continue;
     const auto have = predictor_.state_time(d.loop_id);
     if (have && d.virtual_time < *have) continue;
+    if (!first_) first_.emplace(d.wall_ns, d.virtual_time);
     predictor_.on_state(d.loop_id, d.virtual_time, d.state.data(), d.state.size(), d.output[0],
                         d.request_seq);
   }
@@ -399,6 +400,11 @@ bool RealtimePlantPort::running() {
   for (std::size_t l = 0; l < predictor_.loops(); ++l)
     if (!predictor_.state_time(l)) return false;
   return true;
+}
+
+std::optional<std::int64_t> RealtimePlantPort::plant_start(double speed) const {
+  if (!first_) return std::nullopt;
+  return first_->first - static_cast<std::int64_t>(first_->second / speed * 1e9);
 }
 
 double RealtimePlantPort::sample(std::size_t loop, sim::Time t) {

@@ -179,6 +179,9 @@ class RealtimePlantPort final : public sim::PlantPort {
   [[nodiscard]] bool connected() const;
   /// Takes what arrived; true once every loop has a state sample (the plant's clock runs).
   [[nodiscard]] bool running();
+  /// The wall instant [ns] the plant's clock started from, as the first state sample received
+  /// shows it (its send time less its virtual time at SPEED); none before a sample.
+  [[nodiscard]] std::optional<std::int64_t> plant_start(double speed) const;
   [[nodiscard]] std::uint64_t write_errors() const noexcept { return write_errors_; }
 
   /// Staleness of the samples used: the age of the newest state at each sampling
@@ -203,6 +206,8 @@ class RealtimePlantPort final : public sim::PlantPort {
   std::vector<std::uint64_t> seq_;
   std::vector<transport::Sample<msg::PlantOutput>> buf_;
   std::uint64_t write_errors_ = 0;
+  std::optional<std::pair<std::int64_t, double>>
+      first_;  // the first sample's wall_ns, virtual_time
   double max_age_ = std::numeric_limits<double>::infinity();
   Staleness stale_;
 };
