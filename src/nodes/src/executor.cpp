@@ -336,15 +336,14 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
   // the plant's own start, which its first state sample shows, instead of catching up on jobs
   // whose plant did not run (that made runs under load start hundreds of ms behind and end
   // metres off).
+  // Only beyond the lag bound: the sample's send time is a little after its virtual time was
+  // taken (more if the plant was preempted in between), and a few ms are caught up harmlessly.
   if (const auto plant = front.rt_plant ? front.rt_plant->plant_start(opt_.speed) : std::nullopt;
-      plant && *plant > start_wall_) {
-    const double late = static_cast<double>(*plant - start_wall_) * 1e-9;
-    if (late > 1e-3) {
-      char t[120];
-      std::snprintf(t, sizeof t, "; the plant started %.1f ms after the announced start",
-                    late * 1e3);
-      text += t;
-    }
+      plant && static_cast<double>(*plant - start_wall_) * 1e-9 > opt_.max_lag) {
+    char t[120];
+    std::snprintf(t, sizeof t, "; the plant started %.1f ms after the announced start",
+                  static_cast<double>(*plant - start_wall_) * 1e-6);
+    text += t;
     start_wall_ = *plant;
   }
   pacer_->start(start_wall_);
