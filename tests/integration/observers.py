@@ -147,9 +147,13 @@ def first(g):
         for t in ["fbsched/plant_sample_request", "fbsched/plant_output"]:
             check(real(t) == released and (topics[t][1] >= 1 or t == "fbsched/plant_output"),
                   f"{m.name}: {t} {topics[t]}: one per control job released ({released}) besides probes")
-        check(real("fbsched/actuator_command") == completed,
-              f"{m.name}: fbsched/actuator_command {topics['fbsched/actuator_command']}: one per control "
-              f"job completed ({completed}) besides probes")
+        # Each actuation rides on its loop's next sample request (docs/topics.md): only the
+        # actuations of jobs that finished after their loop's last request go alone, one per
+        # completed job that no later request carried: completed - requests + one per loop.
+        alone = completed - released + LOOPS
+        check(real("fbsched/actuator_command") == alone,
+              f"{m.name}: fbsched/actuator_command {topics['fbsched/actuator_command']}: the {alone} "
+              f"actuations no request carried ({completed} jobs completed, {released} requests) besides probes")
         check_components(m.name, comps)
         for c in COMPONENTS:
             check(comps[c]["heartbeats"] >= 1, f"{m.name}: heartbeats of {c} arrived ({comps[c]['heartbeats']}; "
@@ -198,7 +202,11 @@ def missing(g):
     text = run.output() + log
     check("no 1 outside observer (readers of fbsched/time_control" in text and "within 3 s" in text,
           "the failure names the missing observer and the timeout")
-    check(not os.path.exists(os.path.join(g.tmp, "run", "summary.json")), "no run was recorded")
+    # The logger writes its summary as the run goes (crash-safe outputs): a run that never
+    # started leaves one that says it is incomplete, or none.
+    path = os.path.join(g.tmp, "run", "summary.json")
+    complete = json.load(open(path)).get("complete") if os.path.exists(path) else False
+    check(complete is False, f"no complete run was recorded (summary.json complete: {complete})")
 
 
 with Group() as g:
