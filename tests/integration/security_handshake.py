@@ -10,6 +10,7 @@ starts. The same deployment with identities made for its own vendors is
 security.attacks.paper-mixed.
 usage: security_handshake.py BIN_DIR SOURCE_DIR DOMAIN
 """
+import json
 import os
 import re
 import subprocess
@@ -44,4 +45,8 @@ with Group() as g:
     m = re.search(r"Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer", logs)
     check(m is not None, "Cyclone cannot decode Fast DDS's DH+MODP public key: " +
           (m.group(0) if m else logs[-500:]))
-    check(not os.path.exists(os.path.join(out, "summary.json")), "no results were written")
+    # The logger keeps its summary on disk as the run goes (crash-safe outputs): a run that
+    # never started leaves one that says it is incomplete, or none.
+    summary = os.path.join(out, "summary.json")
+    complete = json.load(open(summary)).get("complete") if os.path.exists(summary) else False
+    check(complete is False, f"no complete results were written (summary.json complete: {complete})")

@@ -11,8 +11,9 @@ std::filesystem::path made(const std::filesystem::path& dir, const char* file) {
 }
 }  // namespace
 
-TraceFiles::TraceFiles(const std::filesystem::path& dir, std::vector<std::string> loops,
-                       std::vector<std::string> control_tasks, std::vector<std::string> tasks)
+TraceFiles::TraceFiles(const std::filesystem::path& dir, const std::vector<std::string>& loops,
+                       const std::vector<std::string>& control_tasks,
+                       std::vector<std::string> tasks)
     : tasks_(std::move(tasks)),
       trajectory_(made(dir, "trajectory.csv")),
       scheduler_(dir / "scheduler.csv"),

@@ -24,8 +24,8 @@ class TraceFiles {
   /// Creates `dir` and the five files with their headers. Throws OutputError.
   /// `loops` and `control_tasks` name the columns; `tasks` (kernel order, FS
   /// last if any) names the task of each job event.
-  TraceFiles(const std::filesystem::path& dir, std::vector<std::string> loops,
-             std::vector<std::string> control_tasks, std::vector<std::string> tasks);
+  TraceFiles(const std::filesystem::path& dir, const std::vector<std::string>& loops,
+             const std::vector<std::string>& control_tasks, std::vector<std::string> tasks);
   /// The same names as a RunResult's.
   TraceFiles(const std::filesystem::path& dir, const sim::RunResult& r)
       : TraceFiles(dir, r.loop_names, r.control_names, r.task_names) {}
