@@ -58,11 +58,15 @@ profiles:
     lifespan: 50ms
 
   # Component lifecycle state: a late-joining logger or launcher sees every
-  # component's latest state.
+  # component's latest states. Depth 4, not 1: a Cyclone writer unregisters its
+  # instance when it is deleted, and Fast DDS stores that unregister in the
+  # reader's keep-last history, where at depth 1 it evicts the last state
+  # (`stopped`) before a polling reader took it (a Fast DDS watcher of a Cyclone
+  # scheduler never saw it stop).
   status:
     reliability: reliable
     durability: transient_local
-    history: {kind: keep_last, depth: 1}
+    history: {kind: keep_last, depth: 4}
 
   # Periodic proof of life. Deadline and liveliness let any reader detect a
   # silent or dead component without application timers.

@@ -141,6 +141,12 @@ TEST(MissingPeer, ExecutorWithoutALoggerFailsNamingIt) {
   EXPECT_EQ(ex.outcome, node::NodeOutcome::failed);
   EXPECT_EQ(ex.message.rfind("no logger (topics fbsched/invocation_record", 0), 0u) << ex.message;
   EXPECT_NE(ex.message.find("within 15 s (domain 194, vendor inproc)"), std::string::npos);
+  // What was there: no trace reader, the plant's time_control reader, no logger status.
+  EXPECT_NE(ex.message.find("(domain 194, vendor inproc): readers matched: invocation_record 0, "
+                            "job_statistics 0, job_events 0; time_control readers 1; no logger "
+                            "status heard"),
+            std::string::npos)
+      << ex.message;
 }
 
 }  // namespace

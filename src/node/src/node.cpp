@@ -122,18 +122,19 @@ bool NodeContext::await_peers(const std::vector<Peer>& peers, double timeout_s) 
     const double left = std::max(0.0, static_cast<double>(deadline - now()) * 1e-9);
     if (await(p.present, left)) continue;
     if (stop_requested()) return false;
-    missing_peer(p.what, timeout_s);
+    missing_peer(p.what, timeout_s, p.detail ? p.detail() : std::string());
   }
   return true;
 }
 
-void NodeContext::missing_peer(const std::string& what, double timeout_s) {
+void NodeContext::missing_peer(const std::string& what, double timeout_s,
+                               const std::string& detail) {
   status_.set(msg::ComponentState::failed, status_.virtual_time(), "no " + what);
   char t[32];
   std::snprintf(t, sizeof t, "%g", timeout_s);
   throw NodeError("no " + what + " appeared within " + t + " s (domain " +
                   std::to_string(participant_.domain_id()) + ", vendor " + participant_.vendor() +
-                  ")");
+                  ")" + (detail.empty() ? "" : ": " + detail));
 }
 
 NodeContext::PeerTable::PeerTable(NodeContext& ctx)
@@ -162,6 +163,15 @@ std::size_t NodeContext::PeerTable::count(std::initializer_list<msg::ComponentKi
   return static_cast<std::size_t>(std::count_if(latest_.begin(), latest_.end(), [&](const auto& e) {
     return std::find(kinds.begin(), kinds.end(), e.second.kind) != kinds.end();
   }));
+}
+
+std::string NodeContext::PeerTable::describe(msg::ComponentKind kind, const std::string& noun) {
+  update();
+  std::string out;
+  for (const auto& [id, s] : latest_)
+    if (s.kind == kind)
+      out += (out.empty() ? "" : ", ") + noun + " '" + id + "' " + to_string(s.state);
+  return out.empty() ? "no " + noun + " status heard" : out;
 }
 
 bool NodeContext::await_logger_done(PeerTable& peers, double timeout_s) {

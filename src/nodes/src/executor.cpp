@@ -187,6 +187,11 @@ void ExecutorNode::publish_time(msg::TimeControl tc, const char* what, bool must
 // have matched the observers too (requests and actuations: plants; reports:
 // schedulers; traces: loggers), or a monitor whose run-control reader was
 // discovered first would miss the start of the other streams.
+std::string ExecutorNode::logger_detail(const TracePublisher& traces) {
+  return traces.describe() + "; time_control readers " + std::to_string(time_->matched_count()) +
+         "; " + peers_->describe(msg::ComponentKind::logger, "logger");
+}
+
 void ExecutorNode::add_observers_peer(std::vector<node::NodeContext::Peer>& peers) {
   if (opt_.observers == 0 || !time_) return;
   const auto n = opt_.observers;
@@ -234,7 +239,8 @@ void ExecutorNode::start_lockstep(node::NodeContext& ctx) {
            return in.traces->connected() && time_->matched_count() > 0 &&
                   peers_->any(msg::ComponentKind::logger,
                               {msg::ComponentState::ready, msg::ComponentState::running});
-         }});
+         },
+         [&] { return logger_detail(*in.traces); }});
   add_observers_peer(peers);
   if (!ctx.await_peers(peers, opt_.peer_timeout)) return;
   if (!in.lock_plant->handshake(opt_.peer_timeout) && !ctx.stop_requested())
@@ -309,7 +315,8 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
          [&] {
            return front.traces->connected() &&
                   peers_->any(msg::ComponentKind::logger, {msg::ComponentState::ready});
-         }});
+         },
+         [&] { return logger_detail(*front.traces); }});
   }
   add_observers_peer(peers);
   const double peer_timeout = opt_.peer_timeout > 0 ? opt_.peer_timeout : 15.0;

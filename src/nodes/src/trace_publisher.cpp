@@ -27,6 +27,12 @@ bool TracePublisher::connected() const {
          jobs_.matched_count() > 0;
 }
 
+std::string TracePublisher::describe() const {
+  return "readers matched: invocation_record " + std::to_string(invocations_.matched_count()) +
+         ", job_statistics " + std::to_string(windows_.matched_count()) + ", job_events " +
+         std::to_string(jobs_.matched_count());
+}
+
 void TracePublisher::attach(sim::Executor& ex, const config::Scenario& sc,
                             std::function<void(const sim::Invocation&)> on_invocation) {
   ex.on_invocation([this, f = std::move(on_invocation)](const sim::Invocation& inv) {

@@ -129,13 +129,17 @@ class NodeContext {
   struct Peer {
     std::string what;
     std::function<bool()> present;
+    /// Optional: what was there when the peer is reported missing (matched
+    /// readers, the peer's last state), appended to the error.
+    std::function<std::string()> detail = {};
   };
   /// Waits for every peer in turn, sharing one timeout. The first missing one
   /// sets the node failed ("no <what>") and throws NodeError naming it, the
   /// timeout, the domain and the vendor. Returns false (no error) on a stop.
   bool await_peers(const std::vector<Peer>& peers, double timeout_s);
   /// What await_peers does for a missing peer: sets the node failed and throws.
-  [[noreturn]] void missing_peer(const std::string& what, double timeout_s);
+  [[noreturn]] void missing_peer(const std::string& what, double timeout_s,
+                                 const std::string& detail = {});
 
   /// The newest state of every other component, from the status topic.
   class PeerTable {
@@ -148,6 +152,9 @@ class NodeContext {
                            std::initializer_list<msg::ComponentState> states);
     /// How many components (other than ourselves) of these kinds have a status.
     [[nodiscard]] std::size_t count(std::initializer_list<msg::ComponentKind> kinds);
+    /// "logger 'logger' ready" for each component of `kind` heard from, or
+    /// "no <noun> status heard": for missing-peer messages.
+    [[nodiscard]] std::string describe(msg::ComponentKind kind, const std::string& noun);
 
    private:
     std::string self_;

@@ -111,6 +111,8 @@ class ExecutorNode final : public node::Node {
   void start_realtime(node::NodeContext& ctx);
   /// --wait-for-observers: appends the wait for the outside readers to `peers`.
   void add_observers_peer(std::vector<node::NodeContext::Peer>& peers);
+  /// What a missing logger left behind: matched trace readers, its last state.
+  std::string logger_detail(const TracePublisher& traces);
   void end_lockstep(node::NodeContext& ctx, bool aborted);
   void end_realtime(node::NodeContext& ctx, bool aborted);
   void write_fleet_outputs(node::NodeContext& ctx);

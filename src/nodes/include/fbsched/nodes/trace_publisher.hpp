@@ -97,6 +97,8 @@ class TracePublisher {
               std::function<void(const sim::Invocation&)> on_invocation = {});
   /// All trace writers matched at least one reader.
   [[nodiscard]] bool connected() const;
+  /// The readers each trace writer matched, for missing-peer messages.
+  [[nodiscard]] std::string describe() const;
   /// The fewest readers matched by any of its writers (--wait-for-observers).
   [[nodiscard]] std::int32_t fewest_readers() const;
   /// After ex.finish(): sends the job log and the totals, waits until every
