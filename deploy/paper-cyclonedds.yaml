@@ -26,6 +26,9 @@ vars:
   # scheduler is known to be gone (wait: a network partition is ridden out exactly).
   scheduler_timeout: "1"
   on_scheduler_loss: fallback
+  # How long the executor waits for its peers (plant, scheduler, logger) to be
+  # discovered before it fails naming the missing one.
+  peer_timeout: "15"
   # Lockstep pace: 0 as fast as the peers answer; 1 paces virtual time at real time.
   executor_speed: "0"
 hosts:
@@ -53,4 +56,5 @@ processes:
     host: robot
     component: executor
     args: [--scheduler-timeout, "${scheduler_timeout}", --on-scheduler-loss, "${on_scheduler_loss}",
+           --peer-timeout, "${peer_timeout}",
            --speed, "${executor_speed}"]

@@ -198,12 +198,6 @@ set_tests_properties(dist.fleet100 PROPERTIES
 list(APPEND _dist_deps fbsched-watch fbsched-netshim)
 foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
   foreach(impairment clean lossy jumbled partition)
-    # Known failure, docs/multi-host.md: under loss, duplication or reordering a Cyclone DDS
-    # logger can end job-event batches short of a Fast DDS executor's (it says so and fails;
-    # it never writes a wrong result): not registered for paper-mixed.
-    if(deployment STREQUAL "paper-mixed" AND (impairment STREQUAL "lossy" OR impairment STREQUAL "jumbled"))
-      continue()
-    endif()
     set(name netns.lockstep.${deployment}.${impairment})
     add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_lockstep.sh
       ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} ffs 0.1 90 ${impairment}
@@ -241,10 +235,9 @@ endforeach()
 # with 10 % random loss on its lo, byte-equal to `fbsched simulate`. The wall-time ratio to the
 # loss-free run is printed, not asserted (loaded 2-core CI; docs/performance.md has the figures).
 # Skipped without root; the namespace isolates the DDS traffic (domain nominal).
-# paper-mixed is not registered: under loss its Cyclone logger loses Fast DDS job-event batches
-# (1 of 3 runs, 2026-12-16: "job events 15912/16232 in 498 batches (first missing 4)"), the known
-# mixed-vendor trace failure of docs/multi-host.md; the logger reports it and fails.
-foreach(deployment paper-fastdds paper-cyclonedds)
+# paper-mixed too since the trace primers (wire::kPrimerSeq, docs/topics.md): before them its
+# Cyclone logger lost a Fast DDS writer's first trace samples under loss (1 of 3 runs).
+foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
   add_test(NAME netns.lockstep_loss.${deployment} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_loss.sh
     ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} 230 0 0.1)
   set_tests_properties(netns.lockstep_loss.${deployment} PROPERTIES ENVIRONMENT "${_env}"

@@ -24,6 +24,8 @@ case $impairment in
 esac
 sets=(--set "policy=$policy" --set "noise=$noise" --set "robot_address=$(netns_addr robot)"
   --set "edge_address=$(netns_addr edge)" --set "ops_address=$(netns_addr ops)")
+# Discovery across an impaired link may be slow on a loaded machine; the outputs are still exact.
+[ "$impairment" != clean ] && sets+=(--set peer_timeout=60)
 # Across a partition the executor keeps waiting for its command: lockstep resumes exactly.
 # Paced at real time (4 s of wall), so that the cut falls inside the run.
 [ "$impairment" = partition ] &&

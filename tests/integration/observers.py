@@ -116,14 +116,21 @@ def first(g):
 
         want = {
             "fbsched/time_control": (2, 0),
-            "fbsched/invocation_record": (inv, 0),
-            "fbsched/job_statistics": (windows + 1, 0),  # one per window, then the totals
             "fbsched/true_execution_times": (0, 0),  # only for the ideal policy
         }
         for t, v in want.items():
             check(topics[t] == v, f"{m.name}: {t} samples, probes {topics[t]} == {v}")
+        # Each trace writer's primer (wire::kPrimerSeq) may reach a monitor or not: a Cyclone
+        # reader may drop it, which is what it is for (docs/topics.md); at most one each.
+        for t, n in (("fbsched/invocation_record", inv),
+                     ("fbsched/job_statistics", windows + 1)):  # one per window, then the totals
+            check(real(t) == n and topics[t][1] <= 1,
+                  f"{m.name}: {t} samples, probes {topics[t]}: {n} besides at most one primer")
+        check(topics["fbsched/job_events"][1] <= 1 and topics["fbsched/plant_trace"][1] <= 1,
+              f"{m.name}: at most one primer on job_events {topics['fbsched/job_events']} and "
+              f"plant_trace {topics['fbsched/plant_trace']}")
         # Batches are numbered from 0: as many as the newest number + 1 means none is missing.
-        batches = topics["fbsched/job_events"][0]
+        batches = real("fbsched/job_events")
         check(batches == entries["newest fbsched/job_events"] + 1 and batches >= math.ceil(job_events / 256),
               f"{m.name}: job-event batches 0..{batches - 1}, none missing")
         check(topics["fbsched/plant_trace"][0] >= LOOPS * math.ceil(grid / 256),

@@ -3,6 +3,7 @@
 // (wire::kJobEventsPerBatch), numbered from 0, rebuilt entry for entry.
 #include <gtest/gtest.h>
 
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -39,12 +40,48 @@ TEST(JobBatches, SplitInto32EntryBatchesNumberedFromZero) {
   EXPECT_EQ(back, jobs);
 }
 
+// The executor sends full batches at each window and the rest at the end: the
+// same batches, numbered the same, as the whole log at once.
+TEST(JobBatches, ALogSentInPartsGivesTheBatchesOfTheWholeLog) {
+  const auto jobs = events(100);
+  const std::span<const kernel::JobEvent> all(jobs);
+  auto parts = wire::job_batches(2, all.first(64), wire::kJobEventsPerBatch, 0);
+  for (auto& b : wire::job_batches(2, all.subspan(64), wire::kJobEventsPerBatch, 2))
+    parts.push_back(std::move(b));
+  const auto whole = wire::job_batches(2, jobs);
+
+  ASSERT_EQ(parts.size(), whole.size());
+  ASSERT_EQ(whole.size(), 4u);
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_EQ(parts[k].seq, whole[k].seq);
+    EXPECT_EQ(wire::from_msg(parts[k]).events, wire::from_msg(whole[k]).events) << k;
+  }
+}
+
 TEST(JobBatches, TheIdlBoundIsTheLargestBatch) {
   EXPECT_EQ(wire::job_batches(1, events(512), msg::kMaxJobEvents).size(), 2u);
   EXPECT_TRUE(wire::job_batches(1, {}).empty());
   EXPECT_THROW((void)wire::job_batches(1, events(3), 0), std::invalid_argument);
   EXPECT_THROW((void)wire::job_batches(1, events(3), msg::kMaxJobEvents + 1),
                std::invalid_argument);
+}
+
+// Each trace writer's primer (wire::kPrimerSeq) is recognised, and no real sample is one.
+TEST(TracePrimers, ThePrimersAreRecognisedAndNoRealSampleIsOne) {
+  EXPECT_TRUE(wire::is_primer(wire::invocation_primer(3)));
+  EXPECT_TRUE(wire::is_primer(wire::window_primer(3)));
+  const auto jp = wire::job_events_primer(3);
+  EXPECT_TRUE(wire::is_primer(jp));
+  EXPECT_EQ(jp.executor_id, 3u);
+  EXPECT_TRUE(jp.events.empty());
+  const auto pp = wire::plant_trace_primer(3);
+  EXPECT_TRUE(wire::is_primer(pp));
+  EXPECT_TRUE(pp.outputs.empty());
+  for (const auto& b : wire::job_batches(3, events(100))) EXPECT_FALSE(wire::is_primer(b));
+  msg::PlantTrace first_block{};
+  EXPECT_FALSE(wire::is_primer(first_block));  // grid index 0
+  msg::InvocationRecord first_invocation{};
+  EXPECT_FALSE(wire::is_primer(first_invocation));  // seq 0
 }
 
 }  // namespace

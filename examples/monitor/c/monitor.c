@@ -99,15 +99,31 @@ static void on_command(const void* s, uint64_t* probes) {
   *probes += seq == 0;
   if (seq > run.newest_command) run.newest_command = seq;
 }
+// Trace primers carry seq (plant_trace: first) 2^64 - 1: one per trace writer before its
+// first sample, so that no reader starts the stream after its first samples (docs/topics.md).
+// Counted as probes too.
+#define PRIMER_SEQ UINT64_MAX
+static void on_invocation(const void* s, uint64_t* probes) {
+  *probes += ((const fbsched_msg_InvocationRecord*)s)->seq == PRIMER_SEQ;
+}
+static void on_window(const void* s, uint64_t* probes) {
+  *probes += ((const fbsched_msg_JobStatistics*)s)->seq == PRIMER_SEQ;
+}
 static void on_job_events(const void* s, uint64_t* probes) {
-  (void)probes;
   const fbsched_msg_JobEventBatch* b = s;
+  if (b->seq == PRIMER_SEQ) {
+    ++*probes;
+    return;
+  }
   run.job_event_entries += b->events._length;
   if (b->seq > run.newest_batch) run.newest_batch = b->seq;
 }
 static void on_plant_trace(const void* s, uint64_t* probes) {
-  (void)probes;
   const fbsched_msg_PlantTrace* t = s;
+  if (t->first == PRIMER_SEQ) {
+    ++*probes;
+    return;
+  }
   run.trace_points += t->outputs._length;
   size_t i = 0;
   while (i < run.n_loops &&
@@ -162,8 +178,9 @@ static struct topic topics[] = {
     {"fbsched/utilisation_report", &fbsched_msg_UtilisationReport_desc, REPORT, on_report, 0, 0, 0},
     {"fbsched/period_command", &fbsched_msg_PeriodCommand_desc, COMMAND, on_command, 0, 0, 0},
     {"fbsched/true_execution_times", &fbsched_msg_TrueExecutionTimes_desc, REPORT, NULL, 0, 0, 0},
-    {"fbsched/job_statistics", &fbsched_msg_JobStatistics_desc, TRACE, NULL, 0, 0, 0},
-    {"fbsched/invocation_record", &fbsched_msg_InvocationRecord_desc, TRACE, NULL, 0, 0, 0},
+    {"fbsched/job_statistics", &fbsched_msg_JobStatistics_desc, TRACE, on_window, 0, 0, 0},
+    {"fbsched/invocation_record", &fbsched_msg_InvocationRecord_desc, TRACE, on_invocation, 0, 0,
+     0},
     {"fbsched/job_events", &fbsched_msg_JobEventBatch_desc, TRACE, on_job_events, 0, 0, 0},
     {"fbsched/plant_trace", &fbsched_msg_PlantTrace_desc, TRACE, on_plant_trace, 0, 0, 0},
     {"fbsched/component_status", &fbsched_msg_ComponentStatus_desc, STATUS, on_status, 0, 0, 0},
@@ -242,7 +259,8 @@ static bool components_final(void) {
 // The plant's grid trace of each loop is complete when it covers the horizon
 // (one point per grid period from t = 0).
 static bool traces_complete(void) {
-  if (!run.ended || find_topic("fbsched/invocation_record")->samples != run.end.invocations ||
+  const struct topic* inv = find_topic("fbsched/invocation_record");
+  if (!run.ended || inv->samples - inv->probes != run.end.invocations ||
       run.job_event_entries != run.end.job_events || run.n_loops == 0)
     return false;
   for (size_t i = 0; i < run.n_loops; ++i) {
@@ -355,8 +373,10 @@ int main(int argc, char** argv) {
     fprintf(stderr,
             "fbsched-monitor-c: incomplete: %" PRIu64 " of %" PRIu64 " invocation records, %" PRIu64
             " of %" PRIu64 " job events, %" PRIu64 " plant trace points of %zu loops\n",
-            find_topic("fbsched/invocation_record")->samples, run.end.invocations,
-            run.job_event_entries, run.end.job_events, run.trace_points, run.n_loops);
+            find_topic("fbsched/invocation_record")->samples -
+                find_topic("fbsched/invocation_record")->probes,
+            run.end.invocations, run.job_event_entries, run.end.job_events, run.trace_points,
+            run.n_loops);
     rc = 1;
   }
   return rc;

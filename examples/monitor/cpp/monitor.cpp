@@ -27,6 +27,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -220,17 +221,29 @@ int main(int argc, char** argv) {
         }));
     topics.push_back(make_topic<m::TrueExecutionTimesPubSubType, m::TrueExecutionTimes>(
         p, s, "fbsched/true_execution_times", Profile::report, nullptr, nullptr));
+    // Trace primers carry seq (plant_trace: first) 2^64 - 1: one per trace writer before its
+    // first sample, so that no reader starts the stream after its first samples
+    // (docs/topics.md). Counted as probes, and not as entries.
+    constexpr std::uint64_t kPrimer = std::numeric_limits<std::uint64_t>::max();
     topics.push_back(make_topic<m::JobStatisticsPubSubType, m::JobStatistics>(
-        p, s, "fbsched/job_statistics", Profile::trace, nullptr, nullptr));
+        p, s, "fbsched/job_statistics", Profile::trace,
+        [](const m::JobStatistics& x) { return x.seq() == kPrimer; }, nullptr));
     topics.push_back(make_topic<m::InvocationRecordPubSubType, m::InvocationRecord>(
-        p, s, "fbsched/invocation_record", Profile::trace, nullptr, nullptr));
+        p, s, "fbsched/invocation_record", Profile::trace,
+        [](const m::InvocationRecord& x) { return x.seq() == kPrimer; }, nullptr));
     topics.push_back(make_topic<m::JobEventBatchPubSubType, m::JobEventBatch>(
-        p, s, "fbsched/job_events", Profile::trace, nullptr, [](const m::JobEventBatch& x, Run& r) {
+        p, s, "fbsched/job_events", Profile::trace,
+        [](const m::JobEventBatch& x) { return x.seq() == kPrimer; },
+        [](const m::JobEventBatch& x, Run& r) {
+          if (x.seq() == kPrimer) return;
           r.job_event_entries += x.events().size();
           r.newest_batch = std::max(r.newest_batch, x.seq());
         }));
     topics.push_back(make_topic<m::PlantTracePubSubType, m::PlantTrace>(
-        p, s, "fbsched/plant_trace", Profile::trace, nullptr, [](const m::PlantTrace& x, Run& r) {
+        p, s, "fbsched/plant_trace", Profile::trace,
+        [](const m::PlantTrace& x) { return x.first() == kPrimer; },
+        [](const m::PlantTrace& x, Run& r) {
+          if (x.first() == kPrimer) return;
           r.trace_points += x.outputs().size();
           auto& l = r.loops[{x.executor_id(), x.loop_id()}];
           l.first += x.outputs().size();
@@ -284,7 +297,8 @@ int main(int argc, char** argv) {
   // The plant's grid trace of each loop is complete when it covers the horizon
   // (one point per grid period from t = 0).
   auto traces_complete = [&] {
-    if (!run.end || find("fbsched/invocation_record").samples != run.end->invocations() ||
+    const Topic& inv = find("fbsched/invocation_record");
+    if (!run.end || inv.samples - inv.probes != run.end->invocations() ||
         run.job_event_entries != run.end->job_events() || run.loops.empty())
       return false;
     for (const auto& [key, l] : run.loops)
@@ -352,7 +366,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "fbsched-monitor-cpp: incomplete: %llu of %llu invocation records, %llu of %llu "
                  "job events, %llu plant trace points of %zu loops\n",
-                 static_cast<unsigned long long>(find("fbsched/invocation_record").samples),
+                 static_cast<unsigned long long>(find("fbsched/invocation_record").samples -
+                                                 find("fbsched/invocation_record").probes),
                  static_cast<unsigned long long>(run.end->invocations()),
                  static_cast<unsigned long long>(run.job_event_entries),
                  static_cast<unsigned long long>(run.end->job_events()),

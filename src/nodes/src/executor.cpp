@@ -192,6 +192,16 @@ std::string ExecutorNode::logger_detail(const TracePublisher& traces) {
          "; " + peers_->describe(msg::ComponentKind::logger, "logger");
 }
 
+bool ExecutorNode::prime_traces(node::NodeContext& ctx, TracePublisher& traces, double timeout_s) {
+  traces.prime();
+  if (ctx.await([&] { return traces.primed(); }, timeout_s)) return true;
+  if (ctx.stop_requested()) return false;
+  ctx.missing_peer(
+      "acknowledgment of the trace primers by the logger (topics fbsched/invocation_record, "
+      "fbsched/job_statistics, fbsched/job_events)",
+      timeout_s, logger_detail(traces));
+}
+
 void ExecutorNode::add_observers_peer(std::vector<node::NodeContext::Peer>& peers) {
   if (opt_.observers == 0 || !time_) return;
   const auto n = opt_.observers;
@@ -243,6 +253,7 @@ void ExecutorNode::start_lockstep(node::NodeContext& ctx) {
          [&] { return logger_detail(*in.traces); }});
   add_observers_peer(peers);
   if (!ctx.await_peers(peers, opt_.peer_timeout)) return;
+  if (opt_.require_logger && !prime_traces(ctx, *in.traces, opt_.peer_timeout)) return;
   if (!in.lock_plant->handshake(opt_.peer_timeout) && !ctx.stop_requested())
     ctx.missing_peer("answer from the plant to the start-up handshake", opt_.peer_timeout);
   if (in.lock_sched && !in.lock_sched->handshake(opt_.peer_timeout) && !ctx.stop_requested())
@@ -321,6 +332,7 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
   add_observers_peer(peers);
   const double peer_timeout = opt_.peer_timeout > 0 ? opt_.peer_timeout : 15.0;
   if (!ctx.await_peers(peers, peer_timeout)) return;
+  if (front.rt_plant && !prime_traces(ctx, *front.traces, peer_timeout)) return;
   // With a DDS plant the start is announced ahead: both clocks start at the
   // same wall instant, and no job samples a plant whose clock does not run.
   start_wall_ = ctx.now() + (front.rt_plant ? static_cast<std::int64_t>(opt_.start_lead * 1e9) : 0);

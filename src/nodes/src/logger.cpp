@@ -164,14 +164,15 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
     std::vector<transport::Sample<msg::PlantTrace>> buf;
     got += grid_->take(buf);
     for (const auto& s : buf)
-      if (s.info.valid_data && s.data.executor_id == e && s.data.loop_id < sc_.loops.size())
+      if (s.info.valid_data && s.data.executor_id == e && s.data.loop_id < sc_.loops.size() &&
+          !wire::is_primer(s.data))
         assembler_.add(wire::from_msg(s.data));
   }
   {
     std::vector<transport::Sample<msg::InvocationRecord>> buf;
     got += invocations_->take(buf);
     for (const auto& s : buf) {
-      if (!s.info.valid_data || s.data.executor_id != e) continue;
+      if (!s.info.valid_data || s.data.executor_id != e || wire::is_primer(s.data)) continue;
       auto v = wire::from_msg(s.data);
       if (v.outcome != sim::Invocation::Outcome::applied)
         event("executor", "fallback at invocation " + std::to_string(v.seq) + " (no valid command)",
@@ -183,13 +184,15 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
     std::vector<transport::Sample<msg::JobStatistics>> buf;
     got += windows_->take(buf);
     for (const auto& s : buf)
-      if (s.info.valid_data && s.data.executor_id == e) assembler_.add(wire::from_msg(s.data));
+      if (s.info.valid_data && s.data.executor_id == e && !wire::is_primer(s.data))
+        assembler_.add(wire::from_msg(s.data));
   }
   {
     std::vector<transport::Sample<msg::JobEventBatch>> buf;
     got += jobs_->take(buf);
     for (const auto& s : buf)
-      if (s.info.valid_data && s.data.executor_id == e) assembler_.add(wire::from_msg(s.data));
+      if (s.info.valid_data && s.data.executor_id == e && !wire::is_primer(s.data))
+        assembler_.add(wire::from_msg(s.data));
   }
   {
     std::vector<transport::Sample<msg::TimeControl>> buf;

@@ -61,6 +61,14 @@ void PlantNode::publish_grid(bool all, bool must) {
   if (host_) {
     host_->grid_blocks(msg::kMaxTrace, all, blocks_);
   } else if (sim_) {
+    // The grid waits (nothing is lost) until the primer is acknowledged; at the end it goes anyway.
+    if (!rt_primed_) {
+      if (!rt_primer_sent_)
+        rt_primer_sent_ = trace_->write(wire::plant_trace_primer(start_->executor_id)).ok();
+      rt_primed_ =
+          rt_primer_sent_ && trace_->wait_for_acknowledgments(transport::Duration::zero()).ok();
+      if (!rt_primed_ && !all) return;
+    }
     for (std::size_t l = 0; l < sim_->loops(); ++l) {
       sim::cut_grid_blocks(*sim_, start_->executor_id, l, msg::kMaxTrace, all, published_[l],
                            blocks_);
@@ -125,7 +133,10 @@ node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
   for (auto& [e, p] : probes_) {
     // Answer the handshake once both topics have carried a probe, and once
     // the logger listens to the grid trace (it must see every point).
-    if (p.request && p.actuation && (!opt_.require_logger || trace_->matched_count() > 0)) {
+    // Then its primer must be acknowledged (wire::kPrimerSeq): the grid's first block must not
+    // be what a newly matched reader drops.
+    if (p.request && p.actuation &&
+        (!opt_.require_logger || (trace_->matched_count() > 0 && trace_primed(e, p.primer_sent)))) {
       msg::PlantOutput m;
       m.executor_id = e;
       m.request_seq = wire::kProbeSeq;
@@ -147,6 +158,15 @@ node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
   if (opt_.exit_after_run && host_->all_ended()) return node::StepResult::done();
   check_start(ctx);
   return any ? node::StepResult::busy() : node::StepResult::idle();
+}
+
+bool PlantNode::trace_primed(std::uint32_t executor_id, bool& sent) {
+  if (!sent) {
+    if (auto st = trace_->write(wire::plant_trace_primer(executor_id)); !st)
+      throw node::NodeError("plant trace: " + st.message());
+    sent = true;
+  }
+  return trace_->wait_for_acknowledgments(transport::Duration::zero()).ok();
 }
 
 node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/nodes/trace_publisher.hpp"
 
+#include <span>
+
 #include "fbsched/wire/wire.hpp"
 
 namespace fbsched::nodes {
@@ -33,6 +35,16 @@ std::string TracePublisher::describe() const {
          std::to_string(jobs_.matched_count());
 }
 
+void TracePublisher::prime() {
+  invocations_.push(wire::invocation_primer(id_));
+  windows_.push(wire::window_primer(id_));
+  jobs_.push(wire::job_events_primer(id_));
+}
+
+bool TracePublisher::primed() {
+  return invocations_.acknowledged() && windows_.acknowledged() && jobs_.acknowledged();
+}
+
 void TracePublisher::attach(sim::Executor& ex, const config::Scenario& sc,
                             std::function<void(const sim::Invocation&)> on_invocation) {
   ex.on_invocation([this, f = std::move(on_invocation)](const sim::Invocation& inv) {
@@ -41,13 +53,30 @@ void TracePublisher::attach(sim::Executor& ex, const config::Scenario& sc,
   });
   ex.on_window([this, &ex, &sc](std::size_t k, const sim::Window& w) {
     windows_.push(wire::window_msg(id_, k, w, sc, ex.kernel()));
+    // The job log's full batches go as the run goes, not in one burst at its end: a Cyclone
+    // DDS logger lost batches of a Fast DDS executor's end-of-run burst under loss
+    // (docs/multi-host.md). The batches are those of the whole log, cut the same way.
+    // (A log taken away by take_job_log() is not this one's: nothing is sent then.)
+    const auto& log = ex.kernel().log();
+    const std::size_t per = wire::kJobEventsPerBatch;
+    if (log.size() > jobs_sent_) send_jobs(log, jobs_sent_ + (log.size() - jobs_sent_) / per * per);
   });
+}
+
+void TracePublisher::send_jobs(const std::vector<kernel::JobEvent>& log, std::size_t upto) {
+  if (upto <= jobs_sent_) return;
+  const std::span<const kernel::JobEvent> part(log.data() + jobs_sent_, upto - jobs_sent_);
+  for (auto& b : wire::job_batches(id_, part, wire::kJobEventsPerBatch, batches_sent_)) {
+    jobs_.push(std::move(b));
+    ++batches_sent_;
+  }
+  jobs_sent_ = upto;
 }
 
 void TracePublisher::finish(const sim::Executor& ex, const config::Scenario& sc,
                             msg::TimeControl& end) {
   const auto& rec = ex.record();
-  for (auto& b : wire::job_batches(id_, rec.jobs)) jobs_.push(std::move(b));
+  send_jobs(rec.jobs, rec.jobs.size());
   windows_.push(wire::totals_msg(
       id_, rec, sc, static_cast<double>(ex.kernel().busy()) / static_cast<double>(ex.end())));
   // Everything the logger counts must be out before the end announces the counts.

@@ -168,8 +168,8 @@ sim::WindowSample from_msg(const msg::JobStatistics& m) {
 }
 
 std::vector<msg::JobEventBatch> job_batches(std::uint32_t executor_id,
-                                            const std::vector<kernel::JobEvent>& jobs,
-                                            std::size_t per_batch) {
+                                            std::span<const kernel::JobEvent> jobs,
+                                            std::size_t per_batch, std::uint64_t first_seq) {
   if (per_batch == 0 || per_batch > msg::kMaxJobEvents)
     throw std::invalid_argument("job_batches: " + std::to_string(per_batch) +
                                 " entries a batch (1 to " + std::to_string(msg::kMaxJobEvents) +
@@ -178,7 +178,7 @@ std::vector<msg::JobEventBatch> job_batches(std::uint32_t executor_id,
   for (std::size_t i = 0; i < jobs.size(); i += per_batch) {
     msg::JobEventBatch b;
     b.executor_id = executor_id;
-    b.seq = out.size();
+    b.seq = first_seq + out.size();
     for (std::size_t k = i; k < std::min(jobs.size(), i + per_batch); ++k)
       b.events.push_back(
           {jobs[k].t, jobs[k].task, jobs[k].job, static_cast<std::uint32_t>(jobs[k].kind)});
@@ -201,6 +201,34 @@ msg::PlantTrace to_msg(const sim::GridBlock& g) {
 
 sim::GridBlock from_msg(const msg::PlantTrace& m) {
   return {m.executor_id, m.loop_id, m.first, kernel::from_seconds(m.grid_period), m.outputs};
+}
+
+msg::InvocationRecord invocation_primer(std::uint32_t executor_id) {
+  msg::InvocationRecord m{};
+  m.executor_id = executor_id;
+  m.seq = kPrimerSeq;
+  return m;
+}
+
+msg::JobStatistics window_primer(std::uint32_t executor_id) {
+  msg::JobStatistics m{};
+  m.executor_id = executor_id;
+  m.seq = kPrimerSeq;
+  return m;
+}
+
+msg::JobEventBatch job_events_primer(std::uint32_t executor_id) {
+  msg::JobEventBatch m{};
+  m.executor_id = executor_id;
+  m.seq = kPrimerSeq;
+  return m;
+}
+
+msg::PlantTrace plant_trace_primer(std::uint32_t executor_id) {
+  msg::PlantTrace m{};
+  m.executor_id = executor_id;
+  m.first = kPrimerSeq;
+  return m;
 }
 
 void set_counts(msg::TimeControl& end, const sim::ExecutorRecord& rec) {

@@ -113,6 +113,9 @@ class ExecutorNode final : public node::Node {
   void add_observers_peer(std::vector<node::NodeContext::Peer>& peers);
   /// What a missing logger left behind: matched trace readers, its last state.
   std::string logger_detail(const TracePublisher& traces);
+  /// Writes the trace primers and waits until every matched reader acknowledged them
+  /// (wire::kPrimerSeq); fails naming the logger after `timeout_s`, false on a stop.
+  bool prime_traces(node::NodeContext& ctx, TracePublisher& traces, double timeout_s);
   void end_lockstep(node::NodeContext& ctx, bool aborted);
   void end_realtime(node::NodeContext& ctx, bool aborted);
   void write_fleet_outputs(node::NodeContext& ctx);

@@ -87,7 +87,11 @@ class PlantNode final : public node::Node {
   std::unique_ptr<sim::PlantHost> host_;
   struct Probes {
     bool actuation = false, request = false;
+    bool primer_sent = false;  ///< the grid trace's primer for this executor (wire::kPrimerSeq)
   };
+  /// The grid trace's primer is written and every matched reader acknowledged it.
+  bool trace_primed(std::uint32_t executor_id, bool& sent);
+  bool rt_primer_sent_ = false, rt_primed_ = false;
   std::map<std::uint32_t, Probes> probes_;
 
   // Real time.

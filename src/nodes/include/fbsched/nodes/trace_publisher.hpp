@@ -2,7 +2,8 @@
 #pragma once
 // Publishes what the logger needs to rebuild an executor's run: one
 // InvocationRecord per FS invocation and one JobStatistics per window as they
-// happen, then the job log, the totals and the counts for the run's end.
+// happen, the job log in full batches as it grows (checked at each window),
+// then its rest, the totals and the counts for the run's end.
 // Over DDS the samples are written from their own threads, so a slow reader
 // never holds up the executor; in process they are written at once.
 
@@ -57,6 +58,14 @@ class AsyncWriter {
     return writer_.wait_for_acknowledgments(ack_timeout);
   }
   [[nodiscard]] std::int32_t matched_count() const noexcept { return writer_.matched_count(); }
+  /// Every queued sample is written and every matched reader acknowledged it (no wait).
+  [[nodiscard]] bool acknowledged() {
+    {
+      const std::lock_guard lock(mutex_);
+      if (!queue_.empty() || busy_) return false;
+    }
+    return writer_.wait_for_acknowledgments(transport::Duration::zero()).ok();
+  }
 
  private:
   void loop() {
@@ -101,13 +110,22 @@ class TracePublisher {
   [[nodiscard]] std::string describe() const;
   /// The fewest readers matched by any of its writers (--wait-for-observers).
   [[nodiscard]] std::int32_t fewest_readers() const;
-  /// After ex.finish(): sends the job log and the totals, waits until every
+  /// Writes the trace primers (wire::kPrimerSeq) once the writers matched the logger.
+  void prime();
+  /// Every matched reader acknowledged the primers: the run's traces may start.
+  [[nodiscard]] bool primed();
+  /// After ex.finish(): sends the rest of the job log and the totals, waits until every
   /// trace sample is out and acknowledged, and fills the counts of `end`.
   /// Throws NodeError if publishing failed.
   void finish(const sim::Executor& ex, const config::Scenario& sc, msg::TimeControl& end);
 
  private:
+  // Sends the job log's entries from jobs_sent_ up to `upto` in batches numbered on.
+  void send_jobs(const std::vector<kernel::JobEvent>& log, std::size_t upto);
+
   std::uint32_t id_;
+  std::size_t jobs_sent_ = 0;
+  std::uint64_t batches_sent_ = 0;
   AsyncWriter<msg::InvocationRecord> invocations_;
   AsyncWriter<msg::JobStatistics> windows_;
   AsyncWriter<msg::JobEventBatch> jobs_;

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -81,13 +82,40 @@ inline constexpr std::uint64_t kProbeSeq = 0;
 inline constexpr std::size_t kJobEventsPerBatch = 32;
 static_assert(kJobEventsPerBatch <= msg::kMaxJobEvents);
 
-/// The job log in batches of `per_batch` entries (the last one shorter), numbered from 0.
+/// Job-log entries in batches of `per_batch` (the last one shorter), numbered from
+/// `first_seq`: a log sent in parts gets the batches it would get whole.
 [[nodiscard]] std::vector<msg::JobEventBatch> job_batches(
-    std::uint32_t executor_id, const std::vector<kernel::JobEvent>& jobs,
-    std::size_t per_batch = kJobEventsPerBatch);
+    std::uint32_t executor_id, std::span<const kernel::JobEvent> jobs,
+    std::size_t per_batch = kJobEventsPerBatch, std::uint64_t first_seq = 0);
 [[nodiscard]] sim::JobBatch from_msg(const msg::JobEventBatch& m);
 [[nodiscard]] msg::PlantTrace to_msg(const sim::GridBlock& g);
 [[nodiscard]] sim::GridBlock from_msg(const msg::PlantTrace& m);
+
+/// Trace primers. Before its first trace sample, each trace writer (the executor's invocation,
+/// window and job-event writers, the plant's grid writer) writes one primer and waits until
+/// every matched reader acknowledged it. A Cyclone DDS 0.10 reader that is volatile starts a
+/// non-Cyclone writer's stream at the last sequence number of the first heartbeat it receives
+/// and drops what came before, acknowledging it: under loss or reordering the first samples of
+/// a Fast DDS writer vanished while the writer saw them acknowledged (docs/multi-host.md). The
+/// primer is what may be dropped. It carries kPrimerSeq as its seq (PlantTrace: as `first`) and
+/// no entries; readers skip it (docs/topics.md).
+inline constexpr std::uint64_t kPrimerSeq = 0xFFFF'FFFF'FFFF'FFFFULL;
+[[nodiscard]] msg::InvocationRecord invocation_primer(std::uint32_t executor_id);
+[[nodiscard]] msg::JobStatistics window_primer(std::uint32_t executor_id);
+[[nodiscard]] msg::JobEventBatch job_events_primer(std::uint32_t executor_id);
+[[nodiscard]] msg::PlantTrace plant_trace_primer(std::uint32_t executor_id);
+[[nodiscard]] constexpr bool is_primer(const msg::InvocationRecord& m) noexcept {
+  return m.seq == kPrimerSeq;
+}
+[[nodiscard]] constexpr bool is_primer(const msg::JobStatistics& m) noexcept {
+  return m.seq == kPrimerSeq;
+}
+[[nodiscard]] constexpr bool is_primer(const msg::JobEventBatch& m) noexcept {
+  return m.seq == kPrimerSeq;
+}
+[[nodiscard]] constexpr bool is_primer(const msg::PlantTrace& m) noexcept {
+  return m.first == kPrimerSeq;
+}
 
 // ---- run control ----
 /// Fills the counts a run end carries.
