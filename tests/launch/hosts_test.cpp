@@ -94,6 +94,11 @@ TEST(Hosts, GeneratedConfigurationBindsAndPeers) {
     EXPECT_NE(c.find(std::string("<Peer address=\"") + a + "\"/>"), std::string::npos) << a;
   EXPECT_NE(c.find("<MaxAutoParticipantIndex>11</MaxAutoParticipantIndex>"), std::string::npos);
   EXPECT_NE(c.find("<MaxMessageSize>1456B</MaxMessageSize>"), std::string::npos);
+  // The loopback configuration's repair settings (issue 11), across hosts too.
+  EXPECT_NE(c.find("<HeartbeatInterval min=\"1ms\" minsched=\"1ms\" max=\"100ms\">1ms"),
+            std::string::npos);
+  EXPECT_NE(c.find("<NackDelay>0ms</NackDelay>"), std::string::npos);
+  EXPECT_NE(c.find("<WhcAdaptive>false</WhcAdaptive><WhcHigh>500kB</WhcHigh>"), std::string::npos);
   const std::string& f = n->fastdds_xml;
   EXPECT_NE(f.find("<interfaceWhiteList><address>10.9.0.2</address></interfaceWhiteList>"),
             std::string::npos);

@@ -69,6 +69,16 @@ std::string cyclonedds_host_xml(const Deployment& d, const HostSpec& self, int c
        std::to_string(kHostLeaseSeconds) +
        "s</LeaseDuration>\n"
        "    </Discovery>\n"
+       "    <!-- Repair of lost samples, as deploy/dds/cyclonedds-loopback.xml (docs/topics.md,\n"
+       "         \"Repairing lost samples\"): heartbeats every 1 ms while a sample is\n"
+       "         unacknowledged, NACKs at once, a fixed 500-kB high-water mark. -->\n"
+       "    <Internal>\n"
+       "      <HeartbeatInterval min=\"1ms\" minsched=\"1ms\" "
+       "max=\"100ms\">1ms</HeartbeatInterval>\n"
+       "      <NackDelay>0ms</NackDelay>\n"
+       "      <Watermarks><WhcAdaptive>false</WhcAdaptive><WhcHigh>500kB</WhcHigh>"
+       "<WhcHighInit>500kB</WhcHighInit></Watermarks>\n"
+       "    </Internal>\n"
        "    <Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>\n"
        "  </Domain>\n"
        "</CycloneDDS>\n";
