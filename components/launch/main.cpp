@@ -82,7 +82,7 @@ struct Options {
   launch::Overrides overrides;
   launch::SupervisorOptions supervisor;
   bool dry_run = false;
-  /// --wait-for-observers N: passed to every executor process.
+  /// --wait-for-observers N: passed to every executor and plant process.
   int observers = 0;
 };
 
@@ -274,12 +274,14 @@ int main(int argc, char** argv) {
     launch::Deployment d = launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
     launch::check_security(d);
     // The executor holds the run start (it owns the run control): it waits for the observers.
+    // A plant waits too, before it answers the start-up handshake: its own writers must have
+    // matched them (the grid trace, the outputs), or an observer misses the first samples.
     if (opt.observers > 0) {
       bool executor = false;
       for (auto& p : d.processes)
-        if (p.component == "executor") {
+        if (p.component == "executor" || p.component == "plant") {
           p.args.insert(p.args.end(), {"--wait-for-observers", std::to_string(opt.observers)});
-          executor = true;
+          executor = executor || p.component == "executor";
         }
       if (!executor && !opt.overrides.host)
         throw UsageError(

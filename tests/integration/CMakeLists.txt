@@ -245,18 +245,18 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
 endforeach()
 
 # ---- Late observers (issue 12 point 6): the monitors of examples/monitor on a run ----
-# Domains 223-229 (the observers' share: ids above 232 are not DDS domains).
+# Domains 223-229, 195, 196 (the observers' share: ids above 232 are not DDS domains).
 # Started first with --wait-for-observers, each monitor gets every sample of every topic,
-# counted against summary.json and the logger's outputs: the C++ (Fast DDS) monitor on a
-# Fast DDS run, the C (Cyclone DDS) one on a Cyclone DDS run, both on a mixed run (plant and
-# executor on Fast DDS, scheduler and logger on Cyclone DDS). Known limits, docs/topics.md
-# ("Integrate with fbsched"): the Fast DDS monitor stalls a Cyclone DDS plant at full lockstep
-# speed (4 of 6 runs), so that pair runs late, paced; the C monitor on the Fast DDS run lost
-# plant trace blocks in 1 of 9 paced runs here, so it is tested on the mixed run only.
+# counted against summary.json and the logger's outputs, on each pair of monitor and run
+# vendor: C++ (Fast DDS) and C (Cyclone DDS) monitors on Fast DDS and on Cyclone DDS runs.
+# The pairs across vendors pass since the trace primers and the plant's wait for the
+# observers (2026-12-16: C on Fast DDS 11 of 11, C++ on Cyclone DDS 10 of 10, load 6-7; before,
+# a Cyclone monitor lost the first plant trace blocks, docs/topics.md "Trace primers").
 if(TARGET fbsched-monitor-c AND TARGET fbsched-monitor-cpp)
-  # Not registered, flaky at load 10 (2026-12-16): first;paper-mixed;225;c;cpp failed 1 of 2
-  # runs, late;paper-fastdds;227;cpp hung once with no run end at the monitor.
+  # Not registered: first;paper-mixed;225;c;cpp failed 1 of 15 runs (2026-12-16, after the
+  # primers; before, 1 of 2), late;paper-fastdds;227;cpp hung once with no run end at the monitor.
   foreach(case "first;paper-fastdds;223;cpp" "first;paper-cyclonedds;224;c"
+               "first;paper-fastdds;195;c" "first;paper-cyclonedds;196;cpp"
                "late;paper-cyclonedds;226;c" "late;paper-cyclonedds;228;cpp"
                "missing;paper-fastdds;229")
     list(GET case 0 mode)

@@ -137,6 +137,9 @@ void add_plant_options(Cli& cli) {
       .option("--rt-priority", "N",
               "realtime: run the pacing thread under SCHED_FIFO at priority N (1-99) with "
               "memory locked, or say why the host refuses (default: the normal scheduler)")
+      .option("--wait-for-observers", "N",
+              "lockstep: answer the executor's start-up handshake only once the plant's writers "
+              "also matched N outside readers (default 0)")
       .flag("--keep-running", "serve further runs instead of ending after the first")
       .flag("--no-logger", "answer without waiting for a logger");
 }
@@ -212,6 +215,7 @@ nodes::PlantOptions plant_options(const Cli& a) {
   o.max_actuation_delay =
       a.number("--max-actuation-delay", 1e-4, 3600).value_or(o.max_actuation_delay);
   o.rt_priority = static_cast<int>(a.uint("--rt-priority", 99).value_or(0));
+  o.observers = static_cast<std::uint32_t>(a.uint("--wait-for-observers", 64).value_or(0));
   return o;
 }
 

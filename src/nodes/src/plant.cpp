@@ -2,6 +2,7 @@
 #include "fbsched/nodes/plant.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "fbsched/node/realtime.hpp"
@@ -60,15 +61,12 @@ void PlantNode::publish_grid(bool all, bool must) {
   blocks_.clear();
   if (host_) {
     host_->grid_blocks(msg::kMaxTrace, all, blocks_);
+    // A reader matched since the last primer (a monitor) gets one first; after 2 s without its
+    // acknowledgment the blocks go anyway (the logger's primer came before the run).
+    if (!blocks_.empty()) (void)prime_new_readers(blocks_.front().executor_id, true);
   } else if (sim_) {
     // The grid waits (nothing is lost) until the primer is acknowledged; at the end it goes anyway.
-    if (!rt_primed_) {
-      if (!rt_primer_sent_)
-        rt_primer_sent_ = trace_->write(wire::plant_trace_primer(start_->executor_id)).ok();
-      rt_primed_ =
-          rt_primer_sent_ && trace_->wait_for_acknowledgments(transport::Duration::zero()).ok();
-      if (!rt_primed_ && !all) return;
-    }
+    if (!prime_new_readers(start_->executor_id, false) && !all) return;
     for (std::size_t l = 0; l < sim_->loops(); ++l) {
       sim::cut_grid_blocks(*sim_, start_->executor_id, l, msg::kMaxTrace, all, published_[l],
                            blocks_);
@@ -135,8 +133,8 @@ node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
     // the logger listens to the grid trace (it must see every point).
     // Then its primer must be acknowledged (wire::kPrimerSeq): the grid's first block must not
     // be what a newly matched reader drops.
-    if (p.request && p.actuation &&
-        (!opt_.require_logger || (trace_->matched_count() > 0 && trace_primed(e, p.primer_sent)))) {
+    if (p.request && p.actuation && observers_matched() &&
+        (!opt_.require_logger || (trace_->matched_count() > 0 && prime_new_readers(e, false)))) {
       msg::PlantOutput m;
       m.executor_id = e;
       m.request_seq = wire::kProbeSeq;
@@ -160,13 +158,34 @@ node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
   return any ? node::StepResult::busy() : node::StepResult::idle();
 }
 
-bool PlantNode::trace_primed(std::uint32_t executor_id, bool& sent) {
-  if (!sent) {
-    if (auto st = trace_->write(wire::plant_trace_primer(executor_id)); !st)
-      throw node::NodeError("plant trace: " + st.message());
-    sent = true;
+bool PlantNode::observers_matched() {
+  if (opt_.observers == 0) return true;
+  using K = msg::ComponentKind;
+  const auto n = static_cast<std::int32_t>(opt_.observers);
+  return trace_->matched_count() >= static_cast<std::int32_t>(peers_->count({K::logger})) + n &&
+         outputs_->matched_count() >= static_cast<std::int32_t>(peers_->count({K::executor})) + n;
+}
+
+bool PlantNode::prime_new_readers(std::uint32_t executor_id, bool wait) {
+  if (!primer_pending_) {
+    const std::int32_t n = trace_->matched_count();
+    if (n <= primed_readers_) return true;
+    if (auto st = trace_->write(wire::plant_trace_primer(executor_id)); !st) {
+      if (wait) throw node::NodeError("plant trace: " + st.message());
+      return false;
+    }
+    primer_pending_ = true;
+    primer_target_ = n;
   }
-  return trace_->wait_for_acknowledgments(transport::Duration::zero()).ok();
+  const auto timeout =
+      wait ? transport::Duration(std::chrono::seconds(2)) : transport::Duration::zero();
+  const bool acked = trace_->wait_for_acknowledgments(timeout).ok();
+  // After a full wait, a reader that does not acknowledge (stuck) is not waited for again.
+  if (acked || wait) {
+    primer_pending_ = false;
+    primed_readers_ = primer_target_;
+  }
+  return acked;
 }
 
 node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {

@@ -38,6 +38,9 @@ struct PlantOptions {
   double max_actuation_delay = 0.004;
   /// Real time: SCHED_FIFO priority of the pacing thread (node::enter_realtime); 0: none.
   int rt_priority = 0;
+  /// Lockstep, --wait-for-observers N: answer the handshake only once the grid-trace and
+  /// output writers also matched N outside readers (the executor's wait covers its own writers).
+  std::uint32_t observers = 0;
 };
 
 class PlantNode final : public node::Node {
@@ -87,11 +90,15 @@ class PlantNode final : public node::Node {
   std::unique_ptr<sim::PlantHost> host_;
   struct Probes {
     bool actuation = false, request = false;
-    bool primer_sent = false;  ///< the grid trace's primer for this executor (wire::kPrimerSeq)
   };
-  /// The grid trace's primer is written and every matched reader acknowledged it.
-  bool trace_primed(std::uint32_t executor_id, bool& sent);
-  bool rt_primer_sent_ = false, rt_primed_ = false;
+  /// Trace primers (wire::kPrimerSeq): true once every reader the grid writer has matched
+  /// acknowledged one. A reader matched since (a monitor joins) gets a new primer before the
+  /// next block. `wait`: up to 2 s for the acknowledgment; otherwise none (try again later).
+  bool prime_new_readers(std::uint32_t executor_id, bool wait);
+  /// --wait-for-observers: the grid-trace and output writers matched the outside readers too.
+  bool observers_matched();
+  std::int32_t primed_readers_ = 0, primer_target_ = 0;
+  bool primer_pending_ = false;
   std::map<std::uint32_t, Probes> probes_;
 
   // Real time.
