@@ -169,8 +169,14 @@ std::string NodeContext::PeerTable::describe(msg::ComponentKind kind, const std:
   update();
   std::string out;
   for (const auto& [id, s] : latest_)
-    if (s.kind == kind)
-      out += (out.empty() ? "" : ", ") + noun + " '" + id + "' " + to_string(s.state);
+    if (s.kind == kind) {
+      if (!out.empty()) out += ", ";
+      out += noun;
+      out += " '";
+      out += id;
+      out += "' ";
+      out += to_string(s.state);
+    }
   return out.empty() ? "no " + noun + " status heard" : out;
 }
 
