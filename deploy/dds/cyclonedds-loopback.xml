@@ -32,6 +32,11 @@
            retransmits are asked for, and a lockstep writer then blocked until every sample
            was acknowledged, failing "reliable history full" after max_blocking at 10 %
            loss. 500 kB is far more than a lockstep run ever has in flight. -->
+      <!-- Deleting a writer waits this long for readers to acknowledge what it holds
+           (default 1 s): a frozen or stuck reader made every exit take 1 s, and a
+           component must end within 1 s of SIGTERM (issue 11). fbsched waits for the
+           acknowledgments it needs itself (the logger's `stopped`, the last status). -->
+      <WriterLingerDuration>200ms</WriterLingerDuration>
       <Watermarks>
         <WhcAdaptive>false</WhcAdaptive>
         <WhcHigh>500kB</WhcHigh>

@@ -29,6 +29,11 @@
     <Internal>
       <HeartbeatInterval min="1ms" minsched="1ms" max="100ms">1ms</HeartbeatInterval>
       <NackDelay>0ms</NackDelay>
+      <!-- Deleting a writer waits this long for readers to acknowledge what it holds
+           (default 1 s): a frozen or stuck reader made every exit take 1 s, and a
+           component must end within 1 s of SIGTERM (issue 11). fbsched waits for the
+           acknowledgments it needs itself (the logger's `stopped`, the last status). -->
+      <WriterLingerDuration>200ms</WriterLingerDuration>
       <Watermarks>
         <WhcAdaptive>false</WhcAdaptive>
         <WhcHigh>500kB</WhcHigh>

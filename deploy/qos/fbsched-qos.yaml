@@ -34,11 +34,15 @@ profiles:
     liveliness: {kind: automatic, lease: 1s}   # silent executor is noticed
 
   # Lockstep request/response streams (plant requests, plant outputs,
-  # actuation): nothing may be dropped or overwritten.
+  # actuation): nothing may be dropped or overwritten, so readers keep all.
+  # The writers keep the last 64 per instance: the peer of a lockstep exchange
+  # has at most one sample in flight per loop, and a third-party reader that
+  # falls 64 behind loses its oldest samples instead of blocking the run.
   lockstep:
     reliability: reliable
     durability: volatile
     history: {kind: keep_all}
+    writer_depth: 64
 
   # Run control (the executor's run start, run end or abort, each run's
   # parameters): a few samples per executor and run, none of which may be lost,
@@ -87,10 +91,14 @@ profiles:
   # A lockstep run's traces for the logger (grid outputs, invocations, windows,
   # the job log): a byte-identical trace needs every sample, in order. The
   # logger takes them on arrival, so the executor is not held back in practice.
+  # Writers keep the last 256 per instance and pace a burst (the job log) in
+  # windows of 128 acknowledged samples: a stuck third-party reader costs its
+  # own samples and at most 100 ms per window, never the run (docs/topics.md).
   trace:
     reliability: reliable
     durability: volatile
     history: {kind: keep_all}
+    writer_depth: 256
 
 # The profile each fbsched topic uses by default.
 topics:

@@ -44,12 +44,14 @@ add_executable(fbsched-test-injector tools/injector.cpp)
 target_link_libraries(fbsched-test-injector PRIVATE fbsched::component fbsched::warnings)
 add_executable(fbsched-test-attacker tools/attacker.cpp)
 target_link_libraries(fbsched-test-attacker PRIVATE fbsched::component fbsched::warnings)
+add_executable(fbsched-test-slow-reader tools/slow_reader.cpp)
+target_link_libraries(fbsched-test-slow-reader PRIVATE fbsched::component fbsched::warnings)
 
 find_program(FBSCHED_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_bin ${CMAKE_BINARY_DIR}/bin)
 set(_env "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 set(_dist_deps fbsched fbsched-launch fbsched-plant fbsched-executor fbsched-scheduler fbsched-logger
-  fbsched-test-injector fbsched-test-attacker)
+  fbsched-test-injector fbsched-test-attacker fbsched-test-slow-reader)
 
 set(_domain 40)
 foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
@@ -242,6 +244,34 @@ foreach(deployment paper-fastdds paper-cyclonedds paper-mixed)
     ${_bin} ${PROJECT_SOURCE_DIR} ${deployment} 230 0 0.1)
   set_tests_properties(netns.lockstep_loss.${deployment} PROPERTIES ENVIRONMENT "${_env}"
     LABELS "distributed;netns" TIMEOUT 200 SKIP_RETURN_CODE 77)
+endforeach()
+
+# ---- Slow readers and SIGTERM (issue 11 point 4): domains 170-177 ----
+# A stuck third-party reader (16 samples held, one taken a second) of a lockstep-path topic
+# leaves the run complete and byte-equal (slow_reader.py); every component exits within 1 s
+# of SIGTERM in each state of its lifecycle (sigterm_states.py). docs/reliability.md.
+set(_domain 171)
+foreach(vendor fastdds cyclonedds)
+  foreach(topic job_events plant_output)
+    set(name dist.slow_reader.paper-${vendor}.${topic})
+    add_test(NAME ${name} COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slow_reader.py
+      ${_bin} ${PROJECT_SOURCE_DIR} ${_domain} ${vendor} ${topic})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS "distributed;faults"
+      TIMEOUT 120)
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endforeach()
+# One domain per vendor, shared by that vendor's components' tests, which take turns.
+foreach(case "fastdds;176" "cyclonedds;177")
+  list(GET case 0 vendor)
+  list(GET case 1 domain)
+  foreach(component executor logger plant scheduler watch launch)
+    set(name dist.sigterm.${vendor}.${component})
+    add_test(NAME ${name} COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_states.py
+      ${_bin} ${PROJECT_SOURCE_DIR} ${domain} ${vendor} ${component})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_env}" LABELS "distributed;faults"
+      TIMEOUT 180 RESOURCE_LOCK fbsched_domain_${domain})
+  endforeach()
 endforeach()
 
 # ---- Late observers (issue 12 point 6): the monitors of examples/monitor on a run ----

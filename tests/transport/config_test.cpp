@@ -106,6 +106,11 @@ TEST(QosLibrary, BuiltinProfilesMatchTheDocumentedDesign) {
   EXPECT_EQ(cmd.liveliness_lease, 1s);
   EXPECT_EQ(lib->profile("heartbeat").deadline, 1s);
   EXPECT_EQ(lib->for_topic(tr::topics::plant_output).history, tr::History::keep_all);
+  // Readers keep all; writers keep the last 64 (lockstep) or 256 (traces): a stuck reader
+  // cannot block them (docs/topics.md, "Slow and stuck readers").
+  EXPECT_EQ(lib->for_topic(tr::topics::plant_output).writer_depth, 64);
+  EXPECT_EQ(lib->for_topic(tr::topics::job_events).writer_depth, 256);
+  EXPECT_EQ(lib->for_topic(tr::topics::plant_output).max_samples, 0);
   for (auto t :
        {tr::topics::plant_sample_request, tr::topics::plant_output, tr::topics::actuator_command,
         tr::topics::utilisation_report, tr::topics::period_command,

@@ -123,7 +123,11 @@ int run(std::vector<std::string> argv) {
     idle();
   }
   if (a.role == "stream") {
+    // The transport's reliable keep-all contract: fbsched's lockstep writers keep
+    // only their last 64 per instance (writer_depth), which an unpaced burst of
+    // thousands overruns by design (docs/topics.md, "Slow and stuck readers").
     tr::QosProfile q = opts.qos->profile("lockstep");  // reliable, keep_all
+    q.writer_depth = 0;
     auto w = participant.create_writer<msg::UtilisationReport>(a.topic, q);
     if (!w.wait_for_matched(1, 10s)) throw tr::TransportError("no reader matched");
     probe_until_go(w, msg::UtilisationReport{});

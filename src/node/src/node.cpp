@@ -40,6 +40,10 @@ NodeContext::NodeContext(NodeRuntime& runtime, transport::Participant& participa
       id_(id),
       status_(participant, std::move(id), kind, runtime.clock(), runtime.options().print_status) {}
 
+bool NodeContext::stop_requested() const noexcept {
+  return stop_.stop_requested() || runtime_.stop_flag_.load(std::memory_order_relaxed);
+}
+
 Clock& NodeContext::clock() noexcept {
   return runtime_.clock();
 }

@@ -115,6 +115,11 @@ void NodeRuntime::end(Slot& s, bool aborted) {
   } catch (const std::exception& e) {
     if (s.outcome != NodeOutcome::failed) fail(s, e.what());
   }
+  // A stop that came while the node ended its run (sending its traces,
+  // waiting for the logger) cut that end short: the node stopped.
+  if (s.outcome == NodeOutcome::completed && !s.node->stop_is_normal() &&
+      stop_flag_.load(std::memory_order_relaxed))
+    s.outcome = NodeOutcome::stopped;
   s.in_call = false;
   s.phase = Phase::ended;
 }
@@ -131,6 +136,11 @@ StepStatus NodeRuntime::step(Slot& s, bool on_callback) {
   StepResult r;
   try {
     r = s.node->step(*s.ctx);
+  } catch (const Stopped&) {
+    s.in_call = false;
+    if (s.outcome != NodeOutcome::failed) s.outcome = NodeOutcome::stopped;
+    finish(true);
+    return StepStatus::done;
   } catch (const std::exception& e) {
     s.in_call = false;
     fail(s, e.what());
@@ -260,6 +270,11 @@ RunReport NodeRuntime::run() {
       s.outcome = s.outcome == NodeOutcome::failed ? s.outcome : NodeOutcome::stopped;
     }
   }
+  // After a stop the process has 1 s to exit (issue 11): a reader that does
+  // not acknowledge the last status (a stuck one) must not hold it longer.
+  if (stop_flag_.load(std::memory_order_relaxed))
+    for (auto& s : slots_)
+      if (s.ctx) s.ctx->status_.set_linger(std::chrono::milliseconds(200));
   RunReport report;
   for (auto& s : slots_) {
     try {

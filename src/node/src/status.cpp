@@ -36,7 +36,7 @@ StatusReporter::StatusReporter(transport::Participant& p, std::string id, msg::C
       heartbeat_(p.create_writer<msg::Heartbeat>(transport::topics::heartbeat)) {}
 
 StatusReporter::~StatusReporter() {
-  (void)status_.wait_for_acknowledgments(std::chrono::seconds(1));
+  (void)status_.wait_for_acknowledgments(linger_);
 }
 
 void StatusReporter::set(msg::ComponentState state, double virtual_time, const std::string& text) {

@@ -468,6 +468,15 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
   tc.executor_id = in.id;
   tc.horizon = in.sc.duration;
   tc.run_id = in.sc.name.substr(0, msg::kMaxName);
+  // A stop while the traces go out (SIGTERM): the run ends as aborted.
+  const auto abort = [&] {
+    tc.kind = msg::TimeControlKind::run_abort;
+    tc.virtual_time = kernel::to_seconds(in.ex->now());
+    tc.message = ctx.error().empty() ? "stopped by signal" : ctx.error().substr(0, msg::kMaxText);
+    publish_time(tc, "run abort", false);
+    if (ctx.error().empty())
+      ctx.status().set(msg::ComponentState::stopped, tc.virtual_time, "stopped by signal");
+  };
   if (aborted) {
     if (start_wall_ == 0) return;  // no run started: nothing to abort
     // The actuations still held count as received, as they would have on their own topic.
@@ -476,18 +485,14 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
     } catch (const node::NodeError& e) {
       std::fprintf(stderr, "%s: %s\n", opt_.id.c_str(), e.what());
     }
-    tc.kind = msg::TimeControlKind::run_abort;
-    tc.virtual_time = kernel::to_seconds(in.ex->now());
-    tc.message = ctx.error().empty() ? "stopped by signal" : ctx.error().substr(0, msg::kMaxText);
-    publish_time(tc, "run abort", false);
-    if (ctx.error().empty())
-      ctx.status().set(msg::ComponentState::stopped, tc.virtual_time, "stopped by signal");
+    abort();
     return;
   }
   in.ex->finish();
   run_wall_ = ctx.now();
   // The job log and the totals, then the end with the counts.
   in.traces->finish(*in.ex, in.sc, tc);
+  if (ctx.stop_requested()) return abort();
   tc.kind = msg::TimeControlKind::run_end;
   tc.seq = 1;
   tc.virtual_time = kernel::to_seconds(in.ex->end());  // earlier than the duration if it diverged

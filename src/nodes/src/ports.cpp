@@ -97,6 +97,7 @@ double LockstepPlantPort::sample(std::size_t loop, sim::Time t) {
       },
       timeout_s_);
   if (empty) throw node::NodeError("plant answered with no output");
+  if (!answered && ctx_.stop_requested()) throw node::Stopped();
   if (!answered)
     throw node::NodeError("the plant did not answer sample " + std::to_string(r.seq) + " of loop " +
                           std::to_string(loop) + " within " + std::to_string(timeout_s_) + " s");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/nodes/trace_publisher.hpp"
 
+#include <cstdio>
 #include <span>
 
 #include "fbsched/wire/wire.hpp"
@@ -11,14 +12,21 @@ namespace {
 bool threaded(node::NodeContext& ctx) {
   return ctx.participant().vendor() != "inproc";
 }
+// Half the writer's history: the pacing window of AsyncWriter.
+std::int32_t window(node::NodeContext& ctx, std::string_view topic) {
+  return ctx.participant().qos().for_topic(topic).writer_depth / 2;
+}
 }  // namespace
 
 TracePublisher::TracePublisher(node::NodeContext& ctx, std::uint32_t executor_id)
-    : id_(executor_id),
+    : ctx_(ctx),
+      id_(executor_id),
       invocations_(ctx.writer<msg::InvocationRecord>(transport::topics::invocation_record),
-                   threaded(ctx)),
-      windows_(ctx.writer<msg::JobStatistics>(transport::topics::job_statistics), threaded(ctx)),
-      jobs_(ctx.writer<msg::JobEventBatch>(transport::topics::job_events), threaded(ctx)) {}
+                   threaded(ctx), window(ctx, transport::topics::invocation_record)),
+      windows_(ctx.writer<msg::JobStatistics>(transport::topics::job_statistics), threaded(ctx),
+               window(ctx, transport::topics::job_statistics)),
+      jobs_(ctx.writer<msg::JobEventBatch>(transport::topics::job_events), threaded(ctx),
+            window(ctx, transport::topics::job_events)) {}
 
 std::int32_t TracePublisher::fewest_readers() const {
   return std::min({invocations_.matched_count(), windows_.matched_count(), jobs_.matched_count()});
@@ -79,11 +87,33 @@ void TracePublisher::finish(const sim::Executor& ex, const config::Scenario& sc,
   send_jobs(rec.jobs, rec.jobs.size());
   windows_.push(wire::totals_msg(
       id_, rec, sc, static_cast<double>(ex.kernel().busy()) / static_cast<double>(ex.end())));
-  // Everything the logger counts must be out before the end announces the counts.
-  for (const auto& st :
-       {invocations_.flush(std::chrono::seconds(10)), windows_.flush(std::chrono::seconds(10)),
-        jobs_.flush(std::chrono::seconds(10))})
-    if (!st) throw node::NodeError("publishing the run's traces: " + st.message());
+  // Every sample is written before the end announces the counts. Their
+  // acknowledgment is waited for only briefly: a stuck third-party reader
+  // never acknowledges the last samples of a writer, and the logger's
+  // `stopped` (awaited after the run end) is the proof that it has them all;
+  // until then our writers keep repairing what it lacks. A stop (SIGTERM)
+  // ends the wait: the caller sees ctx.stop_requested().
+  const auto stopped = [this] { return ctx_.stop_requested(); };
+  const auto deadline = std::chrono::steady_clock::now() + kAckWait;
+  const auto left = [&] {
+    return std::max(transport::Duration(0), std::chrono::ceil<transport::Duration>(
+                                                deadline - std::chrono::steady_clock::now()));
+  };
+  std::string unacked;
+  for (auto st : {invocations_.flush(left(), stopped), windows_.flush(left(), stopped),
+                  jobs_.flush(left(), stopped)}) {
+    if (stopped()) return;
+    if (st.code() == transport::Errc::timeout && st.message().rfind("acknowledgments", 0) == 0)
+      unacked += (unacked.empty() ? "" : ", ") + st.message();
+    else if (!st)
+      throw node::NodeError("publishing the run's traces: " + st.message());
+  }
+  if (!unacked.empty())
+    std::fprintf(stderr,
+                 "executor %u: not every reader acknowledged the traces within %lld ms (%s); "
+                 "the logger's confirmation decides\n",
+                 static_cast<unsigned>(id_), static_cast<long long>(kAckWait.count()),
+                 unacked.c_str());
   wire::set_counts(end, rec);
 }
 

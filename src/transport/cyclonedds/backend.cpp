@@ -81,6 +81,8 @@ QosPtr make_qos(const QosProfile& p, bool writer) {
   dds_qset_durability(q.get(), tl ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   const auto kind = p.history == History::keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
   dds_qset_history(q.get(), kind, p.depth);
+  if (p.max_samples > 0)
+    dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, p.max_samples);
   if (tl) {
     // Cyclone replays transient-local data from durability_service (default
     // depth 1), not from history: keep the two in step, as Fast DDS does.

@@ -102,7 +102,9 @@ void apply_common(const QosProfile& p, Q& q) {
   // keyed executors and the keep-all streams. LENGTH_UNLIMITED leaves Fast DDS
   // 2.9 with a history that accepts nothing, so the limits are large instead.
   constexpr std::int32_t kMaxInstances = 4096;
-  const std::int32_t per_instance = p.history == History::keep_all ? 8192 : std::max(p.depth, 1);
+  const std::int32_t per_instance = p.max_samples > 0                ? p.max_samples
+                                    : p.history == History::keep_all ? 8192
+                                                                     : std::max(p.depth, 1);
   q.resource_limits().max_instances = kMaxInstances;
   q.resource_limits().max_samples_per_instance = per_instance;
   q.resource_limits().max_samples = kMaxInstances * per_instance;
@@ -150,7 +152,9 @@ class FastWriter final : public detail::WriterImpl, private dds::DataWriterListe
   }
   Status wait_for_acknowledgments(Duration timeout) override {
     const auto rc = writer_->wait_for_acknowledgments(to_fast(timeout));
-    if (rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_TIMEOUT)
+    // Fast DDS 2.9 reports a wait that timed out as RETCODE_ERROR.
+    if (rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_TIMEOUT ||
+        rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_ERROR)
       return {Errc::timeout, "acknowledgments on " + state_->topic() + ": timed out"};
     return from_rc(rc, "acknowledgments on " + state_->topic());
   }

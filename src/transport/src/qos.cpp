@@ -75,7 +75,7 @@ void kind_and(const Node& n, std::string_view second,
 
 QosProfile read_profile(const std::string& name, const Node& node) {
   node.expect_map({"reliability", "durability", "history", "deadline", "liveliness", "lifespan",
-                   "ownership", "max_blocking"});
+                   "ownership", "max_blocking", "writer_depth", "max_samples"});
   QosProfile q;
   q.name = name;
   if (const Node n = node["reliability"])
@@ -102,6 +102,8 @@ QosProfile read_profile(const std::string& name, const Node& node) {
                         {{"shared", Ownership::shared}, {"exclusive", Ownership::exclusive}},
                         q.ownership, [&](const Node& v) { q.ownership_strength = integer(v, 0); });
   if (const Node n = node["max_blocking"]) q.max_blocking = duration(n);
+  if (const Node n = node["writer_depth"]) q.writer_depth = integer(n, 1);
+  if (const Node n = node["max_samples"]) q.max_samples = integer(n, 1);
   return q;
 }
 

@@ -40,6 +40,13 @@ class NodeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Thrown by a wait inside step() that a stop cut short (a lockstep plant
+/// sample): the runtime ends the node as stopped, not failed.
+class Stopped : public std::runtime_error {
+ public:
+  Stopped() : std::runtime_error("stopped") {}
+};
+
 enum class StepStatus : std::uint8_t {
   busy,  ///< did work; step again at once
   idle,  ///< nothing to do: step again when data arrives or at wake_at
@@ -81,7 +88,9 @@ class NodeContext {
   [[nodiscard]] StatusReporter& status() noexcept { return status_; }
   [[nodiscard]] const std::string& id() const noexcept { return id_; }
   [[nodiscard]] std::stop_token stop_token() const noexcept { return stop_.get_token(); }
-  [[nodiscard]] bool stop_requested() const noexcept { return stop_.stop_requested(); }
+  /// A stop was requested: of this node, or of the whole runtime (a signal),
+  /// seen at once, also by a node that waits outside await (its deactivate).
+  [[nodiscard]] bool stop_requested() const noexcept;
 
   /// A reader whose data wakes the runtime.
   template <transport::Message T>

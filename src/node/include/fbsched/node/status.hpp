@@ -3,6 +3,7 @@
 // A node's lifecycle on the ComponentStatus topic and its Heartbeat, plus
 // `@status <state> <virtual time> [text]` lines on stdout for fbsched-launch.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -36,12 +37,17 @@ class StatusReporter {
   [[nodiscard]] msg::ComponentState state() const noexcept { return state_; }
   [[nodiscard]] double virtual_time() const noexcept { return virtual_time_; }
 
+  /// How long the destructor waits for the last state to be acknowledged
+  /// (1 s; shorter after a stop, which must end the process within 1 s).
+  void set_linger(std::chrono::milliseconds d) noexcept { linger_ = d; }
+
  private:
   std::string id_;
   msg::ComponentKind kind_;
   Clock& clock_;
   bool print_;
   transport::Writer<msg::ComponentStatus> status_;
+  std::chrono::milliseconds linger_{1000};
   transport::Writer<msg::Heartbeat> heartbeat_;
   msg::ComponentState state_ = msg::ComponentState::starting;
   double virtual_time_ = 0.0;

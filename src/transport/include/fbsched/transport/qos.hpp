@@ -45,6 +45,15 @@ struct QosProfile {
   std::int32_t ownership_strength = 0;  ///< writers only, exclusive ownership
   /// How long a reliable write may block on a full history before it fails.
   Duration max_blocking = std::chrono::milliseconds(1000);
+  /// Writers only: keep the last `writer_depth` samples per instance, whatever
+  /// `history` says (0: as `history`). A reliable writer then never waits for a
+  /// reader that falls further behind: that reader loses its oldest samples
+  /// (docs/topics.md, "Slow and stuck readers"). Readers keep `history`.
+  std::int32_t writer_depth = 0;
+  /// Readers only: at most this many samples held per instance (0: the
+  /// backend's own limit: Fast DDS 8192 for keep-all, Cyclone none). A reader
+  /// whose cache is full acknowledges nothing more until it takes.
+  std::int32_t max_samples = 0;
 
   bool operator==(const QosProfile&) const = default;
 };

@@ -136,7 +136,7 @@ class Participant {
                           WriterOptions options = {}) {
     auto state = std::make_shared<detail::EndpointState>(std::string(topic), true,
                                                          std::move(options.on_event), nullptr);
-    auto impl = impl_->create_writer(spec<T>(topic, qos, state));
+    auto impl = impl_->create_writer(spec<T>(topic, writer_qos(qos), state));
     return Writer<T>(impl_, std::move(state), std::move(impl));
   }
   /// A reader with the QoS the library assigns to `topic`.
@@ -159,6 +159,14 @@ class Participant {
   [[nodiscard]] const QosLibrary& qos() const noexcept { return *qos_; }
 
  private:
+  /// A writer's own history: keep-last `writer_depth` when the profile sets one.
+  static QosProfile writer_qos(const QosProfile& qos) {
+    if (qos.writer_depth <= 0) return qos;
+    QosProfile w = qos;
+    w.history = History::keep_last;
+    w.depth = qos.writer_depth;
+    return w;
+  }
   template <Message T>
   static detail::EndpointSpec spec(std::string_view topic, const QosProfile& qos,
                                    std::shared_ptr<detail::EndpointState> state) {
