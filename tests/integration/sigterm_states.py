@@ -17,8 +17,9 @@ fbsched-launch. Where a run had started, the logger's outputs must then say
   lockstep    in a lockstep run paced at real time
   realtime    in a real-time run
   fallback    executor: the scheduler is frozen (SIGSTOP), the executor falls back
-  stuck       executor: at the end of a run whose job log a stuck reader holds
-              (fbsched-test-slow-reader: 16 samples, one taken a second)
+  stuck       executor: in a run whose job log a stuck reader holds
+              (fbsched-test-slow-reader: 16 samples, one taken a second), once
+              that reader has its first sample (the trace primer at the start)
   logger-end  executor: the run is over, the logger never confirms it
 usage: sigterm_states.py BIN_DIR SOURCE_DIR DOMAIN VENDOR COMPONENT
 """
@@ -137,7 +138,7 @@ def run_state(state):
                 os.kill(procs["scheduler"].p.pid, signal.SIGSTOP)
                 line = ex.wait_line(lambda l: l.startswith("@status degraded") and "fallback" in l, 20)
             elif state == "stuck":
-                # The job log goes out after the run, paced for the stuck reader (about 1.3 s).
+                # The job log goes out as the run goes, paced for the stuck reader.
                 line = slow.wait_line(starts_with("@data fbsched/job_events"), 30)
         check(line is not None, f"{component} on {vendor} reaches state {state}: {victim.output()[-800:]!r}")
         if state not in ("stuck", "logger-end", "handshake"):
