@@ -266,7 +266,8 @@ class WireSample {
 
 class CycloneWriter final : public detail::WriterImpl {
  public:
-  CycloneWriter(dds_entity_t participant, const detail::EndpointSpec& spec)
+  // `publisher`: 0 for the participant's implicit one.
+  CycloneWriter(dds_entity_t participant, dds_entity_t publisher, const detail::EndpointSpec& spec)
       : type_(spec.type),
         ops_(type_ops(spec.type)),
         state_(spec.state),
@@ -274,7 +275,8 @@ class CycloneWriter final : public detail::WriterImpl {
         topic_(make_topic(participant, spec)) {
     auto qos = make_qos(spec.qos, true);
     auto listener = writer_listener(state_.get());
-    writer_ = dds_create_writer(participant, topic_, qos.get(), listener.get());
+    writer_ = dds_create_writer(publisher != 0 ? publisher : participant, topic_, qos.get(),
+                                listener.get());
     if (writer_ < 0) {
       dds_delete(topic_);
       throw TransportError("Cyclone DDS could not create a writer on '" + spec.topic +
@@ -324,14 +326,16 @@ class CycloneWriter final : public detail::WriterImpl {
 
 class CycloneReader final : public detail::ReaderImpl {
  public:
-  CycloneReader(dds_entity_t participant, const detail::EndpointSpec& spec)
+  // `subscriber`: 0 for the participant's implicit one.
+  CycloneReader(dds_entity_t participant, dds_entity_t subscriber, const detail::EndpointSpec& spec)
       : type_(spec.type),
         ops_(type_ops(spec.type)),
         state_(spec.state),
         topic_(make_topic(participant, spec)) {
     auto qos = make_qos(spec.qos, false);
     auto listener = reader_listener(state_.get());
-    reader_ = dds_create_reader(participant, topic_, qos.get(), listener.get());
+    reader_ = dds_create_reader(subscriber != 0 ? subscriber : participant, topic_, qos.get(),
+                                listener.get());
     if (reader_ < 0) {
       dds_delete(topic_);
       throw TransportError("Cyclone DDS could not create a reader on '" + spec.topic +
@@ -433,21 +437,38 @@ class CycloneParticipant final : public detail::ParticipantImpl {
                      " was refused; see Cyclone's log above)"
                : std::string()));
     }
+    if (!spec.partition.empty()) use_partition(spec.partition);
   }
   ~CycloneParticipant() override {
-    dds_delete(participant_);
+    dds_delete(participant_);  // and its publisher and subscriber
     Domains::instance().release(domain_id_);
   }
   std::unique_ptr<detail::WriterImpl> create_writer(const detail::EndpointSpec& spec) override {
-    return std::make_unique<CycloneWriter>(participant_, spec);
+    return std::make_unique<CycloneWriter>(participant_, publisher_, spec);
   }
   std::unique_ptr<detail::ReaderImpl> create_reader(const detail::EndpointSpec& spec) override {
-    return std::make_unique<CycloneReader>(participant_, spec);
+    return std::make_unique<CycloneReader>(participant_, subscriber_, spec);
   }
 
  private:
+  // A run's partition (issue 10): one publisher and one subscriber in it hold
+  // every endpoint of this participant.
+  void use_partition(const std::string& partition) {
+    QosPtr q(dds_create_qos());
+    dds_qset_partition1(q.get(), partition.c_str());
+    publisher_ = dds_create_publisher(participant_, q.get(), nullptr);
+    subscriber_ = dds_create_subscriber(participant_, q.get(), nullptr);
+    if (publisher_ < 0 || subscriber_ < 0) {
+      const auto rc = publisher_ < 0 ? publisher_ : subscriber_;
+      dds_delete(participant_);
+      Domains::instance().release(domain_id_);
+      throw TransportError("Cyclone DDS could not create a publisher/subscriber in partition '" +
+                           partition + "': " + rc_text(rc));
+    }
+  }
   std::uint32_t domain_id_;
   dds_entity_t participant_ = 0;
+  dds_entity_t publisher_ = 0, subscriber_ = 0;  // 0: the participant's implicit ones
 };
 
 class CycloneBackend final : public detail::Backend {

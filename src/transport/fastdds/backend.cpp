@@ -386,8 +386,15 @@ class FastParticipant final : public detail::ParticipantImpl {
                                                            " was refused; see Fast DDS's log above)"
                                                      : std::string()));
     }
-    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    // A run's partition (issue 10): every endpoint of this participant is in it.
+    dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+    dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+    if (!spec.partition.empty()) {
+      pub_qos.partition().push_back(spec.partition.c_str());
+      sub_qos.partition().push_back(spec.partition.c_str());
+    }
+    publisher_ = participant_->create_publisher(pub_qos);
+    subscriber_ = participant_->create_subscriber(sub_qos);
     if (publisher_ == nullptr || subscriber_ == nullptr) {
       factory->delete_participant(participant_);
       throw TransportError("Fast DDS could not create a publisher/subscriber");

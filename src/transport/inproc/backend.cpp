@@ -166,11 +166,12 @@ struct Bus {
   }
 };
 
-std::shared_ptr<Bus> bus_for(std::uint32_t domain) {
+// One bus per domain and partition: endpoints of two runs never meet.
+std::shared_ptr<Bus> bus_for(std::uint32_t domain, const std::string& partition) {
   static std::mutex m;
-  static std::map<std::uint32_t, std::weak_ptr<Bus>> buses;
+  static std::map<std::pair<std::uint32_t, std::string>, std::weak_ptr<Bus>> buses;
   const std::lock_guard lock(m);
-  auto& w = buses[domain];
+  auto& w = buses[{domain, partition}];
   auto b = w.lock();
   if (!b) {
     b = std::make_shared<Bus>();
@@ -375,7 +376,8 @@ class InprocReader final : public ReaderImpl {
 
 class InprocParticipant final : public ParticipantImpl {
  public:
-  explicit InprocParticipant(std::uint32_t domain) : bus_(bus_for(domain)) {}
+  InprocParticipant(std::uint32_t domain, const std::string& partition)
+      : bus_(bus_for(domain, partition)) {}
   std::unique_ptr<WriterImpl> create_writer(const EndpointSpec& spec) override {
     return std::make_unique<InprocWriter>(bus_, spec);
   }
@@ -392,7 +394,7 @@ class InprocBackend final : public Backend {
  public:
   [[nodiscard]] std::string_view name() const override { return "inproc"; }
   std::unique_ptr<ParticipantImpl> create_participant(const ParticipantSpec& spec) override {
-    return std::make_unique<InprocParticipant>(spec.domain_id);
+    return std::make_unique<InprocParticipant>(spec.domain_id, spec.partition);
   }
 };
 

@@ -116,6 +116,21 @@ std::uint32_t parse_domain(std::string_view text, std::string_view origin) {
 }
 }  // namespace
 
+std::string partition_for(std::string_view run_id) {
+  return run_id.empty() ? std::string() : "fbsched.run." + std::string(run_id);
+}
+
+void check_run_id(std::string_view run_id, std::string_view origin) {
+  const bool ok = !run_id.empty() && run_id.size() <= 32 &&
+                  std::all_of(run_id.begin(), run_id.end(), [](char c) {
+                    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                           (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+                  });
+  if (!ok)
+    throw TransportError(std::string(origin) + ": bad run id '" + std::string(run_id) +
+                         "' (expected 1..32 characters of A-Z a-z 0-9 _ . -)");
+}
+
 TransportArgs extract_transport_args(std::vector<std::string>& args) {
   TransportArgs out;
   std::vector<std::string> rest;
@@ -138,6 +153,9 @@ TransportArgs extract_transport_args(std::vector<std::string>& args) {
       out.domain_id = parse_domain(*d, "--dds-domain");
     } else if (auto q = take("--qos-file")) {
       out.qos_file = *q;
+    } else if (auto r = take("--run-id")) {
+      check_run_id(*r, "--run-id");
+      out.run_id = *r;
     } else {
       rest.push_back(arg);
     }
@@ -172,6 +190,13 @@ ParticipantOptions participant_options(const TransportArgs& args,
   } else {
     opts.qos = QosLibrary::builtin();
   }
+  if (args.run_id) {
+    opts.run_id = *args.run_id;
+  } else if (auto r = detail::env("FBSCHED_RUN_ID")) {
+    check_run_id(*r, "FBSCHED_RUN_ID");
+    opts.run_id = std::string(*r);
+  }
+  if (!opts.run_id.empty()) detail::log("run id: " + opts.run_id);
   opts.name = std::move(name);
   return opts;
 }
@@ -189,8 +214,11 @@ Participant::Participant(ParticipantOptions options) {
   }
   vendor_ = options.vendor;
   domain_id_ = options.domain_id;
+  if (!options.run_id.empty()) check_run_id(options.run_id, "run id");
+  run_id_ = options.run_id;
   qos_ = options.qos ? std::move(options.qos) : QosLibrary::builtin();
-  impl_ = backend->create_participant({options.domain_id, options.name});
+  impl_ =
+      backend->create_participant({options.domain_id, options.name, partition_for(options.run_id)});
 }
 
 }  // namespace fbsched::transport

@@ -147,6 +147,8 @@ class ParticipantImpl {
 struct ParticipantSpec {
   std::uint32_t domain_id = 0;
   std::string name;
+  /// The DDS partition of every endpoint of the participant; empty: the default partition.
+  std::string partition;
 };
 
 class Backend {

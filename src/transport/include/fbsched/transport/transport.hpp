@@ -116,6 +116,10 @@ struct ParticipantOptions {
   std::string vendor;
   std::uint32_t domain_id = 0;   ///< DDS domain; 0..232 keep ports valid
   std::string name = "fbsched";  ///< shown by discovery tools
+  /// The run this participant belongs to (--run-id, FBSCHED_RUN_ID); empty: none.
+  /// Every endpoint is then in the DDS partition partition_for(run_id), so two
+  /// runs on one domain never match each other's endpoints.
+  std::string run_id;
   /// Named QoS profiles; null means QosLibrary::builtin().
   std::shared_ptr<const QosLibrary> qos;
 };
@@ -156,6 +160,8 @@ class Participant {
 
   [[nodiscard]] const std::string& vendor() const noexcept { return vendor_; }
   [[nodiscard]] std::uint32_t domain_id() const noexcept { return domain_id_; }
+  /// The run id (empty: none) and the DDS partition it puts every endpoint in.
+  [[nodiscard]] const std::string& run_id() const noexcept { return run_id_; }
   [[nodiscard]] const QosLibrary& qos() const noexcept { return *qos_; }
 
  private:
@@ -175,6 +181,7 @@ class Participant {
   }
   std::string vendor_;
   std::uint32_t domain_id_ = 0;
+  std::string run_id_;
   std::shared_ptr<const QosLibrary> qos_;
   std::shared_ptr<detail::ParticipantImpl> impl_;
 };
@@ -209,15 +216,23 @@ struct TransportArgs {
   std::optional<std::string> vendor;       ///< --dds-vendor NAME
   std::optional<std::uint32_t> domain_id;  ///< --dds-domain N
   std::optional<std::string> qos_file;     ///< --qos-file PATH
+  std::optional<std::string> run_id;       ///< --run-id ID
 };
 
-/// Removes --dds-vendor, --dds-domain and --qos-file (also as --opt=value)
+/// The DDS partition of run `run_id`: "fbsched.run." + run_id ("" for no run id).
+[[nodiscard]] std::string partition_for(std::string_view run_id);
+/// Throws TransportError unless `run_id` is 1..32 characters of [A-Za-z0-9_.-]
+/// (it travels in TimeControl.run_id and names a partition, so no wildcards).
+void check_run_id(std::string_view run_id, std::string_view origin);
+
+/// Removes --dds-vendor, --dds-domain, --qos-file and --run-id (also as --opt=value)
 /// from `args` and returns them. Throws TransportError on a missing or bad value.
 TransportArgs extract_transport_args(std::vector<std::string>& args);
 
 /// Resolves everything a participant needs: the vendor (select_vendor), the
 /// domain (--dds-domain, then FBSCHED_DDS_DOMAIN, then `deployment_domain`,
-/// then 0) and the QoS library (--qos-file, then FBSCHED_QOS_FILE, then built-in).
+/// then 0), the QoS library (--qos-file, then FBSCHED_QOS_FILE, then built-in)
+/// and the run id (--run-id, then FBSCHED_RUN_ID, then none).
 ParticipantOptions participant_options(const TransportArgs& args,
                                        std::optional<std::string_view> deployment_vendor,
                                        std::string name,
