@@ -133,7 +133,7 @@ py::dict traces(const sim::RunResult& r) {
     const std::size_t n = r.invocations.size();
     std::vector<std::uint64_t> seq(n);
     std::vector<double> t(n), um(n), ua(n);
-    std::vector<std::string> outcome(n);
+    std::vector<std::string> outcome(n), by(n);
     std::vector<std::vector<double>> h(r.control_names.size(), std::vector<double>(n, NAN));
     for (std::size_t k = 0; k < n; ++k) {
       const auto& inv = r.invocations[k];
@@ -142,6 +142,7 @@ py::dict traces(const sim::RunResult& r) {
       um[k] = inv.measured_utilisation;
       ua[k] = inv.actual_utilisation;
       outcome[k] = sim::to_string(inv.outcome);
+      by[k] = inv.commanded_by;
       for (std::size_t i = 0; i < h.size() && i < inv.periods.size(); ++i) h[i][k] = inv.periods[i];
     }
     py::dict c;
@@ -150,6 +151,7 @@ py::dict traces(const sim::RunResult& r) {
     c["u_measured"] = array(um);
     c["u_actual"] = array(ua);
     c["outcome"] = strings(outcome);
+    c["commanded_by"] = strings(by);
     for (std::size_t i = 0; i < h.size(); ++i) c[py::str("h_" + r.control_names[i])] = array(h[i]);
     out["scheduler"] = c;
   }

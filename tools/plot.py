@@ -57,7 +57,8 @@ def read_csv(path, notes):
     good = [r for r in body if len(r) == len(header)]
     if len(good) != len(body):
         notes.append(f"{os.path.basename(path)}: {len(body) - len(good)} torn record(s) skipped")
-    text = {"outcome", "task", "event", "component", "scenario", "policy", "variable", "term"}
+    text = {"outcome", "commanded_by", "task", "event", "component", "scenario", "policy", "variable",
+            "term"}
     return {k: [r[i] if k in text else number(r[i]) for r in good] for i, k in enumerate(header)}
 
 

@@ -42,6 +42,9 @@ void add_options(Cli& cli) {
       .option("--transport", "udp|shm",
               "udp: loopback UDP (default); shm: the vendors' shared-memory transports, with "
               "iox-roudi for Cyclone DDS (replaces transport:)")
+      .option("--run-id", "ID",
+              "the run's id, which names its DDS partition (before FBSCHED_RUN_ID; default: a "
+              "fresh random one, so runs on one domain never mix)")
       .option("--out", "DIR", "output directory, logs in DIR/logs (replaces out:)")
       .option("--security-dir", "DIR",
               "DDS Security on, with the identities that `fbsched security init DIR DEPLOYMENT` "
@@ -119,6 +122,7 @@ Options options(const Cli& cli) {
       throw UsageError("--transport: expected udp or shm, got '" + *v + "'");
     o.overrides.transport = *v;
   }
+  if (const auto v = cli.get("--run-id")) o.overrides.run_id = *v;
   if (const auto v = cli.get("--out")) {
     if (v->empty()) throw UsageError("--out: must not be empty");
     o.overrides.out = *v;
@@ -159,7 +163,8 @@ fs::path bin_dir(const char* argv0) {
 void print_dry_run(const launch::Deployment& d,
                    const std::optional<fbsched::config::Scenario>& scenario) {
   std::cout << "# deployment " << d.name << " (" << d.source.string() << "): domain " << d.domain
-            << " (from " << d.domain_from << "), out " << d.out.string();
+            << " (from " << d.domain_from << "), run id " << d.run_id << " (from " << d.run_id_from
+            << "), out " << d.out.string();
   if (d.timeout) std::cout << ", timeout " << *d.timeout << " s";
   if (!d.summary.empty()) std::cout << ", summary " << d.summary.string();
   if (d.security)
@@ -273,6 +278,7 @@ int main(int argc, char** argv) {
     // then its scenario with the run parameters, as every component will read it.
     launch::Deployment d = launch::load_deployment(opt.deployment, bin_dir(argv[0]), opt.overrides);
     launch::check_security(d);
+    launch::assign_run_id(d, opt.overrides);
     // The executor holds the run start (it owns the run control): it waits for the observers.
     // A plant waits too, before it answers the start-up handshake: its own writers must have
     // matched them (the grid trace, the outputs), or an observer misses the first samples.
@@ -308,6 +314,12 @@ int main(int argc, char** argv) {
       check_no_roudi();
       remove_roudi_leftovers();  // of a RouDi that was killed: no RouDi runs now
     }
+    // Every process, components and commands, inherits the run id; components
+    // also get --run-id (command_line()).
+    ::setenv("FBSCHED_RUN_ID", d.run_id.c_str(), 1);
+    if (opt.supervisor.display != launch::DisplayMode::quiet)
+      std::cout << "fbsched-launch: run " << d.run_id << " (" << d.run_id_from
+                << "): DDS partition fbsched.run." << d.run_id << " on domain " << d.domain << "\n";
     const launch::Outcome outcome = launch::supervise(d, opt.supervisor);
     if (d.roudi) remove_roudi_leftovers();
     if (d.fastdds_shm) clean_fastdds_shm();

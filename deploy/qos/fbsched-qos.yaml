@@ -8,12 +8,16 @@
 # transient-local writer replays to late joiners (Cyclone: durability_service).
 profiles:
   # Scheduler -> executor period commands: never lost, and a late or restarted
-  # executor gets the last command for its key at once.
+  # executor gets the last command for its key at once. Exclusive ownership:
+  # the executor takes only the strongest live scheduler's commands (each
+  # scheduler writes with its own strength: 100, a hot standby 50), so a
+  # standby takes over when the primary's liveliness lease runs out.
   command:
     reliability: reliable
     durability: transient_local
     history: {kind: keep_last, depth: 1}
     liveliness: {kind: automatic, lease: 1s}   # lost scheduler is noticed
+    ownership: {kind: exclusive}
 
   # Same, for real-time mode: a command is due every T_FS, so silence longer
   # than the deadline means the scheduler has stopped deciding.
@@ -23,6 +27,7 @@ profiles:
     history: {kind: keep_last, depth: 1}
     deadline: 100ms
     liveliness: {kind: automatic, lease: 1s}
+    ownership: {kind: exclusive}
 
   # Executor -> scheduler reports (and the ideal policy's true execution
   # times): the scheduler must see every report in lockstep; a scheduler that

@@ -39,7 +39,8 @@ class Run:
     (seconds, metres, utilisation as a fraction); NaN where the CSV has no value:
 
     - trajectory: t, pos_<loop>, ref_<loop>, err (the tracking-error grid)
-    - scheduler: seq, t, u_measured, u_actual, outcome, h_<task> (one row per FS invocation)
+    - scheduler: seq, t, u_measured, u_actual, outcome, commanded_by, h_<task> (one row per FS
+      invocation)
     - periods: t, h_<task> (each period change, from the nominal periods at t = 0)
     - utilisation: t0, t1, u_actual (busy fraction per window)
     - jobs: t, task, job, event (the job log; empty with log_jobs=False)

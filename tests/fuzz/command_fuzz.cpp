@@ -116,7 +116,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
     }
     // Every decision the scheduler makes goes out, and the executor judges it.
-    for (const auto& d : decisions) offer(fbsched::wire::to_msg(d, spec.name, 0));
+    for (const auto& d : decisions) offer(fbsched::wire::to_msg(d, spec.name, 0, "scheduler"));
     decisions.clear();
     (void)accept.resolve(answer);
   }

@@ -20,9 +20,20 @@ from harness import Group, check  # noqa: E402
 bin_dir, src, domain = sys.argv[1], sys.argv[2], sys.argv[3]
 with Group() as g:
     out = os.path.join(g.tmp, "dist")
+    # Commands are exclusive-ownership by default (issue 10): the strongest live
+    # scheduler's samples alone reach the executor, and the injector's would
+    # never arrive. This test is about the executor's own checks, so its run
+    # shares the command instance, as before issue 10 (the injector claims to be
+    # the bound "scheduler"; tests/integration/authority.py covers ownership).
+    qos = open(os.path.join(src, "deploy/qos/fbsched-qos.yaml")).read()
+    check(qos.count("ownership: {kind: exclusive}") == 2, "the shipped command profiles are exclusive")
+    shared = os.path.join(g.tmp, "shared-commands-qos.yaml")
+    with open(shared, "w") as f:
+        f.write(qos.replace("ownership: {kind: exclusive}", "ownership: {kind: shared}"))
     launch = g.start("launch", [os.path.join(bin_dir, "fbsched-launch"),
                                 os.path.join(src, "tests/integration/data/inject.yaml"),
-                                "--domain", domain, "--out", out])
+                                "--domain", domain, "--out", out],
+                     env=dict(os.environ, FBSCHED_QOS_FILE=shared))
     rc = launch.wait(150)
     check(rc == 0, f"the injected run completes (launcher exit {rc})")
     ref = os.path.join(g.tmp, "ref")
@@ -41,6 +52,6 @@ with Group() as g:
     injected = open(os.path.join(out, "logs", "injector.log")).read().count("injected 8 commands")
     check(injected == 10, f"the injector hit 10 reports (got {injected})")
     log = open(os.path.join(out, "logs", "executor.log")).read()
-    check(log.count("rejected a command") == 70, "each rejection is logged")
+    check(log.count("rejected a command from 'scheduler'") == 70, "each rejection is logged with its sender")
     check("not finite" in log and "not positive" in log and "exceeds h_max" in log and "does not match report" in log,
           "the log names each reason")

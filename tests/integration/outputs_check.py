@@ -168,7 +168,7 @@ try:
         check(files["trajectory.csv"][0] == ["t", "pos_x,1", "pos_y", "ref_x,1", "ref_y", "err"],
               f"trajectory.csv's header reads back ({files['trajectory.csv'][0]!r})")
         check(files["scheduler.csv"][0] == ["seq", "t", "u_measured", "u_actual", "outcome",
-                                            "h_tau,1", 'h_say "hi"'],
+                                            "commanded_by", "h_tau,1", 'h_say "hi"'],
               f"scheduler.csv's header reads back ({files['scheduler.csv'][0]!r})")
         check(files["periods.csv"][0] == ["t", "h_tau,1", 'h_say "hi"'], "periods.csv's header reads back")
         check({row[1] for row in files["jobs.csv"][1:]} == set(tasks) | {"FS"},

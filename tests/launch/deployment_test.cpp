@@ -3,6 +3,7 @@
 #include "fbsched/launch/deployment.hpp"
 
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <cstdlib>
 
@@ -238,6 +239,34 @@ TEST(ShellQuote, QuotesOnlyWhenNeeded) {
   EXPECT_EQ(shell_quote("half way"), "'half way'");
   EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
   EXPECT_EQ(shell_quote(""), "''");
+}
+
+// Issue 10: an executor is bound to the deployment's schedulers, and every
+// component gets the run id once assign_run_id() gave the deployment one.
+TEST(Deployment, AnExecutorIsBoundToTheDeploymentsSchedulers) {
+  Deployment d = parse(R"(
+processes:
+  - {name: scheduler, component: scheduler, until: stop}
+  - {name: standby, component: scheduler, until: stop, args: [--standby]}
+  - {name: executor, component: executor}
+  - {name: pinned, component: executor, args: [--scheduler-id, standby]}
+)");
+  Overrides o;
+  o.run_id = "t1";
+  assign_run_id(d, o);
+  EXPECT_EQ(d.run_id_from, "--run-id");
+  EXPECT_EQ(command_line(d, d.processes[2]),
+            (std::vector<std::string>{(kBin / "fbsched-executor").string(), "--dds-vendor",
+                                      "fastdds", "--dds-domain", "0", "--id", "executor",
+                                      "--run-id", "t1", "--scheduler-id", "scheduler,standby"}));
+  EXPECT_EQ(command_line(d, d.processes[3]).back(), "t1");  // its own --scheduler-id stays alone
+  o.run_id = "no spaces";
+  EXPECT_THROW(assign_run_id(d, o), ConfigError);
+  o.run_id.reset();
+  ::unsetenv("FBSCHED_RUN_ID");
+  assign_run_id(d, o);
+  EXPECT_EQ(d.run_id_from, "generated");
+  EXPECT_EQ(d.run_id.size(), 13u);
 }
 
 }  // namespace

@@ -280,14 +280,14 @@ TEST_F(LauncherTest, KillingTheLauncherKillsItsChildren) {
 }
 
 TEST_F(LauncherTest, ArgumentsEnvironmentAndCommands) {
-  auto l = launch("env.yaml", {"--domain", "42"});
+  auto l = launch("env.yaml", {"--domain", "42", "--run-id", "t42"});
   ASSERT_EQ(l->wait(), 0) << l->err();
   const auto dump = lines_of(slurp(out() / "dump.txt"));
-  ASSERT_EQ(dump.size(), 10u) << slurp(out() / "dump.txt");
+  ASSERT_EQ(dump.size(), 12u) << slurp(out() / "dump.txt");
   EXPECT_EQ(std::vector<std::string>(dump.begin() + 1, dump.end()),
             (std::vector<std::string>{"dump", (out() / "dump.txt").string(), "--dds-vendor",
                                       "cyclonedds", "--dds-domain", "42", "--id", "dumper",
-                                      "FBSCHED_TEST_VAR=env-42"}));
+                                      "--run-id", "t42", "FBSCHED_TEST_VAR=env-42"}));
   // fbsched_args: false, so nothing appended.
   const auto late = lines_of(slurp(out() / "late.txt"));
   ASSERT_EQ(late.size(), 4u);
@@ -349,7 +349,7 @@ TEST_F(LauncherTest, DryRunPrintsCommandLinesAndStartsNothing) {
   const std::string child = (fs::path(FBSCHED_BIN_DIR) / "fbsched-test-child").string();
   EXPECT_NE(o.find(child + " pidfile " + (out() / "server.pid").string() +
                    " status ready 0 - wait --dds-vendor fastdds "
-                   "--dds-domain 42 --id server\n"),
+                   "--dds-domain 42 --id server --run-id r"),  // and the generated run id
             std::string::npos)
       << o;
   EXPECT_NE(o.find("'half way'"), std::string::npos) << o;

@@ -191,17 +191,23 @@ class RunLaunch : public ::testing::Test {
 };
 
 TEST_F(RunLaunch, RunParametersReachEveryComponent) {
-  Launcher l(tmp_.path(),
-             {(kData / "run.yaml").string(), "--out", out().string(), "--set", "seed=9"});
+  Launcher l(tmp_.path(), {(kData / "run.yaml").string(), "--out", out().string(), "--set",
+                           "seed=9", "--run-id", "t9"});
   ASSERT_EQ(l.wait(), 0) << l.err();
   const std::string scenario = (kData / "scenario.yaml").string();
   const auto a = lines_of(slurp(out() / "a.txt"));
   ASSERT_GE(a.size(), 1u);
   EXPECT_EQ(std::vector<std::string>(a.begin() + 1, a.end() - 1),
-            (std::vector<std::string>{"dump", (out() / "a.txt").string(), "--scenario", scenario,
-                                      "--policy", "ideal", "--noise", "0.05", "--seed", "9",
-                                      "--duration", "0.5", "--dds-vendor", "fastdds",
-                                      "--dds-domain", "0", "--id", "a"}));
+            (std::vector<std::string>{"dump",         (out() / "a.txt").string(),
+                                      "--scenario",   scenario,
+                                      "--policy",     "ideal",
+                                      "--noise",      "0.05",
+                                      "--seed",       "9",
+                                      "--duration",   "0.5",
+                                      "--dds-vendor", "fastdds",
+                                      "--dds-domain", "0",
+                                      "--id",         "a",
+                                      "--run-id",     "t9"}));
   const std::string b = slurp(out() / "b.txt");
   EXPECT_NE(b.find("--policy\nopen\n--scenario\n" + scenario + "\n--noise\n"), std::string::npos)
       << b;

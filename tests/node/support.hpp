@@ -123,7 +123,7 @@ class ScriptedScheduler final : public node::Node {
       const auto j = wire::from_wire_seq(r.seq);
       if (!j) {
         if (answer_probes && commands_)
-          (void)commands_->write(wire::probe_answer(r, "scripted", 0));
+          (void)commands_->write(wire::probe_answer(r, "scripted", 0, "scripted"));
         continue;
       }
       if (!present(*j)) {

@@ -18,7 +18,8 @@ add_executable(fbsched_unit_tests
   sweep_stats_test.cpp
   outputs_test.cpp
   verdict_test.cpp
-  predictor_test.cpp)
+  predictor_test.cpp
+  acceptance_test.cpp)
 target_link_libraries(fbsched_unit_tests PRIVATE fbsched::sim fbsched::report fbsched::config GTest::gtest_main fbsched::warnings)
 target_compile_definitions(fbsched_unit_tests PRIVATE FBSCHED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(fbsched_unit_tests

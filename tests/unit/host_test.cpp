@@ -90,12 +90,33 @@ TEST(SchedulerHost, AReplayOrDuplicateSentEarlierIsIgnored) {
   out.clear();
 
   host.on_report(report(1, 1, 0.85, 200), out);  // transient-local replay
-  host.on_report(report(1, 2, 0.85, 300), out);  // duplicate of the last one
+  host.on_report(report(1, 0, 0.85, 100), out);  // a duplicate of an older one
 
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(host.ignored(), 2u);
   EXPECT_EQ(host.restarts(), 0u);
   EXPECT_EQ(host.decisions(), 3u);
+}
+
+// Issue 10: the executor sends its newest report again when the owner of its
+// commands changed (a hot standby took over); the answer is asked for again,
+// and repeated, not decided a second time.
+TEST(SchedulerHost, TheNewestReportSentAgainIsAnsweredWithARepeat) {
+  const auto reg = PolicyRegistry::builtin();
+  SchedulerHost host(reg, spec("ffs"));
+  std::vector<Decision> out;
+  for (std::uint64_t j = 0; j < 3; ++j) host.on_report(report(1, j, 0.85, 100 * (j + 1)), out);
+  out.clear();
+
+  host.on_report(report(1, 2, 0.85, 300), out);  // report 2 again, same send time
+
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(out[0].repeat);
+  EXPECT_EQ(out[0].seq, 2u);
+  EXPECT_EQ(out[0].executor_id, 1u);
+  EXPECT_EQ(host.repeats(), 1u);
+  EXPECT_EQ(host.ignored(), 0u);
+  EXPECT_EQ(host.decisions(), 3u);  // nothing decided twice: the policy state is unchanged
 }
 
 TEST(SchedulerHost, IdealAnswersWhenTruthArrivesAfterTheReport) {

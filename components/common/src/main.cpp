@@ -53,6 +53,9 @@ Cli component_cli(const std::string& program, const std::string& description) {
               "DDS vendor: fastdds | cyclonedds (before FBSCHED_DDS_VENDOR and the build default)")
       .option("--dds-domain", "N", "DDS domain id 0..232 (before FBSCHED_DDS_DOMAIN; default 0)")
       .option("--qos-file", "FILE", "QoS profiles (YAML; before FBSCHED_QOS_FILE, then built-in)")
+      .option("--run-id", "ID",
+              "the run this process belongs to: every DDS endpoint in its partition (before "
+              "FBSCHED_RUN_ID; fbsched-launch passes it)")
       .option("--id", "NAME", "this process's name in status and logs");
   return cli;
 }
@@ -72,7 +75,7 @@ RunOptions run_options(const Cli& a) {
 
 transport::Participant make_participant(const Cli& a, const std::string& name) {
   std::vector<std::string> targs;
-  for (const char* k : {"--dds-vendor", "--dds-domain", "--qos-file"})
+  for (const char* k : {"--dds-vendor", "--dds-domain", "--qos-file", "--run-id"})
     if (auto v = a.get(k)) {
       targs.emplace_back(k);
       targs.push_back(*v);
@@ -104,6 +107,9 @@ void add_executor_options(Cli& cli) {
               "keep waiting --scheduler-timeout for each command (rides out a partition)")
       .option("--fallback-after", "N",
               "realtime: invocations in a row without a command before the fallback (default 5)")
+      .option("--scheduler-id", "A,B,...",
+              "obey only the schedulers with these ids (fbsched-launch passes the deployment's "
+              "schedulers; default: whichever one owns the commands)")
       .option("--plant-timeout", "S", "lockstep: wall wait for each plant answer (default 5)")
       .option("--peer-timeout", "S",
               "wait for the peers at start (default 15; realtime: 0 starts without a scheduler)")
@@ -146,7 +152,13 @@ void add_plant_options(Cli& cli) {
 
 void add_scheduler_options(Cli& cli) {
   cli.option("--max-decisions", "N",
-             "stop after answering N utilisation reports (default 0: until stopped)");
+             "stop after answering N utilisation reports (default 0: until stopped)")
+      .flag("--standby",
+            "a hot standby: decide on every report as the primary does, with a lower ownership "
+            "strength, so its commands count only once the primary is gone")
+      .option("--strength", "N",
+              "ownership strength of the commands (default 100; --standby: 50); the executor "
+              "obeys the strongest live scheduler");
 }
 
 void add_logger_options(Cli& cli) {
@@ -197,6 +209,8 @@ nodes::ExecutorOptions executor_options(const Cli& a) {
   o.start_lead = a.number("--start-lead", 0.0, 60).value_or(o.start_lead);
   o.rt_priority = static_cast<int>(a.uint("--rt-priority", 99).value_or(0));
   o.observers = static_cast<std::uint32_t>(a.uint("--wait-for-observers", 64).value_or(0));
+  for (auto& id : split_list(a.get("--scheduler-id").value_or("")))
+    if (!id.empty()) o.bound_schedulers.push_back(std::move(id));
   return o;
 }
 
@@ -223,6 +237,9 @@ nodes::SchedulerOptions scheduler_options(const Cli& a) {
   nodes::SchedulerOptions o;
   o.id = a.get("--id").value_or(o.id);
   o.max_decisions = a.uint("--max-decisions").value_or(0);
+  o.standby = a.has("--standby");
+  o.strength = static_cast<std::int32_t>(
+      a.uint("--strength", INT32_MAX).value_or(o.standby ? 50 : o.strength));
   return o;
 }
 

@@ -300,7 +300,8 @@ class Parser {
     std::vector<bool> loop_used(sc.loops.size(), false);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       const Node t = tasks[i];
-      t.expect_map({"name", "kind", "loop", "period", "h_max", "priority", "exec_time", "pid"});
+      t.expect_map(
+          {"name", "kind", "loop", "period", "h_min", "h_max", "priority", "exec_time", "pid"});
       TaskSpec ts;
       ts.name = t["name"].is_null() ? "task" + std::to_string(i + 1)
                                     : t["name"].name(Limits::max_name, "task name");
@@ -325,10 +326,11 @@ class Parser {
         ts.h_max = t["h_max"].number_or(
             ts.period, [&](double v) { return v >= ts.period && v <= Limits::max_period; },
             "h_max must be >= the nominal period and at most " + seconds(Limits::max_period));
+        ts.h_min = h_min(t["h_min"], ts);
         ts.pid = default_pid;
         if (const Node p = t["pid"]) ts.pid = pid(p, default_pid);
       } else {
-        for (const char* k : {"loop", "h_max", "pid"})
+        for (const char* k : {"loop", "h_min", "h_max", "pid"})
           if (const Node n = t[k]) n.fail("only control tasks take this key");
       }
       sc.tasks.push_back(std::move(ts));
@@ -336,6 +338,16 @@ class Parser {
     const Node loops = top["loops"];
     for (std::size_t k = 0; k < sc.loops.size(); ++k)
       if (!loop_used[k]) loops[k].fail("loop has no control task");
+  }
+
+  // A control task's h_min: given (in (0, period]), else the smallest mean
+  // execution time of its table (a shorter period is infeasible at every time).
+  static double h_min(const Node& n, const TaskSpec& ts) {
+    double fallback = ts.period;
+    for (const auto& seg : ts.exec.segments) fallback = std::min(fallback, seg.mean);
+    return n.number_or(
+        fallback, [&](double v) { return v > 0.0 && v <= ts.period; },
+        "h_min must be > 0 and at most the nominal period");
   }
 
   void scheduler(const Node& s, Scenario& sc) const {

@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -668,6 +672,50 @@ std::optional<config::Scenario> load_run_scenario(const Deployment& d) {
   return sc;
 }
 
+void assign_run_id(Deployment& d, const Overrides& overrides) {
+  const auto valid = [](const std::string& id) {
+    return !id.empty() && id.size() <= 32 && std::all_of(id.begin(), id.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-';
+    });
+  };
+  const char* env = std::getenv("FBSCHED_RUN_ID");
+  if (overrides.run_id) {
+    d.run_id = *overrides.run_id;
+    d.run_id_from = "--run-id";
+  } else if (env != nullptr && *env != '\0') {
+    d.run_id = env;
+    d.run_id_from = "FBSCHED_RUN_ID";
+  } else if (!d.this_host.empty()) {
+    // Multi-host (--host): every host's launcher of the run must name the same
+    // run, and none can tell the others a random one, so the id is derived from
+    // what they share: the deployment's name and domain (FNV-1a, 48 bits).
+    std::uint64_t h = 14695981039346656037ULL;
+    for (const char c : d.name + '\n' + std::to_string(d.domain)) {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ULL;
+    }
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "h%012llx", static_cast<unsigned long long>(h & 0xffffffffffffULL));
+    d.run_id = buf;
+    d.run_id_from = "deployment";
+  } else {
+    std::random_device rd;
+    std::uint64_t bits =
+        (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+        static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
+        (static_cast<std::uint64_t>(::getpid()) << 20);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "r%012llx",
+                  static_cast<unsigned long long>(bits & 0xffffffffffffULL));
+    d.run_id = buf;
+    d.run_id_from = "generated";
+  }
+  if (!valid(d.run_id))
+    throw ConfigError(
+        d.run_id_from == "--run-id" ? "command line" : "environment", 0, 0, d.run_id_from,
+        "bad run id '" + d.run_id + "' (expected 1..32 characters of A-Z a-z 0-9 _ . -)");
+}
+
 std::vector<std::string> run_arguments(const Deployment& d) {
   if (!d.run) return {};
   std::vector<std::string> out;
@@ -683,6 +731,22 @@ std::vector<std::string> run_arguments(const Deployment& d) {
   if (r.duration) add("--duration", number_text(*r.duration));
   return out;
 }
+
+namespace {
+// Issue 10: an executor obeys only the deployment's schedulers (the processes
+// of component scheduler, by name), unless its own args bind it already.
+void bind_executor(const Deployment& d, const ProcessSpec& p, std::vector<std::string>& argv) {
+  if (p.component != "executor") return;
+  const auto given = std::any_of(p.args.begin(), p.args.end(), [](const std::string& a) {
+    return a == "--scheduler-id" || a.rfind("--scheduler-id=", 0) == 0;
+  });
+  std::string ids;
+  for (const auto* list : {&d.processes, &d.elsewhere})  // with --host, all hosts' schedulers
+    for (const auto& q : *list)
+      if (q.component == "scheduler") ids += (ids.empty() ? "" : ",") + q.name;
+  if (!given && !ids.empty()) argv.insert(argv.end(), {"--scheduler-id", ids});
+}
+}  // namespace
 
 std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p) {
   std::vector<std::string> argv{p.executable};
@@ -700,6 +764,8 @@ std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p)
   if (p.fbsched_args) {
     argv.insert(argv.end(), {"--dds-vendor", p.vendor, "--dds-domain", std::to_string(p.domain),
                              "--id", p.name});
+    if (!d.run_id.empty()) argv.insert(argv.end(), {"--run-id", d.run_id});
+    bind_executor(d, p, argv);
   }
   return argv;
 }

@@ -776,6 +776,7 @@ class Supervisor {
     c.tail.push_back(l);
     if (c.tail.size() > kTailLines) c.tail.pop_front();
     if (is_err) return;  // The protocol is on stdout only.
+    if (isolation_note(c, l)) return;
     const auto st = parse_status(l);
     if (!st) return;
     const std::string state(to_string(st->state));
@@ -785,6 +786,16 @@ class Supervisor {
     c.has_vt = true;
     c.message = st->message;
     if (changed && !c.reaped) console_.event(wall(Clock::now()), c);
+  }
+
+  // Run isolation (issue 10): a component that ignored samples of another run
+  // says so with `@ignored ...`; the launcher repeats it.
+  bool isolation_note(const Child& c, const std::string& l) {
+    static constexpr std::string_view kTag = "@ignored ";
+    if (l.compare(0, kTag.size(), kTag) != 0) return false;
+    console_.error("warning: " + c.label() + " ignored " + l.substr(kTag.size()) + " (run " +
+                   d_.run_id + ")");
+    return true;
   }
 
   const Deployment& d_;

@@ -141,6 +141,17 @@ void NodeContext::missing_peer(const std::string& what, double timeout_s,
                   ")" + (detail.empty() ? "" : ": " + detail));
 }
 
+bool NodeContext::same_run(std::string_view run_id, std::string_view what) {
+  const std::string& ours = participant_.run_id();
+  if (ours.empty() || run_id == ours) return true;
+  if (foreign_run_++ == 0) {
+    first_foreign_ = std::string(what) + " of run '" + std::string(run_id) + "'";
+    std::fprintf(stderr, "%s: ignored %s (this is run '%s')\n", id_.c_str(), first_foreign_.c_str(),
+                 ours.c_str());
+  }
+  return false;
+}
+
 NodeContext::PeerTable::PeerTable(NodeContext& ctx)
     : self_(ctx.id()),
       reader_(ctx.reader<msg::ComponentStatus>(transport::topics::component_status)) {}

@@ -2,6 +2,7 @@
 #include "fbsched/node/runtime.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace fbsched::node {
 
@@ -183,6 +184,19 @@ bool NodeRuntime::pump(const NodeContext* waiting) {
   return busy;
 }
 
+// Samples of another run that reached this node (issue 10): said once, at the
+// end, on a line fbsched-launch repeats.
+void NodeRuntime::report_foreign_run(const NodeContext& ctx) const {
+  if (ctx.foreign_run_ == 0) return;
+  std::fprintf(stderr, "%s: ignored %llu samples from another run (first: %s)\n", ctx.id_.c_str(),
+               static_cast<unsigned long long>(ctx.foreign_run_), ctx.first_foreign_.c_str());
+  if (options_.print_status) {
+    std::printf("@ignored %llu samples from another run (first: %s)\n",
+                static_cast<unsigned long long>(ctx.foreign_run_), ctx.first_foreign_.c_str());
+    std::fflush(stdout);
+  }
+}
+
 RunReport NodeRuntime::run() {
   for (auto& s : slots_)
     s.ctx = std::make_unique<NodeContext>(*this, participant_, std::string(s.node->id()),
@@ -282,6 +296,7 @@ RunReport NodeRuntime::run() {
     } catch (const std::exception& e) {
       if (s.outcome != NodeOutcome::failed) fail(s, e.what());
     }
+    report_foreign_run(*s.ctx);
     NodeReport r{std::string(s.node->id()), s.outcome, s.ctx->error()};
     if (r.outcome == NodeOutcome::completed)
       if (auto p = s.node->problem()) {

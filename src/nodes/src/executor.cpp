@@ -44,6 +44,13 @@ std::string latency_text(const std::vector<double>& v) {
 
 }  // namespace
 
+namespace {
+// TimeControl.run_id: the launcher's run id (issue 10), else the scenario's name.
+std::string run_id(const node::NodeContext& ctx, const config::Scenario& sc) {
+  return ctx.run_id().empty() ? sc.name.substr(0, msg::kMaxName) : ctx.run_id();
+}
+}  // namespace
+
 struct ExecutorNode::Instance {
   std::uint32_t id = 0;
   config::Scenario sc;
@@ -109,6 +116,7 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
     settings.fs_task = in->fs;
     settings.realtime = rt;
     settings.fallback_after = opt_.fallback_after;
+    settings.bound_schedulers = opt_.bound_schedulers;
     sim::PlantPort* plant = nullptr;
     sim::SchedulerPort* scheduler = nullptr;
     if (!rt) {
@@ -116,8 +124,8 @@ void ExecutorNode::configure(node::NodeContext& ctx) {
       in->lock_plant = std::make_unique<LockstepPlantPort>(ctx, in->id, opt_.plant_timeout);
       plant = in->lock_plant.get();
       if (in->fs) {
-        in->lock_sched =
-            std::make_unique<LockstepSchedulerPort>(ctx, in->id, opt_.scheduler_timeout, in->truth);
+        in->lock_sched = std::make_unique<LockstepSchedulerPort>(
+            ctx, in->id, opt_.scheduler_timeout, in->truth, opt_.bound_schedulers);
         in->lock_sched->wait_through_loss(opt_.wait_through_loss);
         scheduler = in->lock_sched.get();
       }
@@ -263,7 +271,7 @@ void ExecutorNode::start_lockstep(node::NodeContext& ctx) {
   tc.executor_id = in.id;
   tc.kind = msg::TimeControlKind::run_start;
   tc.horizon = in.sc.duration;
-  tc.run_id = in.sc.name.substr(0, msg::kMaxName);
+  tc.run_id = run_id(ctx, in.sc);
   publish_time(tc, "run start", true);
   // The plant and the scheduler answer within tens of microseconds (inside
   // their listeners): poll for the answer that long before sleeping, which
@@ -340,7 +348,7 @@ void ExecutorNode::start_realtime(node::NodeContext& ctx) {
   tc.executor_id = front.id;
   tc.kind = msg::TimeControlKind::run_start;
   tc.horizon = front.sc.duration;
-  tc.run_id = front.sc.name.substr(0, msg::kMaxName);
+  tc.run_id = run_id(ctx, front.sc);
   tc.wall_ns = start_wall_;  // the plant paces its own clock from the same instant
   tc.speed = opt_.speed;
   publish_time(tc, "run start", true);
@@ -467,7 +475,7 @@ void ExecutorNode::end_lockstep(node::NodeContext& ctx, bool aborted) {
   msg::TimeControl tc;
   tc.executor_id = in.id;
   tc.horizon = in.sc.duration;
-  tc.run_id = in.sc.name.substr(0, msg::kMaxName);
+  tc.run_id = run_id(ctx, in.sc);
   // A stop while the traces go out (SIGTERM): the run ends as aborted.
   const auto abort = [&] {
     tc.kind = msg::TimeControlKind::run_abort;
@@ -570,6 +578,7 @@ void ExecutorNode::end_realtime(node::NodeContext& ctx, bool aborted) {
     msg::TimeControl tc;
     tc.executor_id = front.id;
     tc.kind = stopped ? msg::TimeControlKind::run_abort : msg::TimeControlKind::run_end;
+    tc.run_id = run_id(ctx, front.sc);
     tc.virtual_time = front.ex->diverged() ? kernel::to_seconds(front.ex->end()) : horizon_;
     if (!stopped) front.traces->finish(*front.ex, front.sc, tc);
     publish_time(tc, stopped ? "run abort" : "run end", false);

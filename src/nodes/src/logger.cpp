@@ -198,7 +198,9 @@ node::StepResult LoggerNode::step(node::NodeContext& ctx) {
     std::vector<transport::Sample<msg::TimeControl>> buf;
     got += time_->take(buf);
     for (const auto& s : buf) {
-      if (!s.info.valid_data || s.data.executor_id != e) continue;
+      if (!s.info.valid_data || s.data.executor_id != e ||
+          !ctx.same_run(s.data.run_id, "run control"))
+        continue;
       if (s.data.kind == msg::TimeControlKind::run_start) {
         started_ = true;
         context_.speed = s.data.speed;

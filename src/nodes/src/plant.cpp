@@ -113,7 +113,7 @@ node::StepResult PlantNode::step_lockstep(node::NodeContext& ctx) {
   time_buf_.clear();
   time_->take(time_buf_);
   for (const auto& s : time_buf_) {
-    if (!s.info.valid_data) continue;
+    if (!s.info.valid_data || !ctx.same_run(s.data.run_id, "run control")) continue;
     any = true;
     const auto& m = s.data;
     if (m.kind == msg::TimeControlKind::run_start) {
@@ -194,7 +194,9 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
     time_buf_.clear();
     time_->take(time_buf_);
     for (const auto& s : time_buf_)
-      if (s.info.valid_data && s.data.kind == msg::TimeControlKind::run_start) start_ = s.data;
+      if (s.info.valid_data && s.data.kind == msg::TimeControlKind::run_start &&
+          ctx.same_run(s.data.run_id, "run control"))
+        start_ = s.data;
     if (!start_) {
       check_start(ctx);
       return node::StepResult::idle();
@@ -273,8 +275,10 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
   time_buf_.clear();
   time_->take(time_buf_);
   for (const auto& s : time_buf_)
-    if (s.info.valid_data && (s.data.kind == msg::TimeControlKind::run_end ||
-                              s.data.kind == msg::TimeControlKind::run_abort))
+    if (s.info.valid_data &&
+        (s.data.kind == msg::TimeControlKind::run_end ||
+         s.data.kind == msg::TimeControlKind::run_abort) &&
+        ctx.same_run(s.data.run_id, "run control"))
       ended_ = true;
   return ended_ ? node::StepResult::done() : node::StepResult::busy();
 }

@@ -129,21 +129,29 @@ void LockstepPlantPort::flush() {
 // ---- lockstep scheduler ----
 
 LockstepSchedulerPort::LockstepSchedulerPort(node::NodeContext& ctx, std::uint32_t executor_id,
-                                             double timeout_s, bool send_truth)
+                                             double timeout_s, bool send_truth,
+                                             std::vector<std::string> bound)
     : ctx_(ctx),
       id_(executor_id),
       timeout_s_(timeout_s),
+      bound_(std::move(bound)),
       reports_(ctx.writer<msg::UtilisationReport>(transport::topics::utilisation_report)),
       commands_(ctx.reader<msg::PeriodCommand>(
           transport::topics::period_command, command_reader_qos(ctx.participant()),
           {.on_event = [this](const transport::StatusEvent& e) {
             // Middleware hints only: a valid answer always proves a scheduler is there.
-            if (e.kind == transport::EventKind::liveliness_changed)
+            if (e.kind == transport::EventKind::liveliness_changed) {
               lost_ = e.alive_count == 0;
-            else if (e.kind == transport::EventKind::unmatched && e.current_count == 0)
-              lost_ = true;
-            else if (e.kind == transport::EventKind::matched)
+              // One writer fewer alive: the owner of our command instance may
+              // have changed (issue 10), and a standby's answer taken before the
+              // change was dropped by exclusive ownership.
+              if (e.alive_count < alive_writers_.exchange(e.alive_count)) ++owner_changes_;
+            } else if (e.kind == transport::EventKind::unmatched) {
+              if (e.current_count == 0) lost_ = true;
+              ++owner_changes_;
+            } else if (e.kind == transport::EventKind::matched) {
               lost_ = false;
+            }
           }})) {
   if (send_truth)
     truth_.emplace(ctx.writer<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
@@ -186,8 +194,12 @@ bool LockstepSchedulerPort::handshake(double timeout_s) {
       [&] {
         buf_.clear();
         commands_.take(buf_);
+        // From a scheduler we obey (issue 10): it has written our command instance
+        // then, so with its strength it owns it before the first report.
         return std::any_of(buf_.begin(), buf_.end(), [&](const auto& s) {
-          return s.info.valid_data && s.data.executor_id == id_ && s.data.seq == wire::kProbeSeq;
+          return s.info.valid_data && s.data.executor_id == id_ && s.data.seq == wire::kProbeSeq &&
+                 (bound_.empty() ||
+                  std::find(bound_.begin(), bound_.end(), s.data.scheduler_id) != bound_.end());
         });
       },
       kProbePeriod, timeout_s);
@@ -198,9 +210,11 @@ sim::Answer LockstepSchedulerPort::decide(const sim::Report& r, sim::CommandAcce
     if (auto st = truth_->write(wire::truth_msg(id_, r)); !st)
       throw node::NodeError("true execution times: " + st.message());
   }
-  if (auto st = reports_.write(wire::to_msg(id_, r, ctx_.now())); !st)
+  const msg::UtilisationReport sent = wire::to_msg(id_, r, ctx_.now());
+  if (auto st = reports_.write(sent); !st)
     throw node::NodeError("utilisation report: " + st.message());
   ++round_trips_;
+  std::uint32_t changes = owner_changes_.load();
 
   // A scheduler known to be gone costs only a short probe wait, in which a
   // returning one is noticed by its answer.
@@ -215,6 +229,18 @@ sim::Answer LockstepSchedulerPort::decide(const sim::Report& r, sim::CommandAcce
         for (const auto& s : buf_) {
           if (!s.info.valid_data) continue;
           const auto& c = s.data;
+          // The scheduler's repeat of the command already applied, for a report
+          // we sent again (below): expected, harmless, not a second answer.
+          if (last_accepted_ && c.seq == asked_again_ && c == *last_accepted_) continue;
+          // Another bound scheduler's equal answer to the command applied (a hot
+          // standby's, delivered while ownership changed hands): redundant.
+          if (last_accepted_ && c.seq == last_accepted_->seq &&
+              c.periods == last_accepted_->periods &&
+              c.scheduler_id != last_accepted_->scheduler_id && !bound_.empty() &&
+              std::find(bound_.begin(), bound_.end(), c.scheduler_id) != bound_.end()) {
+            ++redundant_;
+            continue;
+          }
           if (c.executor_id != id_) {
             accept.count_foreign();
             std::fprintf(stderr,
@@ -231,12 +257,25 @@ sim::Answer LockstepSchedulerPort::decide(const sim::Report& r, sim::CommandAcce
                              : accept.offer(*cmd, r.seq);
           if (!why) {
             answer.command = *cmd;
+            last_accepted_ = c;
             continue;
           }
           if (answer.command) accept.count_rejected();
           answer.rejected = true;
-          std::fprintf(stderr, "fbsched-executor: rejected a command (seq %llu): %s\n",
-                       static_cast<unsigned long long>(c.seq), why->c_str());
+          std::fprintf(stderr, "fbsched-executor: rejected a command from '%s' (seq %llu): %s\n",
+                       c.scheduler_id.c_str(), static_cast<unsigned long long>(c.seq),
+                       why->c_str());
+        }
+        // The owner changed while we waited (a primary died): ask again, with
+        // the same sample, so the new owner answers now; no timeout, no fallback.
+        if (!answer.command && owner_changes_.load() != changes) {
+          changes = owner_changes_.load();
+          (void)reports_.write(sent);  // a lost one leaves the plain timeout
+          asked_again_ = sent.seq;
+          if (resent_++ == 0)
+            std::fprintf(stderr,
+                         "fbsched-executor: a command writer was lost; report %llu sent again\n",
+                         static_cast<unsigned long long>(sent.seq));
         }
         // Lost while we waited: stop waiting.
         return answer.command.has_value() || (!wait_through_loss_ && waiting && !alive());

@@ -24,26 +24,58 @@ SchedulerNode::SchedulerNode(const config::Scenario& sc, const sched::PolicyRegi
 void SchedulerNode::configure(node::NodeContext& ctx) {
   // Fails early on an unknown policy or a bad table.
   host_ = std::make_unique<sched::SchedulerHost>(registry_, sc_.scheduler.policy);
-  reports_.emplace(ctx.reader<msg::UtilisationReport>(transport::topics::utilisation_report));
+  // Every report, even one the owner answered before this scheduler took it:
+  // a standby's policy state must follow the primary's exactly.
+  const auto deep = [&](std::string_view topic) {
+    auto q = ctx.participant().qos().for_topic(topic);
+    if (q.history == transport::History::keep_last) q.depth = std::max(q.depth, 64);
+    return q;
+  };
+  reports_.emplace(ctx.reader<msg::UtilisationReport>(transport::topics::utilisation_report,
+                                                      deep(transport::topics::utilisation_report)));
   if (host_->needs_truth())
-    truths_.emplace(ctx.reader<msg::TrueExecutionTimes>(transport::topics::true_execution_times));
-  commands_.emplace(ctx.writer<msg::PeriodCommand>(transport::topics::period_command));
+    truths_.emplace(ctx.reader<msg::TrueExecutionTimes>(
+        transport::topics::true_execution_times, deep(transport::topics::true_execution_times)));
+  // Exclusive ownership (issue 10): the executor takes the strongest live writer's samples.
+  auto q = ctx.participant().qos().for_topic(transport::topics::period_command);
+  q.ownership_strength = opt_.strength;
+  commands_.emplace(ctx.writer<msg::PeriodCommand>(transport::topics::period_command, q));
 }
 
 void SchedulerNode::activate(node::NodeContext& ctx) {
   window_start_ = ctx.now();
-  ctx.status().set(msg::ComponentState::ready, 0.0, "policy " + host_->spec().name);
+  ctx.status().set(msg::ComponentState::ready, 0.0,
+                   "policy " + host_->spec().name + (opt_.standby ? ", standby" : "") +
+                       ", strength " + std::to_string(opt_.strength));
 }
 
 void SchedulerNode::publish(node::NodeContext& ctx, const std::vector<sched::Decision>& ds) {
   for (const auto& d : ds) {
-    const auto c = wire::to_msg(d, host_->spec().name, ctx.now());
+    if (d.repeat) {
+      repeat(d);
+      continue;
+    }
+    const auto c = wire::to_msg(d, host_->spec().name, ctx.now(), opt_.id);
     if (auto st = commands_->write(c); !st)
       throw node::NodeError("period command: " + st.message());
+    last_sent_.insert_or_assign(d.executor_id, c);
     ++window_decisions_;
     if (d.report_sent_ns > 0)
       window_latency_.push_back(static_cast<double>(c.wall_ns - d.report_sent_ns) * 1e-9);
   }
+}
+
+// The executor sent its newest report again: the owner of its commands changed
+// (e.g. the primary died and this standby owns them now), and the answer this
+// scheduler sent before the change was not taken. The same sample once more.
+void SchedulerNode::repeat(const sched::Decision& d) {
+  const auto it = last_sent_.find(d.executor_id);
+  if (it == last_sent_.end() || it->second.seq != wire::to_wire_seq(d.seq)) return;
+  if (auto st = commands_->write(it->second); !st)
+    throw node::NodeError("period command: " + st.message());
+  if (answered_again_++ == 0)
+    std::fprintf(stderr, "%s: report %llu of executor %u sent again: answered again\n",
+                 opt_.id.c_str(), static_cast<unsigned long long>(d.seq), d.executor_id);
 }
 
 void SchedulerNode::aggregate(node::NodeContext& ctx) {
@@ -87,7 +119,8 @@ node::StepResult SchedulerNode::step(node::NodeContext& ctx) {
     }
     auto r = wire::from_msg(s.data);
     if (!r) {  // an executor's start-up probe: echo it, decide nothing
-      if (auto st = commands_->write(wire::probe_answer(s.data, host_->spec().name, ctx.now()));
+      if (auto st =
+              commands_->write(wire::probe_answer(s.data, host_->spec().name, ctx.now(), opt_.id));
           !st)
         throw node::NodeError("probe answer: " + st.message());
       continue;
@@ -108,7 +141,8 @@ node::StepResult SchedulerNode::step(node::NodeContext& ctx) {
 
 void SchedulerNode::deactivate(node::NodeContext& ctx, bool) {
   ctx.status().set(msg::ComponentState::stopped, last_time_,
-                   std::to_string(host_ ? host_->decisions() : 0) + " decisions");
+                   std::to_string(host_ ? host_->decisions() : 0) + " decisions, " +
+                       std::to_string(answered_again_) + " answered again");
 }
 
 }  // namespace fbsched::nodes

@@ -24,7 +24,12 @@ TraceFiles::TraceFiles(const std::filesystem::path& dir, const std::vector<std::
   for (const auto& l : loops) trajectory_.text("pos_" + l);
   for (const auto& l : loops) trajectory_.text("ref_" + l);
   trajectory_.text("err").end();
-  scheduler_.text("seq").text("t").text("u_measured").text("u_actual").text("outcome");
+  scheduler_.text("seq")
+      .text("t")
+      .text("u_measured")
+      .text("u_actual")
+      .text("outcome")
+      .text("commanded_by");
   for (const auto& n : control_tasks) scheduler_.text("h_" + n);
   scheduler_.end();
   periods_.text("t");
@@ -47,7 +52,8 @@ void TraceFiles::invocation(const sim::Invocation& inv) {
       .number(kernel::to_seconds(inv.t))
       .number(inv.measured_utilisation)
       .number(inv.actual_utilisation)
-      .text(sim::to_string(inv.outcome));
+      .text(sim::to_string(inv.outcome))
+      .text(inv.commanded_by);
   for (const double p : inv.periods) scheduler_.number(p);
   scheduler_.end();
 }

@@ -30,6 +30,16 @@ void SchedulerHost::on_report(HostReport report, std::vector<Decision>& out) {
   if (x.answered && report.seq <= x.last_seq) {
     // An older seq sent later is a new run of that executor (restarted);
     // sent earlier, it is a replay (transient-local) or a duplicate.
+    if (report.seq == x.last_seq && report.sent_ns == x.last_sent) {
+      // The newest report, sent again: its answer is asked for again.
+      ++repeats_;
+      Decision& d = out.emplace_back();
+      d.executor_id = report.executor_id;
+      d.seq = report.seq;
+      d.report_sent_ns = report.sent_ns;
+      d.repeat = true;
+      return;
+    }
     if (report.sent_ns <= x.last_sent) {
       ++ignored_;
       return;

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "fbsched/sim/acceptance.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace fbsched::sim {
 
@@ -27,6 +29,12 @@ std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint6
     ++rejected_;
     return std::optional<std::string>(std::move(why));
   };
+  if (!bound(c.sender)) {
+    std::string list;
+    for (const auto& b : settings_.bound) list += (list.empty() ? "" : ", ") + b;
+    return refuse("its sender '" + c.sender + "' is not a scheduler this executor is bound to (" +
+                  list + ")");
+  }
   if (c.periods.size() != h_max_.size())
     return refuse("command has " + std::to_string(c.periods.size()) + " periods, expected " +
                   std::to_string(h_max_.size()));
@@ -35,6 +43,11 @@ std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint6
     if (!std::isfinite(h)) return refuse("period " + std::to_string(k) + " is not finite");
     // 1 ns is the kernel's resolution: anything shorter cannot be scheduled.
     if (!(h >= 1e-9)) return refuse("period " + std::to_string(k) + " is not positive");
+    if (k < settings_.h_min.size() && h < settings_.h_min[k] * (1.0 - 1e-12)) {
+      char b[96];
+      std::snprintf(b, sizeof b, " (%.6g s) is below h_min (%.6g s)", h, settings_.h_min[k]);
+      return refuse("period " + std::to_string(k) + b);
+    }
     if (h > h_max_[k] * (1.0 + 1e-12))
       return refuse("period " + std::to_string(k) + " exceeds h_max");
   }
@@ -50,6 +63,11 @@ std::optional<std::string> CommandAcceptance::offer(const Command& c, std::uint6
                   std::to_string(report_seq));
   }
   return std::nullopt;
+}
+
+bool CommandAcceptance::bound(const std::string& sender) const {
+  return settings_.bound.empty() ||
+         std::find(settings_.bound.begin(), settings_.bound.end(), sender) != settings_.bound.end();
 }
 
 Outcome CommandAcceptance::resolve(const Answer& a) {

@@ -52,7 +52,7 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
       fs_(settings.fs_task ? sc.tasks.size() : kernel_.size()),
       noise_(sc.seed, kNoiseStream),
       ref_(target_->dimension()),
-      accept_({}, {settings.realtime, settings.fallback_after}),
+      accept_({}, {settings.realtime, settings.fallback_after, {}, {}}),
       end_(kernel::from_seconds(sc.duration)),
       window_(kernel::from_seconds(sc.window)) {
   if (settings.fs_task && scheduler == nullptr)
@@ -76,8 +76,13 @@ Executor::Executor(const config::Scenario& sc, PlantPort& plant, SchedulerPort* 
   last_sample_.assign(sc.tasks.size(), -1);
   u_.assign(sc.tasks.size(), 0.0);
   std::vector<double> h_max;
-  for (const std::size_t i : control_) h_max.push_back(sc.tasks[i].h_max);
-  accept_ = CommandAcceptance(std::move(h_max), {settings.realtime, settings.fallback_after});
+  AcceptanceSettings accepting{
+      settings.realtime, settings.fallback_after, {}, settings.bound_schedulers};
+  for (const std::size_t i : control_) {
+    h_max.push_back(sc.tasks[i].h_max);
+    accepting.h_min.push_back(sc.tasks[i].h_min);
+  }
+  accept_ = CommandAcceptance(std::move(h_max), std::move(accepting));
   // The record's size is known: reserving it keeps its growth off the hot path.
   if (sc.scheduler.period > 0 && sc.duration > 0)
     record_.invocations.reserve(static_cast<std::size_t>(sc.duration / sc.scheduler.period) + 2);
@@ -135,6 +140,7 @@ void Executor::on_start(std::size_t task, const kernel::Job&, kernel::Time t) {
           "scheduler: no valid command at invocation " + std::to_string(seq_) + ", fallback");
     if (inv.outcome == Invocation::Outcome::applied) {
       pending_ = answer.command->periods;
+      inv.commanded_by = answer.command->sender;
     } else if (inv.outcome == Invocation::Outcome::held) {
       pending_ = r.periods;
     } else {

@@ -20,7 +20,7 @@ Answer LocalScheduler::decide(const Report& report, CommandAcceptance& accept) {
                    out_);
   Answer a;
   if (out_.empty()) return a;
-  Command c{out_.back().seq, std::move(out_.back().periods)};
+  Command c{out_.back().seq, std::move(out_.back().periods), kLocalScheduler};
   if (accept.offer(c, report.seq))
     a.rejected = true;
   else

@@ -147,7 +147,10 @@ RunResult simulate(const config::Scenario& sc, const sched::PolicyRegistry& poli
                    SimOptions opt) {
   LocalScheduler scheduler(policies, sc.scheduler.policy);
   PlantSim plant(sc);
-  Executor ex(sc, plant, &scheduler, {scheduler.invoked(), opt.log_jobs});
+  ExecutorSettings settings;
+  settings.fs_task = scheduler.invoked();
+  settings.log_jobs = opt.log_jobs;
+  Executor ex(sc, plant, &scheduler, settings);
   ex.run();
   std::vector<std::vector<double>> grid;
   for (std::size_t l = 0; l < plant.loops(); ++l) grid.push_back(plant.recorded(l));

@@ -38,8 +38,8 @@ std::optional<sched::HostTruth> from_msg(const msg::TrueExecutionTimes& m) {
   return sched::HostTruth{m.executor_id, *j, m.execution_times, m.others_utilisation};
 }
 
-msg::PeriodCommand to_msg(const sched::Decision& d, const std::string& policy,
-                          std::int64_t now_ns) {
+msg::PeriodCommand to_msg(const sched::Decision& d, const std::string& policy, std::int64_t now_ns,
+                          const std::string& scheduler_id) {
   msg::PeriodCommand c;
   c.executor_id = d.executor_id;
   c.seq = to_wire_seq(d.seq);
@@ -48,14 +48,16 @@ msg::PeriodCommand to_msg(const sched::Decision& d, const std::string& policy,
   c.report_wall_ns = d.report_sent_ns;
   c.wall_ns = now_ns;
   c.policy = policy.substr(0, msg::kMaxName);
+  c.scheduler_id = scheduler_id.substr(0, msg::kMaxName);
   return c;
 }
 
 msg::PeriodCommand probe_answer(const msg::UtilisationReport& probe, const std::string& policy,
-                                std::int64_t now_ns) {
+                                std::int64_t now_ns, const std::string& scheduler_id) {
   // The same periods back, under the probe's seq: proof both directions carry data.
-  msg::PeriodCommand c = to_msg(
-      sched::Decision{probe.executor_id, 0, probe.periods, 1.0, probe.wall_ns}, policy, now_ns);
+  msg::PeriodCommand c =
+      to_msg(sched::Decision{probe.executor_id, 0, probe.periods, 1.0, probe.wall_ns}, policy,
+             now_ns, scheduler_id);
   c.seq = kProbeSeq;
   return c;
 }
@@ -63,7 +65,7 @@ msg::PeriodCommand probe_answer(const msg::UtilisationReport& probe, const std::
 std::optional<sim::Command> from_msg(const msg::PeriodCommand& m) {
   const auto j = from_wire_seq(m.seq);
   if (!j) return std::nullopt;
-  return sim::Command{*j, m.periods};
+  return sim::Command{*j, m.periods, m.scheduler_id};
 }
 
 msg::PlantSampleRequest to_msg(const sim::SampleRequest& r) {
@@ -115,6 +117,7 @@ msg::InvocationRecord to_msg(std::uint32_t executor_id, const sim::Invocation& i
   m.outcome = static_cast<std::uint32_t>(inv.outcome);
   m.periods = inv.periods;
   m.applied_ns = inv.applied_at;
+  m.commanded_by = inv.commanded_by.substr(0, msg::kMaxName);
   return m;
 }
 
@@ -127,6 +130,7 @@ sim::Invocation from_msg(const msg::InvocationRecord& m) {
   v.periods = m.periods;
   v.outcome = static_cast<sim::Invocation::Outcome>(m.outcome);
   v.applied_at = m.applied_ns;
+  v.commanded_by = m.commanded_by;
   return v;
 }
 

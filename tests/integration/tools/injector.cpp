@@ -6,13 +6,19 @@
 //   NaN, +inf, 0, negative and above-h_max periods (with the report's seq),
 //   a stale seq (seq - 2), a duplicate of the real command for seq - 1,
 //   and a valid-looking command for another executor id.
-// 7 of them count as rejected, 1 as foreign.
+// 7 of them count as rejected, 1 as foreign. They claim to come from --as
+// (default "scheduler": without DDS Security the sender id is only a claim).
+//
+// --forge-run-control RUN_ID instead sends nothing but forged run control: a
+// TIME_RUN_ABORT for the executor every 50 ms, naming run RUN_ID (issue 10).
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <string>
+#include <thread>
 
 #include "fbsched/component/main.hpp"
 #include "fbsched/node/status.hpp"
@@ -22,6 +28,30 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_stop(int) {
   g_stop.store(true);
+}
+
+// Forged run control: what stopped runs before run ids (issue 10).
+int forge(const fbsched::component::Cli& a, fbsched::transport::Participant& participant,
+          std::uint32_t id, const std::string& run_id) {
+  using namespace fbsched;
+  node::StatusReporter status(participant, a.get("--id").value_or("forger"),
+                              msg::ComponentKind::other, node::SteadyClock::instance(), true);
+  auto time = participant.create_writer<msg::TimeControl>(transport::topics::time_control);
+  status.set(msg::ComponentState::ready, 0.0);
+  std::uint64_t sent = 0;
+  while (!g_stop.load()) {
+    msg::TimeControl tc;
+    tc.executor_id = id;
+    tc.kind = msg::TimeControlKind::run_abort;
+    tc.seq = sent;
+    tc.run_id = run_id;
+    tc.message = "forged abort";
+    if (time.write(tc)) ++sent;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::printf("forged %llu run aborts\n", static_cast<unsigned long long>(sent));
+  status.set(msg::ComponentState::stopped, 0.0);
+  return 0;
 }
 
 int body(const fbsched::component::Cli& a) {
@@ -34,7 +64,9 @@ int body(const fbsched::component::Cli& a) {
   const auto count = a.uint("--count").value_or(10);
   const auto from = a.uint("--from").value_or(3);
   const double h_max = a.number("--h-max", 1e-9, 1e3).value_or(0.007);
+  const std::string as = a.get("--as").value_or("scheduler");
   auto participant = make_participant(a, a.get("--id").value_or("injector"));
+  if (const auto forged = a.get("--forge-run-control")) return forge(a, participant, id, *forged);
   node::StatusReporter status(participant, a.get("--id").value_or("injector"),
                               msg::ComponentKind::other, node::SteadyClock::instance(), true);
   // Deep reader histories: a keep-last-1 reader would miss reports (and so targets) when it lags.
@@ -60,6 +92,7 @@ int body(const fbsched::component::Cli& a) {
   std::uint64_t targeted = 0, sent = 0;
   const auto send = [&](msg::PeriodCommand c) {
     c.policy = "injector";
+    c.scheduler_id = as;
     if (auto st = commands.write(c); st) ++sent;
   };
   while (!g_stop.load()) {
@@ -114,6 +147,9 @@ int main(int argc, char** argv) {
       .option("--from", "SEQ", "first report seq to answer (default 3)")
       .option("--every", "K", "answer reports whose seq is a multiple of K (default 10)")
       .option("--count", "N", "answer at most N reports (default 10)")
-      .option("--h-max", "S", "the scenario's largest period h_max (default 0.007)");
+      .option("--h-max", "S", "the scenario's largest period h_max (default 0.007)")
+      .option("--as", "ID", "the scheduler id the commands claim (default scheduler)")
+      .option("--forge-run-control", "RUN_ID",
+              "send only forged run aborts naming run RUN_ID, every 50 ms");
   return fbsched::component::guarded_main(cli, argc, argv, [&] { return body(cli); });
 }

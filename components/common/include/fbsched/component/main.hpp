@@ -39,7 +39,8 @@ struct RunOptions {
 /// transport options (--dds-vendor, --dds-domain, --qos-file, --id).
 [[nodiscard]] Cli component_cli(const std::string& program, const std::string& description);
 [[nodiscard]] RunOptions run_options(const Cli& a);
-/// A participant from --dds-vendor, --dds-domain, --qos-file (see transport::participant_options).
+/// A participant from --dds-vendor, --dds-domain, --qos-file, --run-id (see
+/// transport::participant_options).
 [[nodiscard]] transport::Participant make_participant(const Cli& a, const std::string& name);
 
 /// Each node's own options: declare them on a component's Cli, read them after parsing.

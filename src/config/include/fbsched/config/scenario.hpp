@@ -66,6 +66,11 @@ struct TaskSpec {
   double period = 0.0;
   /// h_max for control tasks [s].
   double h_max = 0.0;
+  /// h_min for control tasks [s] (issue 10): the executor rejects a command
+  /// with a shorter period. Default: the smallest mean execution time of the
+  /// task's exec_time table, below which the task alone would need more than
+  /// the whole CPU (c/h > 1) at every time of the run.
+  double h_min = 0.0;
   int priority = 0;
   core::ExecProfile exec;
   core::PidParams pid;

@@ -172,6 +172,14 @@ struct Deployment {
   std::string this_host;
   /// With --host: the processes of the other hosts (not started here, shown in the status).
   std::vector<ProcessSpec> elsewhere;
+  /// The run's id (issue 10): components get `--run-id ID`, every process
+  /// FBSCHED_RUN_ID, which puts all their endpoints in the run's own DDS
+  /// partition, so two runs on one domain never mix. Empty (no partition)
+  /// until assign_run_id() sets it; fbsched-launch always does.
+  std::string run_id;
+  /// Where run_id came from: "--run-id", "FBSCHED_RUN_ID", "deployment" (--host)
+  /// or "generated".
+  std::string run_id_from;
 };
 
 /// The name of the iox-roudi process of a `transport: shm` deployment.
@@ -187,6 +195,8 @@ struct Overrides {
   std::optional<double> timeout;
   /// --transport udp|shm: replaces `transport:`.
   std::optional<std::string> transport;
+  /// --run-id ID (before FBSCHED_RUN_ID; otherwise a fresh one is generated).
+  std::optional<std::string> run_id;
   /// --set NAME=VALUE: replaces the value of a variable declared under `vars:`,
   /// or, with a `run:` block, a run parameter (policy, policy_plugin, noise, seed, duration).
   std::map<std::string, std::string> vars;
@@ -220,6 +230,13 @@ struct Overrides {
 /// ("scenario.yaml:line:col: key: message").
 [[nodiscard]] std::optional<config::Scenario> load_run_scenario(const Deployment& d);
 
+/// Sets d.run_id: `overrides.run_id`, then the launcher's FBSCHED_RUN_ID; then,
+/// with --host (d.this_host), one derived from the deployment's name and domain
+/// ("h" and 12 hex digits), the same on every host's launcher of the run;
+/// otherwise a fresh random one ("r" and 12 hex digits: free by construction,
+/// so the default needs no free domain). Throws ConfigError for a malformed id.
+void assign_run_id(Deployment& d, const Overrides& overrides);
+
 /// `--scenario S --policy P --noise R --seed N --duration T` from the `run:`
 /// block, each only if given; empty without a `run:` block.
 [[nodiscard]] std::vector<std::string> run_arguments(const Deployment& d);
@@ -232,7 +249,9 @@ void check_security(const Deployment& d);
 /// The full argv of a process: executable, args, then the run arguments if
 /// run_args is on (each one the process's own args do not already give), then
 /// `--dds-vendor V --dds-domain N --id NAME` (the resolved vendor and domain) if
-/// fbsched_args is on.
+/// fbsched_args is on, and then `--run-id ID` if the deployment has a run id; an
+/// executor component is also given `--scheduler-id A,B` naming the deployment's
+/// scheduler processes (unless its args name them), so it obeys only those.
 [[nodiscard]] std::vector<std::string> command_line(const Deployment& d, const ProcessSpec& p);
 
 /// Log file of a process: `<out>/logs/<name>.log`.

@@ -178,6 +178,16 @@ class NodeContext {
   /// Why the node failed, if it did.
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
+  /// Run isolation (issue 10): the run this node belongs to (the participant's
+  /// --run-id; empty: none, every run is ours).
+  [[nodiscard]] const std::string& run_id() const noexcept { return participant_.run_id(); }
+  /// True if a sample naming run `run_id` (e.g. TimeControl.run_id) belongs to
+  /// our run. Otherwise it is counted, the first one logged with `what`, and
+  /// the caller ignores it; the runtime reports the count at the end
+  /// (`@ignored` line, which fbsched-launch repeats).
+  [[nodiscard]] bool same_run(std::string_view run_id, std::string_view what);
+  [[nodiscard]] std::uint64_t foreign_run_samples() const noexcept { return foreign_run_; }
+
  private:
   friend class NodeRuntime;
   std::function<void()> wake_callback(std::function<void()> chained);
@@ -190,6 +200,8 @@ class NodeContext {
   std::string error_;
   std::int64_t spin_ns_ = 0, spin_now_ = 0;
   std::uint32_t spin_waits_ = 0;
+  std::uint64_t foreign_run_ = 0;
+  std::string first_foreign_;
   // Set by this node's readers when data arrives (any thread): the runtime
   // steps nodes with data first, so a composed round trip steps one node.
   std::shared_ptr<std::atomic<bool>> pending_ = std::make_shared<std::atomic<bool>>(true);

@@ -105,6 +105,7 @@ class NodeRuntime {
   void end(Slot& s, bool aborted);
   void fail(Slot& s, const std::string& what);
   void service();  // stop flag and heartbeats
+  void report_foreign_run(const NodeContext& ctx) const;
   [[nodiscard]] bool stop_seen() noexcept;
 
   transport::Participant& participant_;

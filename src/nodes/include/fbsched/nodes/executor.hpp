@@ -69,6 +69,9 @@ struct ExecutorOptions {
   bool stagger = true;
   /// Real time: invocations in a row without a command before the fallback.
   std::uint32_t fallback_after = 5;
+  /// Obey only commands from these schedulers (PeriodCommand.scheduler_id); empty: any,
+  /// i.e. the writer that owns the command instance (issue 10).
+  std::vector<std::string> bound_schedulers{};
   /// Real time, the bounds of an honest run (docs/realtime.md, "When real time
   /// does not hold"): passing one makes the run degraded. The pacer's lag behind
   /// the wall clock [wall s]; the age of a plant sample when a job uses it [virtual s].

@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -71,8 +72,9 @@ class LockstepPlantPort final : public sim::PlantPort {
 /// waiting while the scheduler is known to be gone, until it is back.
 class LockstepSchedulerPort final : public sim::SchedulerPort {
  public:
+  /// `bound`: the schedulers obeyed (empty: any); the handshake waits for one of them.
   LockstepSchedulerPort(node::NodeContext& ctx, std::uint32_t executor_id, double timeout_s,
-                        bool send_truth);
+                        bool send_truth, std::vector<std::string> bound = {});
   sim::Answer decide(const sim::Report& report, sim::CommandAcceptance& accept) override;
   [[nodiscard]] bool connected() const;
   /// The fewest readers matched by any of its writers (--wait-for-observers).
@@ -87,17 +89,27 @@ class LockstepSchedulerPort final : public sim::SchedulerPort {
   /// True once each time alive() changed since the last call.
   [[nodiscard]] bool alive_changed();
   [[nodiscard]] std::uint64_t round_trips() const noexcept { return round_trips_; }
+  /// Reports sent again because a command writer was lost while we waited.
+  [[nodiscard]] std::uint64_t resent() const noexcept { return resent_; }
+  /// Equal answers of another bound scheduler to a command already applied.
+  [[nodiscard]] std::uint64_t redundant() const noexcept { return redundant_; }
 
  private:
   node::NodeContext& ctx_;
   std::uint32_t id_;
   double timeout_s_;
+  std::vector<std::string> bound_;
   transport::Writer<msg::UtilisationReport> reports_;
   std::optional<transport::Writer<msg::TrueExecutionTimes>> truth_;
   std::atomic<bool> lost_{false};
+  // Issue 10: command writers alive, and how often one was lost (the owner may have changed).
+  std::atomic<std::int32_t> alive_writers_{0};
+  std::atomic<std::uint32_t> owner_changes_{0};
   transport::Reader<msg::PeriodCommand> commands_;
   std::vector<transport::Sample<msg::PeriodCommand>> buf_;
-  std::uint64_t round_trips_ = 0;
+  std::optional<msg::PeriodCommand> last_accepted_;
+  std::uint64_t asked_again_ = 0;  // wire seq of the last report sent again
+  std::uint64_t round_trips_ = 0, resent_ = 0, redundant_ = 0;
   bool was_alive_ = true;
   bool wait_through_loss_ = false;
 };

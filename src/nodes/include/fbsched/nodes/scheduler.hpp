@@ -3,6 +3,7 @@
 // The feedback scheduler as a node: a SchedulerHost (one policy per executor
 // id) behind the report and command topics. It serves until stopped.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,12 @@ struct SchedulerOptions {
   std::string id = "scheduler";
   /// Stop after answering this many reports in total (0: serve until stopped).
   std::uint64_t max_decisions = 0;
+  /// Ownership strength of the command writer (exclusive ownership, issue 10):
+  /// the executor obeys the strongest live scheduler.
+  std::int32_t strength = 100;
+  /// A hot standby: reads every report (deep history) and decides as the
+  /// primary does; its commands count once it is the strongest one alive.
+  bool standby = false;
 };
 
 class SchedulerNode final : public node::Node {
@@ -40,6 +47,7 @@ class SchedulerNode final : public node::Node {
  private:
   void publish(node::NodeContext& ctx, const std::vector<sched::Decision>& ds);
   void aggregate(node::NodeContext& ctx);
+  void repeat(const sched::Decision& d);
 
   const config::Scenario& sc_;
   const sched::PolicyRegistry& registry_;
@@ -50,6 +58,10 @@ class SchedulerNode final : public node::Node {
   std::optional<transport::Writer<msg::PeriodCommand>> commands_;
   std::vector<transport::Sample<msg::UtilisationReport>> rbuf_;
   std::vector<transport::Sample<msg::TrueExecutionTimes>> tbuf_;
+  // The last command sent per executor: a report sent again (the executor's
+  // owner changed) gets it again, byte for byte.
+  std::map<std::uint32_t, msg::PeriodCommand> last_sent_;
+  std::uint64_t answered_again_ = 0;
   std::vector<sched::Decision> decided_;
   bool running_ = false;
   double last_time_ = 0.0;

@@ -47,6 +47,10 @@ struct Decision {
   std::vector<double> periods;  ///< h_i(j) [s]
   double eta = 1.0;             ///< periods[0] / report periods[0] (1 if undefined)
   std::int64_t report_sent_ns = 0;
+  /// The newest report was sent again (same seq, same send time: the executor's
+  /// command owner changed, issue 10): send the command already sent for it
+  /// once more. `periods` is empty; nothing was decided.
+  bool repeat = false;
 };
 
 class SchedulerHost {
@@ -74,6 +78,8 @@ class SchedulerHost {
   /// Reports ignored as replays or duplicates, and executor restarts seen.
   [[nodiscard]] std::uint64_t ignored() const noexcept { return ignored_; }
   [[nodiscard]] std::uint64_t restarts() const noexcept { return restarts_; }
+  /// Reports sent again and answered with a repeat (Decision::repeat).
+  [[nodiscard]] std::uint64_t repeats() const noexcept { return repeats_; }
 
  private:
   struct PerExecutor {
@@ -93,7 +99,7 @@ class SchedulerHost {
   bool needs_truth_ = false;
   bool invoked_ = true;
   std::map<std::uint32_t, PerExecutor> executors_;
-  std::uint64_t decisions_ = 0, ignored_ = 0, restarts_ = 0;
+  std::uint64_t decisions_ = 0, ignored_ = 0, restarts_ = 0, repeats_ = 0;
 };
 
 }  // namespace fbsched::sched

@@ -19,6 +19,12 @@ namespace fbsched::sim {
 struct AcceptanceSettings {
   bool realtime = false;
   std::uint32_t fallback_after = 5;
+  /// Each control task's lower period bound, in control order (issue 10);
+  /// empty: only the kernel's 1 ns floor.
+  std::vector<double> h_min{};
+  /// The schedulers (Command::sender) this executor obeys; empty: any, i.e.
+  /// whichever writer owns the command instance.
+  std::vector<std::string> bound{};
 };
 
 /// What an invocation did with the scheduler's answer: the command was
@@ -44,7 +50,8 @@ class CommandAcceptance {
   CommandAcceptance(std::vector<double> h_max, AcceptanceSettings settings);
 
   /// Judges one candidate for report `report_seq`: nullopt if acceptable,
-  /// else why not. Counts every refusal.
+  /// else why not. Counts every refusal. First whether its sender is bound,
+  /// then its values (count, finite, >= h_min, <= h_max), then its seq.
   [[nodiscard]] std::optional<std::string> offer(const Command& c, std::uint64_t report_seq);
   /// A command addressed to another executor: never applied, only counted.
   void count_foreign() noexcept { ++foreign_; }
@@ -57,6 +64,8 @@ class CommandAcceptance {
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   [[nodiscard]] std::uint64_t foreign() const noexcept { return foreign_; }
   [[nodiscard]] const AcceptanceSettings& settings() const noexcept { return settings_; }
+  /// Whether `sender` is one of the bound schedulers (always, with none bound).
+  [[nodiscard]] bool bound(const std::string& sender) const;
 
  private:
   std::vector<double> h_max_;

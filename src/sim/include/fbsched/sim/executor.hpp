@@ -37,6 +37,8 @@ struct Invocation {
   Outcome outcome = Outcome::applied;
   /// When the periods took effect (the FS job's completion); -1 if never.
   Time applied_at = -1;
+  /// The scheduler whose command was applied (Command::sender); empty if none was.
+  std::string commanded_by{};
 };
 
 /// One utilisation window (Scenario::window long).
@@ -102,6 +104,8 @@ struct ExecutorSettings {
   /// after `fallback_after` invocations in a row without one.
   bool realtime = false;
   std::uint32_t fallback_after = 5;
+  /// The schedulers whose commands this executor obeys (CommandAcceptance); empty: any.
+  std::vector<std::string> bound_schedulers{};
 };
 
 class Executor final : private kernel::Hooks {

@@ -49,7 +49,13 @@ struct Report {
 struct Command {
   std::uint64_t seq = 0;
   std::vector<double> periods;
+  /// The sending scheduler's id (PeriodCommand.scheduler_id; kLocalScheduler in process).
+  std::string sender{};
 };
+
+/// The scheduler's id in process: the same as the shipped deployments' scheduler,
+/// so scheduler.csv's commanded_by is the same in and out of process.
+inline constexpr const char* kLocalScheduler = "scheduler";
 
 class CommandAcceptance;
 struct Answer;

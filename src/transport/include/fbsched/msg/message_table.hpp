@@ -127,7 +127,8 @@
   F(data, double,              eta,            0,         1.0)  /* scale factor the policy chose */ \
   F(data, std::int64_t,        report_wall_ns, 0,         0)    /* echo of UtilisationReport::wall_ns */ \
   F(data, std::int64_t,        wall_ns,        0,         0)    /* when the command was sent */ \
-  F(data, std::string,         policy,         kMaxName,  {})   /* e.g. "ffs" */
+  F(data, std::string,         policy,         kMaxName,  {})   /* e.g. "ffs" */ \
+  F(data, std::string,         scheduler_id,   kMaxName,  {})   /* the sender's component id */
 
 /* Executor -> ideal scheduler only: what a real system cannot measure. */
 #define FBSCHED_MSG_FIELDS_TrueExecutionTimes(F)                                               \
@@ -196,7 +197,8 @@
   F(data, double,              actual_utilisation,   0,         0.0)  /* NaN at j = 0 */       \
   F(data, std::uint32_t,       outcome,              0,         0)    /* 0 applied, 1 no answer, 2 rejected (both: fallback) */ \
   F(data, std::vector<double>, periods,              kMaxTasks, {})   /* in force afterwards, s */ \
-  F(data, std::int64_t,        applied_ns,           0,         -1)   /* when they took effect */
+  F(data, std::int64_t,        applied_ns,           0,         -1)   /* when they took effect */ \
+  F(data, std::string,         commanded_by,         kMaxName,  {})   /* scheduler_id of the command applied */
 
 /* Plant -> logger: one loop's output on the metrics grid, in blocks. */
 #define FBSCHED_MSG_FIELDS_PlantTrace(F)                                                       \

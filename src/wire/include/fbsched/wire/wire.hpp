@@ -46,11 +46,13 @@ inline constexpr std::uint64_t kProbeSeq = 0;
 /// nullopt for a probe.
 [[nodiscard]] std::optional<sched::HostReport> from_msg(const msg::UtilisationReport& m);
 [[nodiscard]] std::optional<sched::HostTruth> from_msg(const msg::TrueExecutionTimes& m);
+/// `scheduler_id`: the sender's component id (PeriodCommand.scheduler_id).
 [[nodiscard]] msg::PeriodCommand to_msg(const sched::Decision& d, const std::string& policy,
-                                        std::int64_t now_ns);
+                                        std::int64_t now_ns, const std::string& scheduler_id);
 /// The answer to a probe report: the same periods, probe seq.
 [[nodiscard]] msg::PeriodCommand probe_answer(const msg::UtilisationReport& probe,
-                                              const std::string& policy, std::int64_t now_ns);
+                                              const std::string& policy, std::int64_t now_ns,
+                                              const std::string& scheduler_id);
 /// nullopt for a probe answer.
 [[nodiscard]] std::optional<sim::Command> from_msg(const msg::PeriodCommand& m);
 
