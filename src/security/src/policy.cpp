@@ -9,6 +9,10 @@ namespace fbsched::security {
 namespace {
 
 namespace t = fbsched::transport::topics;
+// Every launched run is in its own DDS partition (fbsched.run.<run id>, issue 10):
+// without a partitions element a rule covers only the default partition.
+constexpr const char* kPartitions =
+    "          <partitions>\n            <partition>*</partition>\n          </partitions>\n";
 
 // Every domain id a secure deployment may use: 0..230, the most that Cyclone
 // DDS 0.10's access control parses (a deployment allows 0..232 otherwise).
@@ -107,13 +111,14 @@ std::string permissions_xml(const std::string& subject, std::string_view role,
   if (!topics.empty()) {
     o << "        <publish>\n          <topics>\n";
     for (auto topic : topics) o << "            <topic>" << topic << "</topic>\n";
-    o << "          </topics>\n        </publish>\n";
+    o << "          </topics>\n" << kPartitions << "        </publish>\n";
   }
   o << R"(        <subscribe>
           <topics>
             <topic>fbsched/*</topic>
           </topics>
-        </subscribe>
+)" << kPartitions
+    << R"(        </subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>
