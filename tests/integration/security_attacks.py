@@ -69,7 +69,11 @@ with Group() as g:
     run([os.path.join(bin_dir, "fbsched"), "security", "init", sec, dep,
          "--monitor", "intruder:" + intruder_vendor, "--quiet"])
     forged = forge(sec, "intruder")
+    # The attackers know the run's id, so they are in its DDS partition (issue 10):
+    # only DDS Security keeps them out.
+    run_id = f"secattack{os.getpid()}"
     env = {k: v for k, v in os.environ.items() if k != "FBSCHED_DDS_SECURITY"}
+    env["FBSCHED_RUN_ID"] = run_id
     attacker = os.path.join(bin_dir, "fbsched-test-attacker")
     common = ["--dds-domain", domain, "--give-up", "120"]
     noid = g.start("noid", [attacker, "--dds-vendor", noid_vendor, "--id", "noid"] + common, env)
@@ -84,7 +88,7 @@ with Group() as g:
 
     out = os.path.join(g.tmp, "dist")
     launch = g.start("launch", [os.path.join(bin_dir, "fbsched-launch"), dep, "--domain", domain,
-                                "--out", out, "--security-dir", sec, "--quiet"])
+                                "--out", out, "--security-dir", sec, "--run-id", run_id, "--quiet"])
     rc = launch.wait(150)
     check(rc == 0, f"the attacked secure run completes (launcher exit {rc})")
     stats = {}
