@@ -16,7 +16,9 @@ Part 2: a scheduler in the partition with the highest strength owns the
 commands, but it is not one the executor is bound to: every one of its
 commands that reaches the executor is rejected and logged with its sender,
 none is applied (commanded_by never names it), and the run ends degraded
-(exit 3) once it owns them.
+(exit 3) once it owns them; if it owned them before the run, the executor's
+handshake (which waits for a bound scheduler) fails and the run never starts
+(exit 1).
 usage: authority.py BIN_DIR SOURCE_DIR DOMAIN DEPLOYMENT
 """
 import json
@@ -80,16 +82,34 @@ with Group() as g:
                                 "--run-id", run_id + "b", "--strength", "1000"])
     check(strong.wait_line(lambda l: l.startswith("@status ready"), 30) is not None, "strong is ready")
     out2 = os.path.join(g.tmp, "run2")
-    la2 = launch(g, run_id + "b", out2, "--set", "duration=0.4")
-    rc = la2.wait(150)
+    # The whole run, with a short wait per command (strong may take a while to discover the
+    # run under load; once it owns the commands, every invocation waits in vain).
+    text = open(os.path.join(src, "deploy", deployment + ".yaml")).read()
+    tail = "  - name: executor\n    component: executor\n"
+    check(text.endswith(tail), "the deployment ends with its executor")
+    text = text[:-len(tail)] + tail + '    args: [--scheduler-timeout, "0.05"]\n'
+    text = text.replace("scenarios/paper.yaml", os.path.abspath(os.path.join(src, "deploy/scenarios/paper.yaml")))
+    dep2 = os.path.join(g.tmp, "short-wait.yaml")
+    open(dep2, "w").write(text)
+    la2 = g.start("launch2", [exe("fbsched-launch"), dep2, "--domain", domain, "--run-id", run_id + "b",
+                              "--out", out2])
+    rc = la2.wait(170)
+    log = open(os.path.join(out2, "logs", "executor.log")).read()
+    if rc == 1:
+        # strong owned the command instance before the run: the bound scheduler's answers
+        # never arrive, and the executor's handshake, which waits for a bound one, fails.
+        check("no answer from the scheduler to the start-up handshake" in log,
+              "strong owned the commands from the start: the executor refused to start without "
+              "its bound scheduler")
+        print("strong (strength 1000, unbound) owned the commands before the run: it never started")
+        sys.exit(0)
     check(rc == 3, f"the run ends degraded: from some invocation on, no valid command came (launcher exit {rc})")
     rows = read_csv(os.path.join(out2, "scheduler.csv"))
     by = [row["commanded_by"] for row in rows]
-    check(len(rows) == 20 and set(by) <= {"scheduler", ""} and "" in by,
+    check(len(rows) == 200 and set(by) <= {"scheduler", ""} and "" in by,
           f"no command of 'strong' was applied: commanded_by is the bound scheduler or empty ({sorted(set(by))})")
     s = json.load(open(os.path.join(out2, "summary.json")))
     rejected = s["scheduler"]["rejected_commands"]
-    log = open(os.path.join(out2, "logs", "executor.log")).read()
     n = log.count("rejected a command from 'strong'")
     check(rejected >= 1 and n == rejected and log.count("rejected a command") == n,
           f"each of the {rejected} rejected commands is logged, naming the sender 'strong' ({n} lines)")
