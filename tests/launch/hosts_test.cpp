@@ -123,6 +123,52 @@ TEST(Hosts, AProcessOwnConfigurationWins) {
   EXPECT_EQ(d.processes[1].env.at("CYCLONEDDS_URI"), "mine");
 }
 
+// Issue 10 across hosts: every host's launcher of one run names the same run (the
+// DDS partition), with no id passed between them, and an executor is bound to the
+// schedulers of every host.
+TEST(Hosts, EveryHostsLauncherNamesTheSameRun) {
+  const char* yaml = R"(name: split
+hosts:
+  robot: {address: 10.9.0.1}
+  edge: {address: 10.9.0.2}
+processes:
+  - {name: executor, host: robot, component: executor}
+  - {name: scheduler, host: edge, component: scheduler, until: stop}
+)";
+  ::unsetenv("FBSCHED_RUN_ID");
+  std::vector<std::string> ids;
+  for (const char* host : {"robot", "edge"}) {
+    Overrides o;
+    o.host = host;
+    Deployment d = parse(yaml, o);
+    assign_run_id(d, o);
+    EXPECT_EQ(d.run_id_from, "deployment");
+    ids.push_back(d.run_id);
+    if (d.this_host == "robot") {
+      const auto argv = command_line(d, d.processes[0]);
+      EXPECT_EQ(std::vector<std::string>(argv.end() - 4, argv.end()),
+                (std::vector<std::string>{"--run-id", d.run_id, "--scheduler-id", "scheduler"}));
+    }
+  }
+  EXPECT_EQ(ids[0], ids[1]);
+  ASSERT_EQ(ids[0].size(), 13u);
+  EXPECT_EQ(ids[0][0], 'h');
+  // Another domain is another run; --run-id still decides.
+  Overrides o;
+  o.host = "robot";
+  o.domain = 7;
+  Deployment d = parse(yaml, o);
+  assign_run_id(d, o);
+  EXPECT_NE(d.run_id, ids[0]);
+  o.run_id = "mine";
+  assign_run_id(d, o);
+  EXPECT_EQ(d.run_id, "mine");
+  // Without --host a launch is a run of its own.
+  Deployment local = parse(yaml);
+  assign_run_id(local, {});
+  EXPECT_EQ(local.run_id_from, "generated");
+}
+
 TEST(Hosts, ErrorsNameTheKey) {
   EXPECT_EQ(error_of("hosts: {a: {address: 10.0.0.1}}\nprocesses:\n  - {name: p, component: "
                      "test-child}\n"),

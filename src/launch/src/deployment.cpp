@@ -695,7 +695,8 @@ void assign_run_id(Deployment& d, const Overrides& overrides) {
       h *= 1099511628211ULL;
     }
     char buf[16];
-    std::snprintf(buf, sizeof buf, "h%012llx", static_cast<unsigned long long>(h & 0xffffffffffffULL));
+    std::snprintf(buf, sizeof buf, "h%012llx",
+                  static_cast<unsigned long long>(h & 0xffffffffffffULL));
     d.run_id = buf;
     d.run_id_from = "deployment";
   } else {
