@@ -84,14 +84,8 @@ with Group() as g:
     out2 = os.path.join(g.tmp, "run2")
     # The whole run, with a short wait per command (strong may take a while to discover the
     # run under load; once it owns the commands, every invocation waits in vain).
-    text = open(os.path.join(src, "deploy", deployment + ".yaml")).read()
-    tail = "  - name: executor\n    component: executor\n"
-    check(text.endswith(tail), "the deployment ends with its executor")
-    text = text[:-len(tail)] + tail + '    args: [--scheduler-timeout, "0.05"]\n'
-    text = text.replace("scenarios/paper.yaml", os.path.abspath(os.path.join(src, "deploy/scenarios/paper.yaml")))
-    dep2 = os.path.join(g.tmp, "short-wait.yaml")
-    open(dep2, "w").write(text)
-    la2 = g.start("launch2", [exe("fbsched-launch"), dep2, "--domain", domain, "--run-id", run_id + "b",
+    la2 = g.start("launch2", [exe("fbsched-launch"), os.path.join(src, "deploy", deployment + ".yaml"),
+                              "--domain", domain, "--run-id", run_id + "b", "--set", "scheduler_timeout=0.05",
                               "--out", out2])
     rc = la2.wait(170)
     log = open(os.path.join(out2, "logs", "executor.log")).read()

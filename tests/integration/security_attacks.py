@@ -49,7 +49,9 @@ def forge(sec, name):
          "-nodes", "-keyout", key, "-out", ca, "-days", "2", "-subj", "/O=rogue/CN=rogue CA",
          "-addext", "keyUsage=critical,keyCertSign,digitalSignature"])
     perms = open(os.path.join(good, "permissions.xml")).read()
-    perms = perms.replace("<subscribe>", "<publish><topics><topic>*</topic></topics></publish>\n        <subscribe>")
+    # Every partition too (the run's own, issue 10), as the genuine rules do.
+    perms = perms.replace("<subscribe>", "<publish><topics><topic>*</topic></topics>"
+                          "<partitions><partition>*</partition></partitions></publish>\n        <subscribe>")
     open(os.path.join(bad, "permissions.xml"), "w").write(perms)
     for doc, xml in (("permissions", os.path.join(bad, "permissions.xml")),
                      ("governance", os.path.join(sec, "governance.xml"))):

@@ -6,10 +6,12 @@ lockstep run; the executor, bound to both, obeys the owner of the command
 instance. The primary is SIGKILLed at virtual t ~ 2 s. The run must complete
 with the bytes of an uninterrupted run (`fbsched simulate`), with 0 fallback
 invocations and 0 rejected commands; scheduler.csv's commanded_by column names
-the primary before the switch and the standby after it.
+the primary last before the kill (the standby may own the commands until the
+primary's writer is matched) and the standby from the switch to the end.
 usage: standby.py BIN_DIR SOURCE_DIR DOMAIN PRIMARY_VENDOR STANDBY_VENDOR OTHERS_VENDOR
 """
 import filecmp
+import itertools
 import os
 import subprocess
 import sys
@@ -53,9 +55,13 @@ with Group() as g:
     fallbacks = sum(r["outcome"] != "applied" for r in rows)
     check(fallbacks == 0, f"0 fallback invocations (got {fallbacks})")
     by = [r["commanded_by"] for r in rows]
-    switch = next((i for i, b in enumerate(by) if b != "scheduler"), None)
-    check(switch is not None and all(b == "standby" for b in by[switch:]),
-          "commanded_by: the primary, then the standby to the end")
+    # Before the primary's writer is matched (Cyclone discovers later than Fast DDS), the
+    # standby may own the commands; from then on the stronger primary does, until its death.
+    runs = [(b, len(list(n))) for b, n in itertools.groupby(by)]
+    check(set(by) == {"scheduler", "standby"}, f"commanded_by: only the two bound schedulers (got {runs})")
+    switch = len(by) - by[::-1].index("scheduler")
+    check(switch < len(by) and all(b == "standby" for b in by[switch:]),
+          f"commanded_by: the primary, then the standby to the end (got {runs})")
     check(float(rows[switch]["t"]) >= killed_at - 0.1,
           f"the standby took over at t = {rows[switch]['t']} s, after the kill at t ~ {killed_at:.2f} s")
     print(f"primary killed after its status at t = {killed_at:.2f} s; standby's first applied command at "

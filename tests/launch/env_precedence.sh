@@ -29,7 +29,8 @@ expect() {
   local line="# $p: vendor $v (from $vf), domain $d (from $df),"
   grep -qF -- "$line" <<<"$out" || { bad "$name: no line '$line' in:"; echo "$out"; return; }
   # ... and the command line passes exactly that on.
-  grep -E -- "fbsched-[a-z]+ .*--dds-vendor $v --dds-domain $d --id $p\$" <<<"$out" >/dev/null ||
+  # (then the run id, and for an executor the schedulers it obeys: issue 10)
+  grep -E -- "fbsched-[a-z]+ .*--dds-vendor $v --dds-domain $d --id $p --run-id r[0-9a-f]{12}( --scheduler-id [a-z,]+)?\$" <<<"$out" >/dev/null ||
     { bad "$name: $p's command line does not pass --dds-vendor $v --dds-domain $d"; echo "$out"; }
 }
 
