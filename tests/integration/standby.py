@@ -10,6 +10,7 @@ the primary last before the kill (the standby may own the commands until the
 primary's writer is matched) and the standby from the switch to the end.
 usage: standby.py BIN_DIR SOURCE_DIR DOMAIN PRIMARY_VENDOR STANDBY_VENDOR OTHERS_VENDOR
 """
+import difflib
 import filecmp
 import itertools
 import os
@@ -73,7 +74,10 @@ with Group() as g:
     strip = lambda rs: [{k: v for k, v in r.items() if k != "commanded_by"} for r in rs]  # noqa: E731
     check(strip(rows) == strip(ref_rows), "scheduler.csv equals the uninterrupted run but for commanded_by")
     cut = lambda p: open(p).read().split('\n  "provenance": {')[0]  # noqa: E731
-    check(cut(os.path.join(ref, "summary.json")) == cut(os.path.join(out, "summary.json")),
+    a, b = cut(os.path.join(ref, "summary.json")), cut(os.path.join(out, "summary.json"))
+    if a != b:
+        print("\n".join(difflib.unified_diff(a.splitlines(), b.splitlines(), "uninterrupted", "standby", lineterm="")))
+    check(a == b,
           "summary.json equals the uninterrupted run (up to provenance): 0 rejected, 0 unanswered")
     log = standby.output()
     check("sent again: answered again" in log, "the standby answered the pending report again once it owned the commands")
