@@ -9,6 +9,9 @@ usage: observers.py BIN SRC MODE DEPLOYMENT DOMAIN [MONITOR...]
   MODE late:    one monitor joins after the run started (executor paced at real time):
                 it still gets the run start, its parameters and every component's status
                 (transient-local), and the run's end.
+Every run is in its own partition fbsched.run.<run id> (issue 10): in MODE first the launcher
+and the monitors are given the run id (--run-id); in MODE late the launcher generates it and the
+monitor reads with its default, the pattern fbsched.run.* (any run on the domain).
   MODE missing: --wait-for-observers 1 and no monitor: the run does not start, and the
                 launcher fails naming the missing observer.
 """
@@ -34,6 +37,9 @@ def monitor_env():
     env["CYCLONEDDS_URI"] = f"file://{SRC}/deploy/dds/cyclonedds-loopback.xml"
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = f"{SRC}/deploy/dds/fastdds-loopback.xml"
     return env
+
+
+RUN_ID = f"observers-{DOMAIN}"
 
 
 def start_monitor(g, kind, *extra):
@@ -79,15 +85,17 @@ def check_components(name, comps):
 
 def first(g):
     out = os.path.join(g.tmp, "run")
-    mons = [start_monitor(g, m) for m in MONITORS]
+    mons = [start_monitor(g, m, "--run-id", RUN_ID) for m in MONITORS]
     for m in mons:
-        check(m.wait_line(lambda s: s.startswith("monitor: listening"), 20) is not None,
-              f"{m.name} is listening")
+        line = m.wait_line(lambda s: s.startswith("monitor: listening"), 20)
+        check(line is not None and f"partition fbsched.run.{RUN_ID}," in line,
+              f"{m.name} is listening in the run's partition: {line}")
     t0 = time.monotonic()
     # Paced at real time (4 s): at full lockstep speed on a loaded machine, a writer that a
     # monitor has not discovered yet when it starts writing can block past its max_blocking
     # (1 s) and fail the run (docs/topics.md, "Integrate with fbsched").
-    run = launch(g, out, "--wait-for-observers", str(len(mons)), "--set", "executor_speed=1", "--quiet")
+    run = launch(g, out, "--run-id", RUN_ID, "--wait-for-observers", str(len(mons)), "--set", "executor_speed=1",
+                 "--quiet")
     rc = finish(run, 150)
     check(rc == 0, f"fbsched-launch --wait-for-observers {len(mons)} exited 0 (got {rc})")
     print(f"wall time of the run with {len(mons)} monitors: {time.monotonic() - t0:.2f} s")
@@ -107,8 +115,8 @@ def first(g):
         check(rc == 0, f"{m.name} exited 0 (got {rc}): the run's end and every announced sample arrived")
         topics, entries, comps, start = parse(m.output())
         check(len(topics) == 13, f"{m.name} counted 13 topics ({len(topics)})")
-        check(start is not None and "'paper'" in start and "horizon 4 s" in start,
-              f"{m.name} got the run start: {start}")
+        check(start is not None and f"run '{RUN_ID}' " in start and "horizon 4 s" in start,
+              f"{m.name} got the run start of run {RUN_ID}: {start}")
 
         def real(t):
             n, p = topics[t]
@@ -183,10 +191,14 @@ def late(g):
     rc = finish(m, 60)
     check(rc == 0, f"{m.name} --late exited 0 (got {rc})")
     check(run.wait(60) == 0, "the run succeeded")
+    # The launcher generated the run id (in summary.json); the monitor read every run's partition.
+    run_id = json.load(open(os.path.join(out, "summary.json")))["provenance"]["run_id"]
+    check(isinstance(run_id, str) and run_id.startswith("r"), f"the launcher generated the run id ({run_id})")
+    check("partition fbsched.run.*," in m.output(), f"{m.name} read with the pattern fbsched.run.*")
     topics, _, comps, start = parse(m.output())
-    check(start is not None and "'paper'" in start and "horizon 4 s" in start,
-          f"{m.name}, started 0.5 s after the executor said running, got the run start and its "
-          f"parameters published before it joined: {start}")
+    check(start is not None and f"run '{run_id}' " in start and "horizon 4 s" in start,
+          f"{m.name}, started 0.5 s after the executor said running, got the run start of run {run_id} "
+          f"and its parameters published before it joined: {start}")
     inv = topics["fbsched/invocation_record"][0]
     check(0 < inv < 200, f"{m.name} joined late indeed: {inv} of the 200 invocation records (volatile)")
     check(topics["fbsched/time_control"][0] == 2, f"{m.name}: run start and run end ({topics['fbsched/time_control']})")

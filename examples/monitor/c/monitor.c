@@ -5,8 +5,10 @@
 // prints the counts. Types come from idl/fbsched_msg.idl through idlc; nothing
 // else of fbsched is used ("Integrate with fbsched" in docs/topics.md).
 //
-// usage: fbsched-monitor-c [--domain N] [--timeout S] [--linger S] [--late]
+// usage: fbsched-monitor-c [--domain N] [--run-id ID] [--timeout S] [--linger S] [--late]
 //   --domain   DDS domain of the run (default: FBSCHED_DDS_DOMAIN, else 0)
+//   --run-id   the run's id: read in its partition fbsched.run.ID (default:
+//              FBSCHED_RUN_ID, else the pattern fbsched.run.*, any run on the domain)
 //   --timeout  give up after S wall seconds without a run end (default 120)
 //   --linger   after the run end, wait up to S seconds for the last trace
 //              samples and the components' final states (default 5)
@@ -278,11 +280,20 @@ int main(int argc, char** argv) {
   bool late = false;
   const char* env = getenv("FBSCHED_DDS_DOMAIN");
   if (env && *env && !parse_number("FBSCHED_DDS_DOMAIN", env, 0, 232, &domain)) return 2;
+  const char* run_id = getenv("FBSCHED_RUN_ID");
+  if (run_id && !*run_id) run_id = NULL;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : NULL;
     if (strcmp(a, "--domain") == 0) {
       if (!parse_number(a, v, 0, 232, &domain)) return 2;
+      ++i;
+    } else if (strcmp(a, "--run-id") == 0) {
+      if (!v || !*v || strlen(v) > 32) {
+        fprintf(stderr, "fbsched-monitor-c: --run-id: expected an id of 1-32 characters\n");
+        return 2;
+      }
+      run_id = v;
       ++i;
     } else if (strcmp(a, "--timeout") == 0) {
       if (!parse_number(a, v, 0.1, 86400, &timeout)) return 2;
@@ -295,7 +306,8 @@ int main(int argc, char** argv) {
     } else {
       fprintf(stderr,
               "fbsched-monitor-c: unknown argument '%s'\n"
-              "usage: fbsched-monitor-c [--domain N] [--timeout S] [--linger S] [--late]\n",
+              "usage: fbsched-monitor-c [--domain N] [--run-id ID] [--timeout S] [--linger S] "
+              "[--late]\n",
               a);
       return 2;
     }
@@ -308,11 +320,24 @@ int main(int argc, char** argv) {
     fprintf(stderr, "fbsched-monitor-c: domain %g: %s\n", domain, dds_strretcode(participant));
     return 1;
   }
+  // Every endpoint of an fbsched run is in the partition fbsched.run.<run id>
+  // (docs/topics.md): read there, or in every run's with the pattern.
+  char partition[64];
+  snprintf(partition, sizeof partition, "fbsched.run.%s", run_id ? run_id : "*");
+  dds_qos_t* sq = dds_create_qos();
+  dds_qset_partition1(sq, partition);
+  const dds_entity_t subscriber = dds_create_subscriber(participant, sq, NULL);
+  dds_delete_qos(sq);
+  if (subscriber < 0) {
+    fprintf(stderr, "fbsched-monitor-c: partition %s: %s\n", partition, dds_strretcode(subscriber));
+    dds_delete(participant);
+    return 1;
+  }
   for (size_t i = 0; i < N_TOPICS; ++i) {
     const dds_entity_t topic =
         dds_create_topic(participant, topics[i].desc, topics[i].name, NULL, NULL);
     dds_qos_t* q = reader_qos(topics[i].profile);
-    topics[i].reader = topic < 0 ? topic : dds_create_reader(participant, topic, q, NULL);
+    topics[i].reader = topic < 0 ? topic : dds_create_reader(subscriber, topic, q, NULL);
     dds_delete_qos(q);
     if (topics[i].reader < 0) {
       fprintf(stderr, "fbsched-monitor-c: %s: %s\n", topics[i].name,
@@ -321,7 +346,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  printf("monitor: listening on domain %g to %d topics\n", domain, (int)N_TOPICS);
+  printf("monitor: listening on domain %g, partition %s, to %d topics\n", domain, partition,
+         (int)N_TOPICS);
   fflush(stdout);
 
   const double t0 = now_s();

@@ -6,7 +6,7 @@
 // (without -typeobject); nothing else of fbsched is used ("Integrate with
 // fbsched" in docs/topics.md).
 //
-// usage: fbsched-monitor-cpp [--domain N] [--timeout S] [--linger S] [--late]
+// usage: fbsched-monitor-cpp [--domain N] [--run-id ID] [--timeout S] [--linger S] [--late]
 //   (the same options, output and exit status as the C monitor, ../c/monitor.c)
 // Keep the traffic on loopback as fbsched does:
 // FASTRTPS_DEFAULT_PROFILES_FILE=<fbsched>/deploy/dds/fastdds-loopback.xml (its
@@ -19,12 +19,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
 #include <limits>
@@ -161,6 +163,8 @@ int main(int argc, char** argv) {
   bool late = false;
   if (const char* env = std::getenv("FBSCHED_DDS_DOMAIN"); env && *env)
     if (!parse_number("FBSCHED_DDS_DOMAIN", env, 0, 232, domain)) return 2;
+  std::string run_id;
+  if (const char* env = std::getenv("FBSCHED_RUN_ID"); env) run_id = env;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -169,12 +173,20 @@ int main(int argc, char** argv) {
       const double lo = a == "--timeout" ? 0.1 : 0, hi = a == "--domain" ? 232 : 86400;
       if (!parse_number(a.c_str(), v, lo, hi, out)) return 2;
       ++i;
+    } else if (a == "--run-id") {
+      if (!v || !*v || std::strlen(v) > 32) {
+        std::fprintf(stderr, "fbsched-monitor-cpp: --run-id: expected an id of 1-32 characters\n");
+        return 2;
+      }
+      run_id = v;
+      ++i;
     } else if (a == "--late") {
       late = true;
     } else {
       std::fprintf(stderr,
                    "fbsched-monitor-cpp: unknown argument '%s'\n"
-                   "usage: fbsched-monitor-cpp [--domain N] [--timeout S] [--linger S] [--late]\n",
+                   "usage: fbsched-monitor-cpp [--domain N] [--run-id ID] [--timeout S] "
+                   "[--linger S] [--late]\n",
                    a.c_str());
       return 2;
     }
@@ -191,10 +203,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fbsched-monitor-cpp: domain %g: cannot create the participant\n", domain);
     return 1;
   }
+  const std::string partition = "fbsched.run." + (run_id.empty() ? std::string("*") : run_id);
   Run run;
   std::vector<Topic> topics;
   try {
-    fdds::Subscriber* sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    // Every endpoint of an fbsched run is in the partition fbsched.run.<run id>
+    // (docs/topics.md): read there, or in every run's with the pattern.
+    fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    sub_qos.partition().push_back(partition.c_str());
+    fdds::Subscriber* sub = participant->create_subscriber(sub_qos);
     if (!sub) throw std::runtime_error("cannot create the subscriber");
     auto& s = *sub;
     auto& p = *participant;
@@ -284,7 +301,8 @@ int main(int argc, char** argv) {
     factory->delete_participant(participant);
     return 1;
   }
-  std::printf("monitor: listening on domain %g to %zu topics\n", domain, topics.size());
+  std::printf("monitor: listening on domain %g, partition %s, to %zu topics\n", domain,
+              partition.c_str(), topics.size());
   std::fflush(stdout);
 
   auto find = [&](const std::string& name) -> Topic& {
