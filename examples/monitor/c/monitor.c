@@ -206,6 +206,9 @@ static dds_qos_t* reader_qos(enum profile p) {
   if (p == HEARTBEAT) dds_qset_deadline(q, DDS_SECS(1));
   if (p == REPORT || p == COMMAND || p == HEARTBEAT)
     dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(1));
+  // Commands are written with exclusive ownership (a strength per scheduler): a
+  // shared reader would not match. It gets the owner's (strongest live) commands.
+  if (p == COMMAND) dds_qset_ownership(q, DDS_OWNERSHIP_EXCLUSIVE);
   return q;
 }
 

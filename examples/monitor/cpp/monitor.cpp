@@ -70,6 +70,9 @@ fdds::DataReaderQos reader_qos(Profile p) {
     q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(1, 0);
   }
+  // Commands are written with exclusive ownership (a strength per scheduler): a
+  // shared reader would not match. It gets the owner's (strongest live) commands.
+  if (p == Profile::command) q.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
   q.data_sharing().off();  // stay on the loopback UDP transport
   // Acknowledge at once: a Cyclone DDS writer holds unacknowledged samples and
   // blocks (max_blocking, 1 s) when a slow Fast DDS reader lets them pile up.
