@@ -101,9 +101,17 @@ foreach(deployment paper-mixed paper-fastdds paper-cyclonedds)
   endforeach()
 endforeach()
 
-add_test(NAME dist.bad_commands COMMAND ${FBSCHED_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_commands.py
-  ${_bin} ${PROJECT_SOURCE_DIR} 46)
-set_tests_properties(dist.bad_commands PROPERTIES ENVIRONMENT "${_env}" LABELS distributed TIMEOUT 180)
+# Malformed commands, and periods below h_min (issue 10), per vendor: domains 46, 161.
+# "mixed;162" is not registered: its Cyclone DDS injector had not matched the executor before
+# the 0.6 s run ended in 1 of 8 runs (0 rejected), 2026-12-16.
+foreach(case "fastdds;46" "cyclonedds;161")
+  list(GET case 0 vendors)
+  list(GET case 1 domain)
+  add_test(NAME dist.bad_commands.${vendors} COMMAND ${FBSCHED_DEBIAN_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/bad_commands.py ${_bin} ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+  set_tests_properties(dist.bad_commands.${vendors} PROPERTIES ENVIRONMENT "${_env}"
+    LABELS "distributed;authority" TIMEOUT 180)
+endforeach()
 
 # ---- DDS Security (issue 10): domains 200-202 ----
 add_test(NAME security.init COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_init.sh ${_bin} ${PROJECT_SOURCE_DIR})

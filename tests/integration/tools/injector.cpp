@@ -2,11 +2,12 @@
 // fbsched-test-injector: publishes malformed period commands while a real
 // scheduler runs, to check that the executor rejects, counts and never
 // applies them. For every report whose seq is a multiple of --every (up to
-// --count reports) it sends 8 bad commands:
-//   NaN, +inf, 0, negative and above-h_max periods (with the report's seq),
+// --count reports) it sends 9 bad commands:
+//   NaN, +inf, 0, negative, above-h_max and below-h_min (a valid-looking
+//   0.8 h_min, issue 10) periods (with the report's seq),
 //   a stale seq (seq - 2), a duplicate of the real command for seq - 1,
 //   and a valid-looking command for another executor id.
-// 7 of them count as rejected, 1 as foreign. They claim to come from --as
+// 8 of them count as rejected, 1 as foreign. They claim to come from --as
 // (default "scheduler": without DDS Security the sender id is only a claim).
 //
 // --forge-run-control RUN_ID instead sends nothing but forged run control: a
@@ -64,6 +65,7 @@ int body(const fbsched::component::Cli& a) {
   const auto count = a.uint("--count").value_or(10);
   const auto from = a.uint("--from").value_or(3);
   const double h_max = a.number("--h-max", 1e-9, 1e3).value_or(0.007);
+  const double h_min = a.number("--h-min", 1e-9, 1e3).value_or(0.0006);
   const std::string as = a.get("--as").value_or("scheduler");
   auto participant = make_participant(a, a.get("--id").value_or("injector"));
   if (const auto forged = a.get("--forge-run-control")) return forge(a, participant, id, *forged);
@@ -112,8 +114,9 @@ int body(const fbsched::component::Cli& a) {
       msg::PeriodCommand c;
       c.executor_id = id;
       c.seq = r.seq;
-      for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                         std::numeric_limits<double>::infinity(), 0.0, -0.003, 10.0 * h_max}) {
+      for (double bad :
+           {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 0.0,
+            -0.003, 10.0 * h_max, 0.8 * h_min}) {
         c.periods.assign(r.periods.size(), 0.003);
         c.periods[0] = bad;
         send(c);
@@ -130,7 +133,7 @@ int body(const fbsched::component::Cli& a) {
       c.seq = r.seq;
       c.executor_id = id + 1;  // another executor's instance
       send(c);
-      std::printf("injected 8 commands for report %llu\n", static_cast<unsigned long long>(r.seq));
+      std::printf("injected 9 commands for report %llu\n", static_cast<unsigned long long>(r.seq));
       std::fflush(stdout);
     }
   }
@@ -148,6 +151,7 @@ int main(int argc, char** argv) {
       .option("--every", "K", "answer reports whose seq is a multiple of K (default 10)")
       .option("--count", "N", "answer at most N reports (default 10)")
       .option("--h-max", "S", "the scenario's largest period h_max (default 0.007)")
+      .option("--h-min", "S", "the first task's h_min (default 0.0006, paper.yaml's tau1)")
       .option("--as", "ID", "the scheduler id the commands claim (default scheduler)")
       .option("--forge-run-control", "RUN_ID",
               "send only forged run aborts naming run RUN_ID, every 50 ms");
