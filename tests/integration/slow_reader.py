@@ -25,11 +25,12 @@ deployment = os.path.join(src, "deploy", f"paper-{vendor}.yaml")
 with Group() as g:
     dist, ref = os.path.join(g.tmp, "dist"), os.path.join(g.tmp, "ref")
     slow = g.start("slow-reader", [exe("fbsched-test-slow-reader"), "--dds-vendor", vendor, "--dds-domain", domain,
-                                   "--topic", topic, "--max-samples", "16", "--take-period", "1"])
+                                   "--topic", topic, "--max-samples", "16", "--take-period", "1",
+                                   "--run-id", f"slow{domain}"])  # in the run's partition (issue 10)
     time.sleep(0.5)  # its participant is up before the run's
     t0 = time.monotonic()
     launch = g.start("launch", [exe("fbsched-launch"), deployment, "--domain", domain, "--out", dist,
-                                "--set", "policy=ffs", "--set", "noise=0.1", "--quiet"])
+                                "--run-id", f"slow{domain}", "--set", "policy=ffs", "--set", "noise=0.1", "--quiet"])
     rc = launch.wait(90)
     wall = time.monotonic() - t0
     print(f"run on {vendor} with a stuck reader of {topic}: exit {rc} in {wall:.2f} s")
