@@ -98,7 +98,7 @@ profiles:
   # logger takes them on arrival, so the executor is not held back in practice.
   # Writers keep the last 256 per instance and pace a burst (the job log) in
   # windows of 128 acknowledged samples: a stuck third-party reader costs its
-  # own samples and at most 100 ms per window, never the run (docs/topics.md).
+  # own samples and at most 500 ms per window, never the run (docs/topics.md).
   trace:
     reliability: reliable
     durability: volatile

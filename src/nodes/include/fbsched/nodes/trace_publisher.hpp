@@ -28,12 +28,15 @@ namespace fbsched::nodes {
 /// `window` (threaded only; 0: none): the writer keeps only its last samples
 /// per instance (the profile's writer_depth, docs/topics.md), so after each
 /// `window` samples the thread waits up to kPace for the readers to
-/// acknowledge them: a reader that keeps up loses nothing in a burst, and a
-/// stuck one costs at most kPace per window.
+/// acknowledge them: a reader that keeps up loses nothing in a burst (a logger
+/// descheduled for up to about kPace on a loaded machine included), and a
+/// stuck one costs at most kPace per window. The wait looks for a stop every
+/// kPaceStep.
 template <class T>
 class AsyncWriter {
  public:
-  static constexpr std::chrono::milliseconds kPace{100};
+  static constexpr std::chrono::milliseconds kPace{500};
+  static constexpr std::chrono::milliseconds kPaceStep{20};
 
   AsyncWriter(transport::Writer<T> w, bool threaded, std::int32_t window = 0)
       : writer_(std::move(w)), window_(window) {
@@ -116,7 +119,11 @@ class AsyncWriter {
         }
         if (window_ > 0 && ++since_pace >= window_) {
           since_pace = 0;
-          (void)writer_.wait_for_acknowledgments(kPace);
+          for (auto waited = std::chrono::milliseconds::zero();
+               waited < kPace && !stopping_.load(std::memory_order_relaxed) &&
+               !writer_.wait_for_acknowledgments(kPaceStep).ok();
+               waited += kPaceStep) {
+          }
         }
         if (stopping_.load(std::memory_order_relaxed)) break;
       }
