@@ -13,6 +13,7 @@ delays can only come out longer than the real ones.
 """
 import csv
 import os
+import re
 import subprocess
 import sys
 import time
@@ -129,9 +130,9 @@ check(int(fleet[0]["applied"]) == applied, f"fleet.csv counts the same {applied}
 # Every applied invocation applied a command not applied before (the acceptance refuses a
 # sequence number that is not newer than the last applied): the scheduler made at least as many
 # decisions as were applied, and the refused stale answers were counted, not applied.
-sched_log = open(os.path.join(out, "logs", "scheduler.log")).read().split()
-at = [i for i, w in enumerate(sched_log) if w == "decisions"]
-decisions = int(sched_log[at[-1] - 1]) if at else -1  # the final status: "N decisions"
+# The final status: "N decisions, M answered again" (progress lines: "N decisions").
+counts = re.findall(r"(\d+) decisions\b", open(os.path.join(out, "logs", "scheduler.log")).read())
+decisions = int(counts[-1]) if counts else -1
 exe_err = open(exe_log).read()
 stale = exe_err.count("is not newer than the last command applied")
 print(f"{applied} applied, {outcome.count('held')} held, {outcome.count('no_answer')} fallback; "

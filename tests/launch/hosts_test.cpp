@@ -98,6 +98,7 @@ TEST(Hosts, GeneratedConfigurationBindsAndPeers) {
   EXPECT_NE(c.find("<HeartbeatInterval min=\"1ms\" minsched=\"1ms\" max=\"100ms\">1ms"),
             std::string::npos);
   EXPECT_NE(c.find("<NackDelay>0ms</NackDelay>"), std::string::npos);
+  EXPECT_NE(c.find("<WriterLingerDuration>200ms</WriterLingerDuration>"), std::string::npos);
   EXPECT_NE(c.find("<WhcAdaptive>false</WhcAdaptive><WhcHigh>500kB</WhcHigh>"), std::string::npos);
   const std::string& f = n->fastdds_xml;
   EXPECT_NE(f.find("<interfaceWhiteList><address>10.9.0.2</address></interfaceWhiteList>"),

@@ -202,12 +202,16 @@ std::string ExecutorNode::logger_detail(const TracePublisher& traces) {
 
 bool ExecutorNode::prime_traces(node::NodeContext& ctx, TracePublisher& traces, double timeout_s) {
   traces.prime();
-  if (ctx.await([&] { return traces.primed(); }, timeout_s)) return true;
+  // Bounded and never fatal: the logger has matched (await_peers), and a writer whose
+  // acknowledgments never come (Cyclone DDS over iceoryx shared memory reports none for
+  // its local readers) must not stop the run; a reader that then misses a first sample says so.
+  const double wait = std::min(timeout_s, kPrimerWait);
+  if (ctx.await([&] { return traces.primed(); }, wait)) return true;
   if (ctx.stop_requested()) return false;
-  ctx.missing_peer(
-      "acknowledgment of the trace primers by the logger (topics fbsched/invocation_record, "
-      "fbsched/job_statistics, fbsched/job_events)",
-      timeout_s, logger_detail(traces));
+  std::fprintf(stderr,
+               "%s: warning: the trace primers were not acknowledged within %g s (%s); going on\n",
+               opt_.id.c_str(), wait, logger_detail(traces).c_str());
+  return true;
 }
 
 void ExecutorNode::add_observers_peer(std::vector<node::NodeContext::Peer>& peers) {

@@ -176,12 +176,14 @@ bool PlantNode::prime_new_readers(std::uint32_t executor_id, bool wait) {
     }
     primer_pending_ = true;
     primer_target_ = n;
+    primer_sent_ = std::chrono::steady_clock::now();
   }
   const auto timeout =
       wait ? transport::Duration(std::chrono::seconds(2)) : transport::Duration::zero();
   const bool acked = trace_->wait_for_acknowledgments(timeout).ok();
-  // After a full wait, a reader that does not acknowledge (stuck) is not waited for again.
-  if (acked || wait) {
+  // After 2 s, a reader that does not acknowledge (stuck; or no acknowledgments at all, as
+  // Cyclone DDS over iceoryx gives its local readers) is not waited for again.
+  if (acked || wait || std::chrono::steady_clock::now() - primer_sent_ > std::chrono::seconds(2)) {
     primer_pending_ = false;
     primed_readers_ = primer_target_;
   }

@@ -117,8 +117,10 @@ class ExecutorNode final : public node::Node {
   /// What a missing logger left behind: matched trace readers, its last state.
   std::string logger_detail(const TracePublisher& traces);
   /// Writes the trace primers and waits until every matched reader acknowledged them
-  /// (wire::kPrimerSeq); fails naming the logger after `timeout_s`, false on a stop.
+  /// (wire::kPrimerSeq), at most kPrimerWait (or `timeout_s`), then warns and goes on;
+  /// false on a stop.
   bool prime_traces(node::NodeContext& ctx, TracePublisher& traces, double timeout_s);
+  static constexpr double kPrimerWait = 2.0;
   void end_lockstep(node::NodeContext& ctx, bool aborted);
   void end_realtime(node::NodeContext& ctx, bool aborted);
   void write_fleet_outputs(node::NodeContext& ctx);

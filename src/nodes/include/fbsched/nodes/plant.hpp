@@ -7,6 +7,7 @@
 //   executor's run start, publishing each loop's state at `rate`.
 // Either way the grid record goes to the logger as PlantTrace blocks.
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
@@ -99,6 +100,7 @@ class PlantNode final : public node::Node {
   bool observers_matched();
   std::int32_t primed_readers_ = 0, primer_target_ = 0;
   bool primer_pending_ = false;
+  std::chrono::steady_clock::time_point primer_sent_{};
   std::map<std::uint32_t, Probes> probes_;
 
   // Real time.
