@@ -207,32 +207,31 @@ sim::GridBlock from_msg(const msg::PlantTrace& m) {
   return {m.executor_id, m.loop_id, m.first, kernel::from_seconds(m.grid_period), m.outputs};
 }
 
-msg::InvocationRecord invocation_primer(std::uint32_t executor_id) {
-  msg::InvocationRecord m{};
+namespace {
+// A trace primer: the executor's id, kPrimerSeq in the sequence field, nothing else.
+template <class M>
+M primer(std::uint32_t executor_id, std::uint64_t M::*seq) {
+  M m{};
   m.executor_id = executor_id;
-  m.seq = kPrimerSeq;
+  m.*seq = kPrimerSeq;
   return m;
+}
+}  // namespace
+
+msg::InvocationRecord invocation_primer(std::uint32_t executor_id) {
+  return primer(executor_id, &msg::InvocationRecord::seq);
 }
 
 msg::JobStatistics window_primer(std::uint32_t executor_id) {
-  msg::JobStatistics m{};
-  m.executor_id = executor_id;
-  m.seq = kPrimerSeq;
-  return m;
+  return primer(executor_id, &msg::JobStatistics::seq);
 }
 
 msg::JobEventBatch job_events_primer(std::uint32_t executor_id) {
-  msg::JobEventBatch m{};
-  m.executor_id = executor_id;
-  m.seq = kPrimerSeq;
-  return m;
+  return primer(executor_id, &msg::JobEventBatch::seq);
 }
 
 msg::PlantTrace plant_trace_primer(std::uint32_t executor_id) {
-  msg::PlantTrace m{};
-  m.executor_id = executor_id;
-  m.first = kPrimerSeq;
-  return m;
+  return primer(executor_id, &msg::PlantTrace::first);
 }
 
 void set_counts(msg::TimeControl& end, const sim::ExecutorRecord& rec) {
