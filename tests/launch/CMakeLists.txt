@@ -7,7 +7,9 @@ target_link_libraries(fbsched-test-child PRIVATE fbsched::warnings)
 add_executable(launch_tests deployment_test.cpp status_test.cpp launcher_test.cpp run_test.cpp
   hosts_test.cpp)
 target_link_libraries(launch_tests PRIVATE fbsched::launch GTest::gtest_main fbsched::warnings)
-add_dependencies(launch_tests fbsched-launch fbsched-test-child)
+# Hosts.EveryHostsLauncherNamesTheSameRun names real components (executor, scheduler): the
+# launcher checks that their executables exist, so the sanitizer stage must build them too.
+add_dependencies(launch_tests fbsched-launch fbsched-test-child fbsched-executor fbsched-scheduler)
 target_compile_definitions(launch_tests PRIVATE
   FBSCHED_LAUNCH_EXE="$<TARGET_FILE:fbsched-launch>"
   FBSCHED_BIN_DIR="$<TARGET_FILE_DIR:fbsched-test-child>"
