@@ -9,7 +9,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib python3-numpy python3-yaml
-  iproute2 strace procps
+  iproute2 strace procps gdb
   clang-format clang-tidy
   libcli11-dev nlohmann-json3-dev libssl-dev openssl python3-yaml
   pybind11-dev python3-dev python3-jsonschema

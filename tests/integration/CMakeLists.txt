@@ -49,7 +49,8 @@ target_link_libraries(fbsched-test-slow-reader PRIVATE fbsched::component fbsche
 
 find_program(FBSCHED_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(_bin ${CMAKE_BINARY_DIR}/bin)
-set(_env "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+# FBSCHED_LAUNCH_HANG_STACKS: a component that does not stop leaves its gdb stacks in its log.
+set(_env "FBSCHED_DATA_DIR=${PROJECT_SOURCE_DIR}/data;FBSCHED_LAUNCH_HANG_STACKS=1")
 set(_dist_deps fbsched fbsched-launch fbsched-plant fbsched-executor fbsched-scheduler fbsched-logger
   fbsched-test-injector fbsched-test-attacker fbsched-test-slow-reader)
 

@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <regex>
 
 #include "support.hpp"
@@ -225,6 +226,26 @@ TEST_F(LauncherTest, SigtermIsForwardedAndExits143) {
   expect_gone({plant, sched});
 }
 
+// FBSCHED_LAUNCH_HANG_STACKS=1: the hung process's stacks from gdb go to its log first (or a
+// line that says there are none, where gdb is missing or may not attach).
+TEST_F(LauncherTest, HangStacksOfAChildIgnoringSigtermGoToItsLog) {
+  ::setenv("FBSCHED_LAUNCH_HANG_STACKS", "1", 1);
+  auto l = launch("stubborn.yaml", {"--grace", "0.5"});
+  ::unsetenv("FBSCHED_LAUNCH_HANG_STACKS");
+  EXPECT_EQ(l->wait(30000ms), 1);
+  const std::string server = log("server");
+  const bool gdb = std::system("command -v gdb >/dev/null 2>&1") == 0;
+  if (gdb && server.find("fbsched-launch: gdb stacks:") != std::string::npos) {
+    EXPECT_NE(server.find("nanosleep"), std::string::npos) << server;  // a frame of "wait"
+    EXPECT_NE(l->err().find("gdb stacks of component 'server' in "), std::string::npos) << l->err();
+  } else {
+    EXPECT_NE(server.find("fbsched-launch: no stacks (gdb missing or refused)"), std::string::npos)
+        << server;
+  }
+  const pid_t pid = wait_pids(out() / "server.pid", 1).at(0);
+  expect_gone({pid});
+}
+
 TEST_F(LauncherTest, ChildIgnoringSigtermIsKilledAfterTheGrace) {
   auto l = launch("stubborn.yaml", {"--grace", "0.5"});
   EXPECT_EQ(l->wait(), 1);
@@ -235,6 +256,14 @@ TEST_F(LauncherTest, ChildIgnoringSigtermIsKilledAfterTheGrace) {
             std::string::npos)
       << e;
   EXPECT_NE(e.find("did not stop cleanly"), std::string::npos) << e;
+  // Where it was blocked, thread by thread: the server's main thread sleeps in "wait".
+  const std::string main_thread = "thread " + std::to_string(server) + " 'fbsched-test-ch': in ";
+  const auto at = e.find(main_thread);
+  ASSERT_NE(at, std::string::npos) << e;
+  const std::string call = e.substr(at + main_thread.size(), 15);
+  EXPECT_TRUE(call.rfind("clock_nanosleep", 0) == 0 || call.rfind("nanosleep", 0) == 0) << e;
+  EXPECT_NE(log("server").find("of SIGTERM; its threads:\n  " + main_thread), std::string::npos)
+      << log("server");
   // The worker sleeps 0.2 s, then the grace runs out. The upper bound only tells a kill
   // from a hang (the server ignores SIGTERM for ever): it is loose for sanitizer builds
   // on a loaded machine, where one run took more than 3 s.

@@ -20,9 +20,11 @@
 #include <deque>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
+#include "fbsched/launch/hang.hpp"
 #include "fbsched/launch/status.hpp"
 
 extern char** environ;  // NOLINT: POSIX declares it nowhere else
@@ -118,6 +120,10 @@ constexpr auto kLiveInterval = std::chrono::milliseconds(200);
 constexpr auto kProgressInterval = std::chrono::seconds(1);
 // After SIGKILL, how long to wait for the kernel to deliver it before giving up.
 constexpr auto kReapLimit = std::chrono::seconds(5);
+// A hung process's threads shown on the console (all go to its log), and the hung processes
+// whose gdb stacks are taken (15 s each at most).
+constexpr std::size_t kHangThreads = 8;
+constexpr int kHangStacks = 2;
 
 struct Stream {
   Fd fd;
@@ -563,11 +569,35 @@ class Supervisor {
     for (Child& c : children_) {
       if (c.started && !c.reaped) {
         c.killed = true;
-        console_.error(c.label() + " (pid " + std::to_string(c.pid) + ") did not stop within " +
-                       fmt("%g", opt_.grace) + " s of SIGTERM; sending SIGKILL");
+        report_hang(c);
       }
     }
     signal_groups(SIGKILL);
+  }
+
+  // Where a process that ignored SIGTERM is blocked, before it is killed: each thread's system
+  // call (console and log) and, with FBSCHED_LAUNCH_HANG_STACKS=1 and gdb installed, every
+  // thread's stack (log only). A hang then leaves evidence, not only a SIGKILL.
+  void report_hang(Child& c) {
+    std::string text = c.label() + " (pid " + std::to_string(c.pid) + ") did not stop within " +
+                       fmt("%g", opt_.grace) + " s of SIGTERM; sending SIGKILL";
+    const auto threads = thread_states(c.pid);
+    for (std::size_t i = 0; i < threads.size(); ++i)
+      if (i < kHangThreads) text += "\n  | " + threads[i];
+    if (threads.size() > kHangThreads)
+      text += "\n  | ... " + std::to_string(threads.size() - kHangThreads) + " more threads in " +
+              c.log_path.string();
+    console_.error(text);
+    write_log(c, "fbsched-launch: did not stop within " + fmt("%g", opt_.grace) +
+                     " s of SIGTERM; its threads:");
+    for (const auto& t : threads) write_log(c, "  " + t);
+    const char* stacks = std::getenv("FBSCHED_LAUNCH_HANG_STACKS");
+    if (stacks && std::string_view(stacks) == "1" && hang_stacks_++ < kHangStacks) {
+      const std::string bt = gdb_stacks(c.pid, 24, 15.0);
+      write_log(c, bt.empty() ? "fbsched-launch: no stacks (gdb missing or refused)"
+                              : "fbsched-launch: gdb stacks:\n" + bt);
+      if (!bt.empty()) console_.error("gdb stacks of " + c.label() + " in " + c.log_path.string());
+    }
   }
 
   void signal_groups(int sig) {
@@ -804,6 +834,7 @@ class Supervisor {
   std::vector<Child> children_;
   Clock::time_point t0_{}, kill_at_{};
   bool stopping_ = false, killed_ = false;
+  int hang_stacks_ = 0;  // gdb stacks taken so far (report_hang)
   Ending ending_ = Ending::success;
   int exit_code_ = 0;
   int result_code_ = 0;  // the worst of kResultDegraded / kResultDiverged seen
