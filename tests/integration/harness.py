@@ -95,7 +95,24 @@ class Group:
         if exc[0] is not None:
             for p in self.procs:
                 print(f"---- {p.name} (exit {p.p.returncode}) ----\n{p.output()[-4000:]}", file=sys.stderr)
+            print_hang_stacks(self.tmp)
         return False
+
+
+def print_hang_stacks(root, limit=8000):
+    """The gdb stacks fbsched-launch wrote for a process that did not stop (FBSCHED_LAUNCH_HANG_STACKS)."""
+    for dirpath, _, files in os.walk(root):
+        for f in sorted(files):
+            if not f.endswith(".log"):
+                continue
+            path = os.path.join(dirpath, f)
+            try:
+                text = open(path, errors="replace").read()
+            except OSError:
+                continue
+            at = text.find("fbsched-launch: did not stop within")
+            if at >= 0:
+                print(f"---- {path}: where it hung ----\n{text[at:at + limit]}", file=sys.stderr)
 
 
 def status_time(line, state="running"):
