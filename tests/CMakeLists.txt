@@ -26,8 +26,9 @@ find_program(FBSCHED_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
 set(FBSCHED_TIDY_QUICK_REGEX "^src/(kernel|node|wire|report)/" CACHE STRING
   "Translation units (regex on the path from the source root) style.clang_tidy checks")
 if(FBSCHED_CLANG_TIDY)
+  # 90 s alone on 2 cores (CI, 2026-12-16); 300 s ran out once while two builds shared the machine.
   add_test(NAME style.clang_tidy
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/tidy.sh ${PROJECT_BINARY_DIR} "${FBSCHED_TIDY_QUICK_REGEX}")
-  set_tests_properties(style.clang_tidy PROPERTIES LABELS style TIMEOUT 300
+  set_tests_properties(style.clang_tidy PROPERTIES LABELS style TIMEOUT 900
     ENVIRONMENT "CLANG_TIDY=${FBSCHED_CLANG_TIDY}")
 endif()
