@@ -2,7 +2,8 @@
 // Issue 15, points 2-3: the PID's and the kernel's modelling choices as scenario
 // options (pid.initial, pid.h, scheduler.first_ec, scheduling.set_period). Each
 // option's effect on seed 1 is pinned exactly, and the explicit defaults
-// reproduce the shipped scenario's outputs byte for byte.
+// reproduce the shipped scenario's outputs byte for byte. The r = 0.2 figures
+// docs/results.md publishes, with the default h_min, are pinned too.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -21,6 +22,7 @@
 #include "fbsched/core/pid.hpp"
 #include "fbsched/kernel/kernel.hpp"
 #include "fbsched/report/outputs.hpp"
+#include "fbsched/sched/classic.hpp"
 #include "fbsched/sched/policies.hpp"
 #include "fbsched/sim/simulate.hpp"
 
@@ -63,7 +65,13 @@ fbsched::sim::RunResult run(Scenario sc, const std::string& policy, double r, st
   sc.scheduler.policy.name = policy;
   sc.utilisation_noise = r;
   sc.seed = seed;
-  return fbsched::sim::simulate(sc, fbsched::sched::PolicyRegistry::builtin(), {log_jobs});
+  // The built-in policies and the classic ones (fcu, elastic, fbff), as `fbsched` has them.
+  static const fbsched::sched::PolicyRegistry reg = [] {
+    auto all = fbsched::sched::PolicyRegistry::builtin();
+    fbsched::sched::register_classic_policies(all);
+    return all;
+  }();
+  return fbsched::sim::simulate(sc, reg, {log_jobs});
 }
 
 std::string g10(double v) {
@@ -347,4 +355,94 @@ TEST(ScenarioChoices, MeasuredHFfsAtR02HasNoRunAbove0_6mmOverSeeds1To100) {
   }
   // The figure recorded in docs/results.md.
   EXPECT_EQ(g10(worst), "0.0005630123693") << "seed " << worst_seed;
+}
+
+// --- r = 0.2 on the shipped scenario, with the default h_min ----------------
+//
+// The figures docs/results.md publishes at r = 0.2 (issue 15). h_min (issue 10)
+// defaults to a control task's smallest mean execution time (tau1 0.6 ms, tau2
+// 0.4 ms); a command with a shorter period is rejected whole, counted, and the
+// executor falls back (holds the periods in force, or stretches them to h_max
+// when the reading is above U_R). At r = 0.2 that is what happens to the seeds
+// that once left the bulk: any change of these outputs must change the docs.
+
+namespace {
+
+struct Pinned {
+  std::string mean_error;
+  std::uint64_t rejected, fallbacks;
+  double fallback_first;
+  fbsched::sim::Verdict::Kind verdict;
+};
+
+Pinned pinned(const Scenario& sc, const std::string& policy, std::uint64_t seed) {
+  const auto s = run(sc, policy, 0.2, seed).summary;
+  return {g10(s.mean_error), s.rejected_commands, s.fallback_invocations, s.fallback_first,
+          s.verdict.kind};
+}
+
+// paper.yaml with h_min out of the way (1 ns, the kernel's resolution): the
+// behaviour before issue 10, which docs/results.md's earlier figures show.
+Scenario without_h_min() {
+  Scenario sc = paper();
+  for (auto& t : sc.tasks)
+    if (t.kind == fbsched::config::TaskKind::control) t.h_min = 1e-9;
+  return sc;
+}
+
+}  // namespace
+
+TEST(HMinAtR02, DefaultIsTheSmallestMeanExecutionTime) {
+  const Scenario sc = paper();
+  ASSERT_EQ(sc.tasks.size(), 3U);
+  EXPECT_EQ(sc.tasks[0].h_min, 0.0006);
+  EXPECT_EQ(sc.tasks[1].h_min, 0.0004);
+}
+
+TEST(HMinAtR02, FfsSeed7IsRejectedOnceAndStaysInTheBulk) {
+  // Invocation 14 (t = 0.28 s) asks for h1 below 0.6 ms: rejected, Û below
+  // U_R, so the periods in force are held; 0.4955 mm instead of 1.40 mm.
+  const Pinned p = pinned(paper(), "ffs", 7);
+  EXPECT_EQ(p.mean_error, "0.000495515723");
+  EXPECT_EQ(p.rejected, 1U);
+  EXPECT_EQ(p.fallbacks, 1U);
+  EXPECT_EQ(p.fallback_first, 0.28);
+  EXPECT_EQ(p.verdict, fbsched::sim::Verdict::Kind::degraded);
+  // Without h_min the same command is applied and the seed leaves the bulk.
+  const Pinned before = pinned(without_h_min(), "ffs", 7);
+  EXPECT_EQ(before.mean_error, "0.001400968178");
+  EXPECT_EQ(before.rejected, 0U);
+  EXPECT_EQ(before.verdict, fbsched::sim::Verdict::Kind::valid);
+}
+
+TEST(HMinAtR02, FcuSeed227RejectsItsFirstDecision) {
+  // fcu's first decision on Û(0) = 0.004 shortens h1 to 0.018 ms: rejected at
+  // invocation 0, nominal periods held, and the run tracks (0.497 mm).
+  const Pinned p = pinned(paper(), "fcu", 227);
+  EXPECT_EQ(p.mean_error, "0.0004965830116");
+  EXPECT_EQ(p.rejected, 1U);
+  EXPECT_EQ(p.fallbacks, 1U);
+  EXPECT_EQ(p.fallback_first, 0.0);
+  EXPECT_EQ(p.verdict, fbsched::sim::Verdict::Kind::degraded);
+  // Without h_min it is applied, tau2 starves and the y loop diverges (its mean
+  // covers the time the run reached) [m].
+  const Pinned before = pinned(without_h_min(), "fcu", 227);
+  EXPECT_EQ(before.mean_error, "34711.08948");
+  EXPECT_EQ(before.rejected, 0U);
+  EXPECT_EQ(before.verdict, fbsched::sim::Verdict::Kind::diverged);
+}
+
+TEST(HMinAtR02, FfsSeeds1To10) {
+  // The reproduction table's ffs r = 0.2 row (mean over seeds 1-10) and its
+  // runs with a rejected command.
+  double sum = 0.0;
+  std::vector<std::uint64_t> rejected_seeds;
+  const Scenario sc = paper();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto s = run(sc, "ffs", 0.2, seed).summary;
+    sum += s.mean_error;
+    if (s.rejected_commands > 0) rejected_seeds.push_back(seed);
+  }
+  EXPECT_EQ(g10(sum / 10.0), "0.0004987483129");
+  EXPECT_EQ(rejected_seeds, (std::vector<std::uint64_t>{7}));
 }
