@@ -14,6 +14,7 @@ vars:
   edge_address: 10.231.0.2
   ops_address: 10.231.0.3
   rt_priority: "0"             # SCHED_FIFO priority of the plant's and executor's pacing (0: normal)
+  actuation_lead: "0.002"      # virtual s the executor's CPU runs ahead of the clock (docs/realtime.md)
 vendor: fastdds
 domain: 22
 run:                           # passed to every component: --scenario, --policy, --noise, --seed
@@ -50,4 +51,5 @@ processes:
     host: robot
     component: executor
     args: [--mode, realtime, --plant, dds, --plant-qos, "${plant_qos}", --speed, "${speed}", --step, "0.001",
-           --fallback-after, "${fallback_after}", --rt-priority, "${rt_priority}", --out, "${out}/executor"]
+           --fallback-after, "${fallback_after}", --rt-priority, "${rt_priority}",
+           --actuation-lead, "${actuation_lead}", --out, "${out}/executor"]

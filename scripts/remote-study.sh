@@ -61,7 +61,8 @@ netns_on_exit "rm -rf '$tmp'"
 csv=$out/runs.csv
 echo "policy,delay_ms,loss,seed,mean_error_mm,max_error_mm,verdict,unanswered,reason" > "$csv"
 sets=(--set "robot_address=$(netns_addr robot)" --set "edge_address=$(netns_addr edge)"
-  --set "ops_address=$(netns_addr ops)" --set "noise=$noise" --set "rt_priority=$rt_priority")
+  --set "ops_address=$(netns_addr ops)" --set "noise=$noise" --set "rt_priority=$rt_priority"
+  --set "actuation_lead=${ACTUATION_LEAD:-0}")  # 0: as measured in docs/multi-host.md (2026-12-16)
 
 one() {  # POLICY DELAY_MS LOSS SEED
   local policy=$1 d=$2 p=$3 seed=$4 h rc=0

@@ -35,3 +35,7 @@ fbsched_cli_test(fbsched-fuzzy-table fbsched-fuzzy-table 0 "wrote @TMP@/t.txt"
   paper -- --out=@TMP@/t.txt)
 fbsched_cli_test(fbsched-fuzzy-search fbsched-fuzzy-search 2 "--stage: unknown stage 'x'"
   -- --stage=x)
+# A bad real-time option is refused before anything starts (exit 2, naming it and its range).
+fbsched_cli_test(fbsched-executor.actuation-lead fbsched-executor 2
+  "^fbsched-executor: --actuation-lead: 2 is outside \\[0.000000, 1.000000\\]$"
+  -- --scenario=${_scenario} --mode=realtime --actuation-lead=2)

@@ -176,16 +176,14 @@ foreach(vendor fastdds cyclonedds)
 endforeach()
 # Issue 13: honest real time (realtime_honest.sh), each test in a network namespace of its own.
 # One run per condition here, to keep CI short; scripts/realtime-acceptance.sh repeats them as the
-# issue asks (10 of 10 under load and loss, 20 of 20 idle, with issue 13's 2x bound) and is not
-# part of CI. Here a valid run may be up to 4x the lockstep error: on a quiet machine (CI,
-# 2026-12-16, load 1-3) valid real-time runs of the paper case study were 2.37-3.28x (1.2-1.7 mm
-# against 0.508 mm, most of it in 1-2 s), so issue 13's 2x is not met (docs/realtime.md); these
-# tests still fail a valid run beyond 4x, a numerical jump, a non-finite value, or a missed
-# divergence.
+# issue asks (10 of 10 under load and loss, 20 of 20 idle) and is not part of CI. A valid run must
+# be within issue 13's 2x the lockstep error: with the executor's actuation lead (2 ms,
+# docs/realtime.md) valid runs were 1.00-1.06x; without it 1.2-3.3x. A run beyond 2x must end
+# degraded; these tests also fail a numerical jump, a non-finite value, or a missed divergence.
 set(_domain 180)
 foreach(vendor fastdds cyclonedds)
-  foreach(case "busy2;1;4;busy;2" "loss5;1;4;loss;0.05" "late_plant;2;4;late-plant;-"
-               "diverged;1;4;unstable;-")
+  foreach(case "busy2;1;2;busy;2" "loss5;1;2;loss;0.05" "late_plant;2;2;late-plant;-"
+               "diverged;1;2;unstable;-")
     list(GET case 0 name)
     list(GET case 1 runs)
     list(GET case 2 ratio)

@@ -12,7 +12,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from harness import Group, check, read_csv  # noqa: E402
 
 LOCKSTEP_MEAN_ERROR = 0.508e-3  # ffs, r = 0.1, seed 1 (docs/results.md)
-TOLERANCE = 20.0                # docs/realtime.md: measured 1.25-3.2x (0.63-1.63 mm) on a shared 2-core machine
+TOLERANCE = 2.0                 # issue 13; docs/realtime.md: 1.00-1.06x with the 2-ms actuation lead
 
 bin_dir, src, domain, vendor = sys.argv[1:5]
 with Group() as g:

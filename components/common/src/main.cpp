@@ -122,6 +122,10 @@ void add_executor_options(Cli& cli) {
       .option("--start-lead", "S",
               "realtime with a DDS plant: the run starts this long after it is announced "
               "(default 0.1)")
+      .option(
+          "--actuation-lead", "S",
+          "realtime with a DDS plant: the virtual CPU runs S ahead of the wall clock, so "
+          "actuations reach the plant before their instant (virtual s, default 0.002; 0: in step)")
       .option("--rt-priority", "N",
               "realtime: run the pacing thread under SCHED_FIFO at priority N (1-99) with "
               "memory locked, or say why the host refuses (default: the normal scheduler)")
@@ -207,6 +211,7 @@ nodes::ExecutorOptions executor_options(const Cli& a) {
   o.max_lag = a.number("--max-lag", 1e-4, 3600).value_or(o.max_lag);
   o.max_staleness = a.number("--max-staleness", 1e-4, 3600).value_or(o.max_staleness);
   o.start_lead = a.number("--start-lead", 0.0, 60).value_or(o.start_lead);
+  o.actuation_lead = a.number("--actuation-lead", 0.0, 1.0).value_or(o.actuation_lead);
   o.rt_priority = static_cast<int>(a.uint("--rt-priority", 99).value_or(0));
   o.observers = static_cast<std::uint32_t>(a.uint("--wait-for-observers", 64).value_or(0));
   for (auto& id : split_list(a.get("--scheduler-id").value_or("")))

@@ -419,7 +419,8 @@ node::StepResult ExecutorNode::step(node::NodeContext& ctx) {
   double last_offset = 0.0;
   for (auto& in : fleet_) {
     last_offset = std::max(last_offset, in->offset);
-    const double v = std::clamp((wall_s - in->offset) * opt_.speed, 0.0, in->sc.duration);
+    const double lead = in->rt_plant ? opt_.actuation_lead : 0.0;
+    const double v = std::clamp((wall_s - in->offset) * opt_.speed + lead, 0.0, in->sc.duration);
     if (v > 0.0) in->ex->run_until(kernel::from_seconds(v));
     if (in->rt_plant && in->rt_plant->staleness().over > 0 && in->ex->record().verdict.valid()) {
       const auto& st = in->rt_plant->staleness();

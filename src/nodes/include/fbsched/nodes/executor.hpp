@@ -80,6 +80,10 @@ struct ExecutorOptions {
   /// Real time with a DDS plant: the run starts this long after its start is
   /// announced, and the executor paces only once the plant's samples arrive [s].
   double start_lead = 0.1;
+  /// Real time with a DDS plant: the virtual CPU runs this far ahead of the wall clock, so each
+  /// actuation, stamped with its virtual instant, reaches the plant before that instant and is
+  /// applied at it (docs/realtime.md, "Actuation lead") [virtual s]; 0: in step with the clock.
+  double actuation_lead = 0.002;
   /// Real time: SCHED_FIFO priority of the pacing thread, with memory locked
   /// (node::enter_realtime); 0: the normal scheduler.
   int rt_priority = 0;
