@@ -197,8 +197,10 @@ TEST(LoadProfile, DefaultReproducesTodaysOutputsByteForByte) {
 
 // Each profile's effect on seed 1, exactly (docs/results.md, "Load profiles"):
 // mean tracking error [m] as %.10g, and deadline misses of tau1, tau2, tau3.
-// A run whose error leaves metrics.diverge_above (1e6 m) stops there as
-// diverged: its figures cover the time it reached.
+// A run whose error leaves metrics.diverge_above (1e6 m) at a sample stops there as
+// diverged: its figures cover the time it reached. One whose plant's trajectory
+// leaves it between samples (ramp150's open loop, tau2 starved) is diverged too,
+// and not cut.
 TEST(LoadProfile, EffectOnSeed1) {
   struct Pin {
     const char* profile;
@@ -214,7 +216,7 @@ TEST(LoadProfile, EffectOnSeed1) {
       {"step", "open", "14692.63748", {170, 394, 0}, true},
       {"step", "ideal", "0.000506640526", {196, 411, 0}},
       {"step", "ffs", "0.0005065196336", {169, 509, 0}},
-      {"ramp150", "open", "2507913.034", {550, 568, 0}},
+      {"ramp150", "open", "2507913.034", {550, 568, 0}, true},  // on the grid: not cut
       {"ramp150", "ideal", "0.00101305587", {130, 260, 0}},
       {"ramp150", "ffs", "0.0005844109188", {77, 228, 0}},
       {"bursty", "open", "0.0006539847109", {141, 728, 0}},

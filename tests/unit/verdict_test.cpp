@@ -64,6 +64,28 @@ TEST(Verdict, TheBoundIsTheScenarios) {
       << r.summary.verdict.reason;
 }
 
+// Control starved: from t = 1 s tau3 (above both control tasks) needs 8 ms every 5 ms, so tau1
+// and tau2 never run again and no sample shows the robot leaving the path (1.9 m off at 4 s).
+// The plant's trajectory does: the run is diverged where it first passed the bound, not valid
+// (it was, with exit 0, before the grid was judged too).
+TEST(Verdict, AStarvedLoopDivergesOnThePlantsTrajectory) {
+  Scenario sc = paper();
+  sc.scheduler.policy.name = "open";
+  for (auto& t : sc.tasks)
+    if (t.name == "tau3") t.exec.segments = {{0.0, 0.0010}, {1.0, 0.0080}};
+  sc.diverge_above = 0.05;
+  const auto r = run(sc);
+  const auto& v = r.summary.verdict;
+  ASSERT_EQ(v.kind, Verdict::Kind::diverged) << v.reason;
+  EXPECT_DOUBLE_EQ(v.at, 1.674);
+  EXPECT_EQ(v.reason,
+            "diverged at t = 1.674000 s: tracking error 0.05006 m above the bound 0.05 m "
+            "(metrics.diverge_above) on the plant's trajectory, between the samples the control "
+            "jobs took");
+  EXPECT_EQ(r.summary.reached, sc.duration);  // the run went on: its outputs cover all of it
+  EXPECT_NEAR(r.summary.max_error, 1.897, 1e-3);
+}
+
 TEST(Verdict, AnUnstablePidEndsTheRunWhereItDiverged) {
   const Scenario sc = destabilised();
   const auto r = run(sc);

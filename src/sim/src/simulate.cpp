@@ -5,6 +5,8 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "fbsched/sim/plant_sim.hpp"
 
@@ -31,6 +33,9 @@ class SummaryBuilder {
         missed_before_(sc.tasks.size(), 0) {}
 
   void grid(Time t, double err) {
+    // The plant's own trajectory, judged like the executor's samples (Executor::check_tracking):
+    // a loop that no job samples any more (starved, or its task gone) is caught here.
+    if (!over_ && !(std::isfinite(err) && err <= sc_.diverge_above)) over_ = std::pair{t, err};
     total_ += err;
     max_error_ = std::max(max_error_, err);
     esum_[second_of(t)] += err;
@@ -74,6 +79,21 @@ class SummaryBuilder {
     s.verdict = rec.verdict;
     s.reached =
         s.verdict.kind == Verdict::Kind::diverged ? kernel::to_seconds(rec.reached) : sc_.duration;
+    if (over_ && s.verdict.kind != Verdict::Kind::diverged) {
+      char why[220];
+      if (std::isfinite(over_->second))
+        std::snprintf(why, sizeof why,
+                      "diverged at t = %.6f s: tracking error %.4g m above the bound %.4g m "
+                      "(metrics.diverge_above) on the plant's trajectory, between the samples "
+                      "the control jobs took",
+                      kernel::to_seconds(over_->first), over_->second, sc_.diverge_above);
+      else
+        std::snprintf(why, sizeof why,
+                      "diverged at t = %.6f s: the plant's trajectory is not finite, between the "
+                      "samples the control jobs took",
+                      kernel::to_seconds(over_->first));
+      s.verdict.mark(Verdict::Kind::diverged, kernel::to_seconds(over_->first), why);
+    }
     s.max_error = max_error_;
     s.mean_error = n_ > 0 ? total_ / static_cast<double>(n_) : 0.0;
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -113,6 +133,7 @@ class SummaryBuilder {
   std::vector<std::uint64_t> missed_before_;
   double total_ = 0.0, max_error_ = 0.0;
   std::size_t n_ = 0;
+  std::optional<std::pair<Time, double>> over_;  // the first grid point above the bound
   std::uint64_t invocations_ = 0, unanswered_ = 0, fallbacks_ = 0;
   double fallback_first_ = std::numeric_limits<double>::quiet_NaN();
   double fallback_last_ = std::numeric_limits<double>::quiet_NaN();
