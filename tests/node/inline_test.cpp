@@ -205,6 +205,70 @@ TEST(InlineSteps, AStopEndsARuntimeWhoseNodeStepsInline) {
   EXPECT_EQ(echo.deactivated_on, echo.runtime_thread);
 }
 
+/// Watches other components' status and writes its own at every step: what every node does.
+class StatusWatcher final : public node::Node {
+ public:
+  [[nodiscard]] std::string_view id() const noexcept override { return "watcher"; }
+  [[nodiscard]] msg::ComponentKind kind() const noexcept override {
+    return msg::ComponentKind::other;
+  }
+  [[nodiscard]] bool steps_inline() const noexcept override { return true; }
+  void configure(node::NodeContext& ctx) override {
+    in_.emplace(ctx.reader<msg::ComponentStatus>(transport::topics::component_status));
+  }
+  void activate(node::NodeContext&) override { runtime_thread = std::this_thread::get_id(); }
+  node::StepResult step(node::NodeContext& ctx) override {
+    buf_.clear();
+    in_->take(buf_);
+    for (const auto& s : buf_)
+      if (s.info.valid_data && s.data.component_id == "other") {
+        const std::lock_guard lock(mutex);
+        seen_on.push_back(std::this_thread::get_id());
+        // On Cyclone DDS this write, inside the status reader's own callback, waited for that
+        // callback to return: the node hung (a real-time plant, 3 of 20 runs).
+        ctx.status().set(msg::ComponentState::running, static_cast<double>(seen_on.size()));
+      }
+    const std::lock_guard lock(mutex);
+    return seen_on.size() >= 3 ? node::StepResult::done() : node::StepResult::idle();
+  }
+  void deactivate(node::NodeContext&, bool) override {}
+  std::mutex mutex;
+  std::vector<std::thread::id> seen_on;
+  std::thread::id runtime_thread;
+
+ private:
+  std::optional<transport::Reader<msg::ComponentStatus>> in_;
+  std::vector<transport::Sample<msg::ComponentStatus>> buf_;
+};
+
+// Status (and heartbeat) readers wake the runtime but never step nodes on the delivering
+// thread: every node writes those topics itself (node::NodeContext::steps_inline_on).
+TEST(InlineSteps, AStatusSampleWakesTheRuntimeButNeverStepsInline) {
+  EXPECT_FALSE(node::NodeContext::steps_inline_on(transport::topics::component_status));
+  EXPECT_FALSE(node::NodeContext::steps_inline_on(transport::topics::heartbeat));
+  EXPECT_TRUE(node::NodeContext::steps_inline_on(transport::topics::actuator_command));
+  auto other = test::inproc(174);
+  auto w = other.create_writer<msg::ComponentStatus>(transport::topics::component_status);
+  StatusWatcher watcher;
+  auto participant = test::inproc(174);
+  node::NodeRuntime rt(participant, sleepy());
+  rt.add(watcher);
+  Runner runner(rt);
+  ASSERT_TRUE(w.wait_for_matched(1, 5s));
+  for (int i = 0; i < 3; ++i) {
+    std::this_thread::sleep_for(100ms);  // the runtime's thread is asleep by now
+    msg::ComponentStatus st;
+    st.component_id = "other";
+    st.state = msg::ComponentState::running;
+    ASSERT_TRUE(w.write(st));
+  }
+  runner.join();
+  ASSERT_TRUE(runner.report.has_value());
+  EXPECT_TRUE(runner.report->all_completed());
+  ASSERT_EQ(watcher.seen_on.size(), 3u);
+  for (const auto& t : watcher.seen_on) EXPECT_EQ(t, watcher.runtime_thread);
+}
+
 TEST(Waker, SpinSeesANotifyFromAnotherThreadAndOtherwiseGivesUpAfterItsTime) {
   node::Waker w;
   const auto seen = w.generation();

@@ -51,16 +51,20 @@ std::int64_t NodeContext::now() const noexcept {
   return runtime_.clock().now();
 }
 
-std::function<void()> NodeContext::wake_callback(std::function<void()> chained) {
+bool NodeContext::steps_inline_on(std::string_view topic) noexcept {
+  return topic != transport::topics::component_status && topic != transport::topics::heartbeat;
+}
+
+std::function<void()> NodeContext::wake_callback(std::function<void()> chained, bool inline_ok) {
   std::shared_ptr<Waker> w = runtime_.waker_;
   std::shared_ptr<std::atomic<bool>> pending = pending_;
   std::shared_ptr<NodeRuntime::InlineGate> gate = runtime_.gate_;
-  return [w, pending, gate, f = std::move(chained)] {
+  return [w, pending, gate, inline_ok, f = std::move(chained)] {
     if (f) f();
     pending->store(true, std::memory_order_release);
     // Answer on this (the middleware's) thread if the runtime sleeps and
     // allows it; the sleeping runtime is woken only if it has work left.
-    if (NodeRuntime::step_inline(*gate)) return;
+    if (inline_ok && NodeRuntime::step_inline(*gate)) return;
     w->notify();
   };
 }

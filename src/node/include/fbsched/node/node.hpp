@@ -92,6 +92,12 @@ class NodeContext {
   /// seen at once, also by a node that waits outside await (its deactivate).
   [[nodiscard]] bool stop_requested() const noexcept;
 
+  /// Whether a reader of `topic` may step nodes inside its callback: not for the topics every
+  /// node writes itself (status, heartbeat). Cyclone DDS delivers a write to a reader of the
+  /// same process on the writer's thread and makes that reader's listener wait until its
+  /// running callback returns: a status write inside the status reader's own callback waited
+  /// for itself for ever (a real-time plant hung, 3 of 20 runs on an idle machine).
+  [[nodiscard]] static bool steps_inline_on(std::string_view topic) noexcept;
   /// A reader whose data wakes the runtime.
   template <transport::Message T>
   transport::Reader<T> reader(std::string_view topic, transport::ReaderOptions options = {}) {
@@ -100,7 +106,8 @@ class NodeContext {
   template <transport::Message T>
   transport::Reader<T> reader(std::string_view topic, const transport::QosProfile& qos,
                               transport::ReaderOptions options = {}) {
-    options.on_data_available = wake_callback(std::move(options.on_data_available));
+    options.on_data_available =
+        wake_callback(std::move(options.on_data_available), steps_inline_on(topic));
     return participant_.create_reader<T>(topic, qos, std::move(options));
   }
   template <transport::Message T>
@@ -190,7 +197,8 @@ class NodeContext {
 
  private:
   friend class NodeRuntime;
-  std::function<void()> wake_callback(std::function<void()> chained);
+  /// `inline_ok`: the callback may step the nodes on the middleware's thread (see steps_inline_on).
+  std::function<void()> wake_callback(std::function<void()> chained, bool inline_ok = true);
   bool await_impl(bool (*pred)(void*), void* ctx, double timeout_s);
   NodeRuntime& runtime_;
   transport::Participant& participant_;
