@@ -288,7 +288,19 @@ node::StepResult PlantNode::step_realtime(node::NodeContext& ctx) {
 void PlantNode::deactivate(node::NodeContext& ctx, bool aborted) {
   if (sim_) {
     sim_->finish(kernel::from_seconds(sc_.duration));
-    publish_grid(true, false);
+    // The grid's tail goes now or never: a block the writer refused (its history full of
+    // unacknowledged samples, as under packet loss) is tried again for up to 5 s, and what is
+    // still unsent is said (the logger then reports its run incomplete).
+    const auto unsent = [&] {
+      std::size_t n = 0;
+      for (std::size_t l = 0; l < sim_->loops(); ++l) n += sim_->recorded(l).size() - published_[l];
+      return n;
+    };
+    (void)ctx.retry_until([&] { publish_grid(true, false); }, [&] { return unsent() == 0; }, 0.02,
+                          5.0);
+    if (const std::size_t n = unsent(); n > 0)
+      std::fprintf(stderr, "%s: %zu grid points of the plant's trace could not be sent\n",
+                   opt_.id.c_str(), n);
     last_time_ = sc_.duration;
   }
   // The trace must reach the logger before our writer goes. Its `stopped`
