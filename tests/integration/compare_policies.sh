@@ -46,7 +46,7 @@ for p in paper step ramp150 bursty slow-cpu; do
 done
 # A run that diverges (the open loop on the step profile stops at diverge_above)
 # is shown as such, never as the mean over the time it reached.
-grep -q '^open,0,2,.*,2$' "$out/table/step-stats.csv" || die "step: open loop's 2 runs not counted as diverged"
+grep -q '^open,0,2,.*,2,0$' "$out/table/step-stats.csv" || die "step: open loop's 2 runs not counted as diverged (runs_diverged 2, runs_degraded 0)"
 grep -q '^| open | – | diverged (2 of 2) | ' "$out/tables.md" || die "tables.md: step's open loop not shown as diverged"
 for f in "$out/table/paper-stats.csv" "$out/calibration/zero_0.7_0.07_error-stats.csv" \
   "$out/calibration/bumpless_0.7_0.07_error-stats.csv"; do

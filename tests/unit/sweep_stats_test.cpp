@@ -161,6 +161,7 @@ TEST(SweepStats, ACellsMissesAndUtilisationError) {
 TEST(SweepStats, TheTailTableIsInMillimetres) {
   SweepRow ffs{"ffs", 0.2, {}};
   for (double e : {0.0005, 0.0007}) ffs.runs.push_back(run(e, {0.85}, {0, 0, 0}));
+  ffs.runs.back().verdict.mark(Verdict::Kind::degraded, 0.28, "a command rejected");
   SweepRow ideal{"ideal", 0.0, {}};
   ideal.runs.push_back(run(0.0005, {0.85}, {0, 0, 0}));
   const auto cells = sweep_stats({ideal, ffs}, 0.85, 0.0006);
@@ -171,11 +172,11 @@ TEST(SweepStats, TheTailTableIsInMillimetres) {
   EXPECT_EQ(os.str(),
             "tail of the mean tracking error over seeds [mm] (quantiles interpolated, type 7)\n"
             "policy      r       runs        mean          sd      median         p95         p99"
-            "         max  > 0.6 mm\n"
+            "         max  degraded  > 0.6 mm\n"
             "ideal       -          1      0.5000           -      0.5000      0.5000      0.5000"
-            "      0.5000  0\n"
+            "      0.5000         0  0\n"
             "ffs         0.20       2      0.6000      0.1414      0.6000      0.6900      0.6980"
-            "      0.7000  1\n");
+            "      0.7000         1  1\n");
 }
 
 TEST(SweepStats, ADivergedRunPrintsDivergedNeverInf) {
@@ -187,7 +188,7 @@ TEST(SweepStats, ADivergedRunPrintsDivergedNeverInf) {
   const std::string line = os.str().substr(os.str().rfind("ffs"));
   EXPECT_EQ(line,
             "ffs         0.10       2    diverged           -    diverged    diverged    diverged"
-            "    diverged\n");
+            "    diverged         0\n");
 }
 
 // A run stopped by metrics.diverge_above has a finite mean over the time it
@@ -243,8 +244,8 @@ TEST(SweepStats, TheStatsFileHasOneLinePerCell) {
             "policy,noise,runs,error_mean,error_sd,error_median,error_p95,error_p99,error_max,"
             "runs_above,threshold,misses_mean_tau1,misses_mean_tau2,misses_mean_tau3,"
             "misses_max_tau1,misses_max_tau2,misses_max_tau3,u_error,u_worst_after_1s,"
-            "u_worst_mean_after_1s,runs_diverged\n"
-            "ffs,0.1,2,,,,,,,1,0.0006,2,3,0,3,4,0,0.15,0.05,0.05,1\n");  // non-finite: empty
+            "u_worst_mean_after_1s,runs_diverged,runs_degraded\n"
+            "ffs,0.1,2,,,,,,,1,0.0006,2,3,0,3,4,0,0.15,0.05,0.05,1,0\n");  // non-finite: empty
 }
 
 TEST(SweepStats, AnUnwritableStatsFileIsAnErrorNamingIt) {

@@ -203,6 +203,7 @@ void write_stats_csv(const std::filesystem::path& file, const std::vector<sim::C
   for (const auto& t : names) c.text("misses_mean_" + t);
   for (const auto& t : names) c.text("misses_max_" + t);
   c.text("u_error").text("u_worst_after_1s").text("u_worst_mean_after_1s").text("runs_diverged");
+  c.text("runs_degraded");
   c.end();
   for (const auto& cell : cells) {
     if (cell.task_names != names)
@@ -214,7 +215,7 @@ void write_stats_csv(const std::filesystem::path& file, const std::vector<sim::C
     for (const double m : cell.misses_mean) c.number(m);
     for (const double m : cell.misses_max) c.number(m);
     c.number(cell.u_error).number(cell.u_worst_after_1s).number(cell.u_worst_mean_after_1s);
-    c.integer(std::uint64_t{cell.diverged}).end();
+    c.integer(std::uint64_t{cell.diverged}).integer(std::uint64_t{cell.degraded}).end();
   }
   c.close();
 }

@@ -95,6 +95,7 @@ std::vector<CellStats> sweep_stats(const std::vector<SweepRow>& rows, double u_r
       const bool diverged =
           run.verdict.kind == Verdict::Kind::diverged || !std::isfinite(run.mean_error);
       if (diverged) ++c.diverged;
+      if (run.verdict.kind == Verdict::Kind::degraded) ++c.degraded;
       errors.push_back(diverged ? std::numeric_limits<double>::infinity() : run.mean_error);
     }
     c.error = tail(errors, threshold);
@@ -157,19 +158,19 @@ void print_tails(std::ostream& os, const std::vector<CellStats>& cells,
                  std::optional<double> threshold) {
   os << "tail of the mean tracking error over seeds [mm] (quantiles interpolated, type 7)\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s  %-4s  %6s  %10s  %10s  %10s  %10s  %10s  %10s", "policy",
-                "r", "runs", "mean", "sd", "median", "p95", "p99", "max");
+  std::snprintf(line, sizeof line, "%-10s  %-4s  %6s  %10s  %10s  %10s  %10s  %10s  %10s  %8s",
+                "policy", "r", "runs", "mean", "sd", "median", "p95", "p99", "max", "degraded");
   os << line;
   if (threshold) os << "  > " << fmt("%g", *threshold * 1e3) << " mm";
   os << "\n";
   for (const auto& c : cells) {
     const auto& e = c.error;
-    std::snprintf(line, sizeof line, "%-10s  %-4s  %6zu  %10s  %10s  %10s  %10s  %10s  %10s",
+    std::snprintf(line, sizeof line, "%-10s  %-4s  %6zu  %10s  %10s  %10s  %10s  %10s  %10s  %8zu",
                   c.policy.c_str(),
                   c.policy == "open" || c.policy == "ideal" ? "-" : fmt("%.2f", c.noise).c_str(),
                   e.n, fmt("%.4f", e.mean * 1e3).c_str(), fmt("%.4f", e.sd * 1e3).c_str(),
                   fmt("%.4f", e.median * 1e3).c_str(), fmt("%.4f", e.p95 * 1e3).c_str(),
-                  fmt("%.4f", e.p99 * 1e3).c_str(), fmt("%.4f", e.max * 1e3).c_str());
+                  fmt("%.4f", e.p99 * 1e3).c_str(), fmt("%.4f", e.max * 1e3).c_str(), c.degraded);
     os << line;
     if (threshold) os << "  " << e.above;
     os << "\n";

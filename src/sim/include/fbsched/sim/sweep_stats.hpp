@@ -47,6 +47,9 @@ struct CellStats {
   Tail error;
   /// Runs that diverged.
   std::size_t diverged = 0;
+  /// Runs whose verdict is degraded (a command rejected and the fallback run, real time not
+  /// held): in the figures, but not the policy's result alone.
+  std::size_t degraded = 0;
   /// Deadline misses per run, per task (the runs' task order): mean and max over runs.
   std::vector<std::string> task_names;
   std::vector<double> misses_mean, misses_max;
@@ -64,7 +67,8 @@ struct CellStats {
                                                  std::optional<double> threshold = std::nullopt);
 
 /// The tail table, errors in mm:
-/// policy, r, runs, mean, sd, median, p95, p99, max (and "> T mm" with a threshold).
+/// policy, r, runs, mean, sd, median, p95, p99, max, degraded runs (and "> T mm" with a
+/// threshold).
 /// A NaN prints "-", an infinite error "diverged". report::write_stats_csv() writes the same as
 /// CSV.
 void print_tails(std::ostream& os, const std::vector<CellStats>& cells,
