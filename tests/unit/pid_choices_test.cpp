@@ -399,37 +399,45 @@ TEST(HMinAtR02, DefaultIsTheSmallestMeanExecutionTime) {
   EXPECT_EQ(sc.tasks[1].h_min, 0.0004);
 }
 
+// One seed whose first bad command h_min rejects: with h_min (the default) and without it.
+struct HMinCase {
+  const char* policy;
+  std::uint64_t seed;
+  const char* mean_error;  // with h_min [m], %.10g
+  double fallback_first;   // the rejected command's invocation time [s]
+  const char* before;      // without h_min [m]
+  fbsched::sim::Verdict::Kind before_verdict;
+};
+
+void expect_h_min_effect(const HMinCase& c) {
+  SCOPED_TRACE(std::string(c.policy) + " seed " + std::to_string(c.seed));
+  const Pinned p = pinned(paper(), c.policy, c.seed);
+  EXPECT_EQ(p.mean_error, c.mean_error);
+  EXPECT_EQ(p.rejected, 1U);
+  EXPECT_EQ(p.fallbacks, 1U);
+  EXPECT_EQ(p.fallback_first, c.fallback_first);
+  EXPECT_EQ(p.verdict, fbsched::sim::Verdict::Kind::degraded);
+  const Pinned before = pinned(without_h_min(), c.policy, c.seed);
+  EXPECT_EQ(before.mean_error, c.before);
+  EXPECT_EQ(before.rejected, 0U);
+  EXPECT_EQ(before.verdict, c.before_verdict);
+}
+
 TEST(HMinAtR02, FfsSeed7IsRejectedOnceAndStaysInTheBulk) {
   // Invocation 14 (t = 0.28 s) asks for h1 below 0.6 ms: rejected, Û below
   // U_R, so the periods in force are held; 0.4955 mm instead of 1.40 mm.
-  const Pinned p = pinned(paper(), "ffs", 7);
-  EXPECT_EQ(p.mean_error, "0.000495515723");
-  EXPECT_EQ(p.rejected, 1U);
-  EXPECT_EQ(p.fallbacks, 1U);
-  EXPECT_EQ(p.fallback_first, 0.28);
-  EXPECT_EQ(p.verdict, fbsched::sim::Verdict::Kind::degraded);
   // Without h_min the same command is applied and the seed leaves the bulk.
-  const Pinned before = pinned(without_h_min(), "ffs", 7);
-  EXPECT_EQ(before.mean_error, "0.001400968178");
-  EXPECT_EQ(before.rejected, 0U);
-  EXPECT_EQ(before.verdict, fbsched::sim::Verdict::Kind::valid);
+  expect_h_min_effect(
+      {"ffs", 7, "0.000495515723", 0.28, "0.001400968178", fbsched::sim::Verdict::Kind::valid});
 }
 
 TEST(HMinAtR02, FcuSeed227RejectsItsFirstDecision) {
   // fcu's first decision on Û(0) = 0.004 shortens h1 to 0.018 ms: rejected at
   // invocation 0, nominal periods held, and the run tracks (0.497 mm).
-  const Pinned p = pinned(paper(), "fcu", 227);
-  EXPECT_EQ(p.mean_error, "0.0004965830116");
-  EXPECT_EQ(p.rejected, 1U);
-  EXPECT_EQ(p.fallbacks, 1U);
-  EXPECT_EQ(p.fallback_first, 0.0);
-  EXPECT_EQ(p.verdict, fbsched::sim::Verdict::Kind::degraded);
   // Without h_min it is applied, tau2 starves and the y loop diverges (its mean
   // covers the time the run reached) [m].
-  const Pinned before = pinned(without_h_min(), "fcu", 227);
-  EXPECT_EQ(before.mean_error, "34711.08948");
-  EXPECT_EQ(before.rejected, 0U);
-  EXPECT_EQ(before.verdict, fbsched::sim::Verdict::Kind::diverged);
+  expect_h_min_effect(
+      {"fcu", 227, "0.0004965830116", 0.0, "34711.08948", fbsched::sim::Verdict::Kind::diverged});
 }
 
 TEST(HMinAtR02, FfsSeeds1To10) {
