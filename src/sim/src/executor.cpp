@@ -202,16 +202,24 @@ void Executor::check_tracking(std::size_t loop, double y, Time t) {
   for (const double e : loop_error_) e2 += e * e;
   const double err = std::sqrt(e2);
   if (std::isfinite(y) && err <= sc_.diverge_above) return;
+  if (std::isfinite(y)) {
+    record_.verdict.mark(Verdict::Kind::diverged, kernel::to_seconds(t),
+                         divergence_reason(kernel::to_seconds(t), err, sc_.diverge_above));
+    return;
+  }
   char why[160];
-  if (!std::isfinite(y))
-    std::snprintf(why, sizeof why, "diverged at t = %.6f s: the sample of loop %zu is not finite",
-                  kernel::to_seconds(t), loop);
-  else
-    std::snprintf(why, sizeof why,
-                  "diverged at t = %.6f s: tracking error %.4g m above the bound %.4g m "
-                  "(metrics.diverge_above)",
-                  kernel::to_seconds(t), err, sc_.diverge_above);
+  std::snprintf(why, sizeof why, "diverged at t = %.6f s: the sample of loop %zu is not finite",
+                kernel::to_seconds(t), loop);
   record_.verdict.mark(Verdict::Kind::diverged, kernel::to_seconds(t), why);
+}
+
+std::string divergence_reason(double t, double err, double bound) {
+  char why[160];
+  std::snprintf(why, sizeof why,
+                "diverged at t = %.6f s: tracking error %.4g m above the bound %.4g m "
+                "(metrics.diverge_above)",
+                t, err, bound);
+  return why;
 }
 
 void Executor::mark_degraded(Time t, std::string why) {

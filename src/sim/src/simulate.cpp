@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <optional>
@@ -80,19 +81,18 @@ class SummaryBuilder {
     s.reached =
         s.verdict.kind == Verdict::Kind::diverged ? kernel::to_seconds(rec.reached) : sc_.duration;
     if (over_ && s.verdict.kind != Verdict::Kind::diverged) {
-      char why[220];
-      if (std::isfinite(over_->second))
-        std::snprintf(why, sizeof why,
-                      "diverged at t = %.6f s: tracking error %.4g m above the bound %.4g m "
-                      "(metrics.diverge_above) on the plant's trajectory, between the samples "
-                      "the control jobs took",
-                      kernel::to_seconds(over_->first), over_->second, sc_.diverge_above);
-      else
-        std::snprintf(why, sizeof why,
-                      "diverged at t = %.6f s: the plant's trajectory is not finite, between the "
-                      "samples the control jobs took",
-                      kernel::to_seconds(over_->first));
-      s.verdict.mark(Verdict::Kind::diverged, kernel::to_seconds(over_->first), why);
+      const double t = kernel::to_seconds(over_->first);
+      std::string why;
+      if (std::isfinite(over_->second)) {
+        why = divergence_reason(t, over_->second, sc_.diverge_above) + " on the plant's trajectory";
+      } else {
+        char b[80];
+        std::snprintf(b, sizeof b, "diverged at t = %.6f s: the plant's trajectory is not finite",
+                      t);
+        why = b;
+      }
+      s.verdict.mark(Verdict::Kind::diverged, t,
+                     why + ", between the samples the control jobs took");
     }
     s.max_error = max_error_;
     s.mean_error = n_ > 0 ? total_ / static_cast<double>(n_) : 0.0;

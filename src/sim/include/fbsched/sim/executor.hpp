@@ -78,6 +78,10 @@ struct Verdict {
 
 [[nodiscard]] std::string_view to_string(Verdict::Kind k) noexcept;
 
+/// "diverged at t = T s: tracking error E m above the bound B m (metrics.diverge_above)", the
+/// verdict's reason wherever a finite tracking error passes the scenario's bound.
+[[nodiscard]] std::string divergence_reason(double t, double err, double bound);
+
 struct ExecutorRecord {
   std::vector<Invocation> invocations;
   std::vector<Window> windows;
