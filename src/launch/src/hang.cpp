@@ -11,10 +11,8 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string_view>
 
 extern char** environ;
@@ -102,13 +100,6 @@ std::vector<std::string> thread_states(pid_t pid) {
 }
 
 std::string gdb_stacks(pid_t pid, int frames, double timeout_s) {
-  std::string gdb;
-  if (const char* path = std::getenv("PATH")) {
-    std::stringstream dirs(path);
-    for (std::string dir; gdb.empty() && std::getline(dirs, dir, ':');)
-      if (::access((dir + "/gdb").c_str(), X_OK) == 0) gdb = dir + "/gdb";
-  }
-  if (gdb.empty()) return {};
   int pipefd[2];
   if (::pipe2(pipefd, O_CLOEXEC) != 0) return {};
   posix_spawn_file_actions_t fa;
@@ -131,7 +122,8 @@ std::string gdb_stacks(pid_t pid, int frames, double timeout_s) {
   std::array<char*, 8> argv{};
   for (std::size_t i = 0; i < args.size(); ++i) argv[i] = args[i].data();
   pid_t child = -1;
-  const int rc = posix_spawn(&child, gdb.c_str(), &fa, &attr, argv.data(), environ);
+  // posix_spawnp searches PATH: no gdb installed is a failed spawn, and no stacks.
+  const int rc = posix_spawnp(&child, "gdb", &fa, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   ::close(pipefd[1]);
